@@ -59,11 +59,40 @@ endforeach()
 # ---- end of figures and HDF5 block ---------------------------------------------
 
 file(GLOB SPURDYN_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
-if(SPURDYN_CLI_SOURCES)
-  add_executable(spurdyn ${SPURDYN_CLI_SOURCES})
-  target_link_libraries(spurdyn PRIVATE spurdyn_static)
-  set_target_properties(spurdyn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+list(FILTER SPURDYN_CLI_SOURCES EXCLUDE REGEX "/dist_(mpi|none)\\.c$")
+
+# ---- MPI (optional): `mpirun -np N spurdyn sweep|map|basins` (src/cli/dist.h) ----
+# AUTO uses MPI when found (Debian: libopenmpi-dev openmpi-bin, installed by
+# scripts/install-deps.sh --ci); OFF builds dist_none.c; ON requires MPI.
+# Only the spurdyn executable links MPI; the library never does.
+set(SPURDYN_MPI AUTO CACHE STRING "Distributed runs over MPI: AUTO, ON or OFF")
+set_property(CACHE SPURDYN_MPI PROPERTY STRINGS AUTO ON OFF)
+set(SPURDYN_HAVE_MPI OFF)
+if(NOT SPURDYN_MPI STREQUAL "OFF")
+  if(SPURDYN_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS C)
+  else()
+    find_package(MPI QUIET COMPONENTS C)
+  endif()
+  if(MPI_C_FOUND)
+    set(SPURDYN_HAVE_MPI ON)
+  endif()
 endif()
+if(SPURDYN_HAVE_MPI)
+  list(APPEND SPURDYN_CLI_SOURCES src/cli/dist_mpi.c)
+  find_program(SPURDYN_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+else()
+  list(APPEND SPURDYN_CLI_SOURCES src/cli/dist_none.c)
+endif()
+message(STATUS "spurdyn: MPI ${SPURDYN_HAVE_MPI}")
+# ---- end of MPI block ----------------------------------------------------------
+
+add_executable(spurdyn ${SPURDYN_CLI_SOURCES})
+target_link_libraries(spurdyn PRIVATE spurdyn_static)
+if(SPURDYN_HAVE_MPI)
+  target_link_libraries(spurdyn PRIVATE MPI::MPI_C)
+endif()
+set_target_properties(spurdyn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Tests: every tests/test_*.c is one ctest executable.
 enable_testing()
@@ -82,6 +111,13 @@ foreach(src ${SPURDYN_CLI_TESTS})
   add_test(NAME ${name} COMMAND bash ${src} $<TARGET_FILE:spurdyn>
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# The 2-rank comparison with the serial run (tests/mpi_compare.sh): only when
+# the executable has MPI and a launcher exists.
+if(SPURDYN_HAVE_MPI AND SPURDYN_MPIEXEC)
+  add_test(NAME mpi_compare COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi_compare.sh $<TARGET_FILE:spurdyn>
+           ${SPURDYN_MPIEXEC} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()
 
 # ---- HDF5 files read back with h5py (tests/test_h5.py) ----------------------------
 # Debian's python3-h5py belongs to /usr/bin/python3 (not to a pyenv or venv

@@ -44,8 +44,11 @@
  * record costs a few milliseconds on a disk, which would dominate maps of
  * cheap points, while a lost record only costs recomputing its value.
  *
- * The object is not thread-safe; sd_sweep_run and sd_map_run call their
- * on_value / on_point hooks one at a time. Nothing here has global state.
+ * sd_checkpoint_append may be called from several threads (it is
+ * serialised inside: a distributed run appends the records of other
+ * processes from a communication thread while its own workers append
+ * theirs); everything else is not thread-safe. Nothing here has global
+ * state.
  */
 #ifndef SPURDYN_CHECKPOINT_H
 #define SPURDYN_CHECKPOINT_H
@@ -82,12 +85,14 @@ typedef struct sd_checkpoint sd_checkpoint;
 int sd_checkpoint_open(const char *dir, const char *kind, const char *identity, int resume, double sync_interval,
                        sd_checkpoint **out, char *err, size_t errlen);
 
-/* Records loaded on opening (0 for a new checkpoint), and the number of
- * bytes of a torn or damaged tail that was discarded. */
+/* Records held: those loaded on opening (0 for a new checkpoint) and
+ * those appended since; and the number of bytes of a torn or damaged tail
+ * that was discarded on opening. */
 size_t sd_checkpoint_nrecords(const sd_checkpoint *ck);
 size_t sd_checkpoint_discarded(const sd_checkpoint *ck);
 
-/* The i-th loaded record: its integers and doubles (valid until close). */
+/* The i-th record held: its integers and doubles (valid until the next
+ * append or close). */
 void sd_checkpoint_record(const sd_checkpoint *ck, size_t i, const long **ints, size_t *ni, const double **reals,
                           size_t *nd);
 
@@ -95,6 +100,18 @@ void sd_checkpoint_record(const sd_checkpoint *ck, size_t i, const long **ints, 
  * Returns 0 or SD_CKPT_ERR_IO / SD_CKPT_ERR_NOMEM with err. */
 int sd_checkpoint_append(sd_checkpoint *ck, const long *ints, size_t ni, const double *reals, size_t nd, char *err,
                          size_t errlen);
+
+/* ----- forwarding checkpoints (distributed runs) -------------------------
+ * On the worker processes of a distributed run (src/cli/dist_mpi.c) a
+ * finished item is not written to a file but sent to the process that
+ * keeps the one checkpoint file. A forwarding checkpoint has no file: each
+ * append goes to send() (0: sent, else the append fails with
+ * SD_CKPT_ERR_IO); its loaded records are the ones the caller adds with
+ * sd_checkpoint_add_loaded (those of the keeping process, so that the
+ * worker can resume its share of a sweep). Close just frees it. */
+typedef int (*sd_checkpoint_send_fn)(void *ctx, const long *ints, size_t ni, const double *reals, size_t nd);
+int sd_checkpoint_forward(sd_checkpoint_send_fn send, void *ctx, sd_checkpoint **out);
+int sd_checkpoint_add_loaded(sd_checkpoint *ck, const long *ints, size_t ni, const double *reals, size_t nd);
 
 /* Syncs (if anything is unsynced) and closes; frees ck. Returns 0 or
  * SD_CKPT_ERR_IO. The file stays. */

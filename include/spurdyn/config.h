@@ -159,6 +159,10 @@ void sd_config_free(sd_config *c);
 /* Reads an INI file and applies its values (see the syntax above). Stops at
  * the first error, leaving c unchanged. An empty file is fine. */
 int sd_config_load_file(sd_config *c, const char *path, char *err, size_t errlen);
+/* The same for INI text held in memory; name stands for the file in
+ * messages and relative paths in it are relative to the working
+ * directory. */
+int sd_config_load_text(sd_config *c, const char *name, const char *text, char *err, size_t errlen);
 
 /* Applies one "section.key=value" assignment (whitespace around the key and
  * the value is trimmed; the value may be empty for STRING keys). */

@@ -84,6 +84,31 @@ typedef int (*sd_map_item_fn)(void *ctx, sd_map_pool *pool, size_t i, int worker
 size_t sd_map_parallel(size_t n, int threads, sd_map_item_fn fn, void *ctx, void (*on_progress)(void *, double),
                        void *pctx, int *status, char *err, size_t errlen);
 
+/* ----- sharing the items with other processes ----------------------------
+ * By default the pool hands out 0, 1, ..., n-1 from its own counter. A
+ * source replaces that counter, so that several processes (the MPI ranks
+ * of a distributed run, src/cli/dist_mpi.c) work through one sequence of
+ * items: claim() returns 1 and the next index to run in this process, or
+ * 0 when there is none left for it; failed() (may be NULL) is told of an
+ * item that failed here, so that the source can stop handing out later
+ * ones. Both are called under the pool's lock, never concurrently. The
+ * determinism of the result rests on the source: it must hand out indices
+ * in increasing order (across all processes) and stop only after a
+ * failure or when asked to stop; then every index before the first
+ * failing one runs somewhere. With a source the pool's result describes
+ * only the items this process ran: the caller collects the others (the
+ * distributed CLI does it through the checkpoint, spurdyn/checkpoint.h). */
+typedef struct sd_work_source_ {
+    int (*claim)(void *ctx, size_t *index);
+    void (*failed)(void *ctx, size_t index);
+    void *ctx;
+} sd_work_source;
+
+/* sd_map_parallel with the indices taken from src (NULL: the pool's own
+ * counter, exactly sd_map_parallel). */
+size_t sd_map_parallel_from(const sd_work_source *src, size_t n, int threads, sd_map_item_fn fn, void *ctx,
+                            void (*on_progress)(void *, double), void *pctx, int *status, char *err, size_t errlen);
+
 /* From inside fn: the calling worker has done `fraction` of its current
  * item (for a finer progress bar; optional). */
 void sd_map_partial(sd_map_pool *pool, int worker, double fraction);
@@ -129,6 +154,9 @@ typedef struct {
     int (*on_point)(void *hook_ctx, size_t index, const struct sd_map_point_ *p);
     int (*should_stop)(void *hook_ctx);
     void *hook_ctx;
+    /* Points taken from another process's sequence (see sd_work_source
+     * above; NULL: all points run here). */
+    const sd_work_source *source;
 } sd_map_options;
 
 /* No axes, impact -1, tle 0, threads 0, no progress, no resume or hooks. */

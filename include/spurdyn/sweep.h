@@ -122,6 +122,10 @@ typedef struct {
                     const double *poincare);
     int (*should_stop)(void *hook_ctx);
     void *hook_ctx;
+    /* Segments taken from another process's sequence (spurdyn/map.h:
+     * sd_work_source; NULL: all segments run here). The result then holds
+     * the rows of the segments run here only. */
+    const struct sd_work_source_ *source;
 } sd_sweep_options;
 
 /* points 0, directions UP, impact 0, tle 0, threads 0, no progress, no

@@ -25,6 +25,7 @@ struct sd_map_pool {
     size_t n;
     sd_map_item_fn fn;
     void *ctx;
+    const sd_work_source *src; /* NULL: indices from `next` */
     atomic_size_t next;      /* next index to hand out */
     atomic_size_t limit;     /* smallest failed index so far (n: none) */
     int threaded;
@@ -64,6 +65,26 @@ static void lower_limit(sd_map_pool *p, size_t i)
     }
 }
 
+/* The next index to run (n: none left). A source is called under the
+ * pool's lock so that it never runs concurrently (spurdyn/map.h). */
+static size_t take_index(sd_map_pool *p)
+{
+    if (!p->src) return atomic_fetch_add(&p->next, 1);
+    size_t i = p->n;
+    if (p->threaded) pthread_mutex_lock(&p->lock);
+    if (!p->src->claim(p->src->ctx, &i) || i >= p->n) i = p->n;
+    if (p->threaded) pthread_mutex_unlock(&p->lock);
+    return i;
+}
+
+static void tell_failure(sd_map_pool *p, size_t i)
+{
+    if (!p->src || !p->src->failed) return;
+    if (p->threaded) pthread_mutex_lock(&p->lock);
+    p->src->failed(p->src->ctx, i);
+    if (p->threaded) pthread_mutex_unlock(&p->lock);
+}
+
 static void item_done(sd_map_pool *p, int worker, size_t i, int status, const char *msg)
 {
     if (p->threaded) pthread_mutex_lock(&p->lock);
@@ -86,7 +107,7 @@ static void work(sd_map_pool *p, int worker, void (*report)(sd_map_pool *, void 
 {
     char msg[512];
     for (;;) {
-        size_t i = atomic_fetch_add(&p->next, 1);
+        size_t i = take_index(p);
         if (i >= p->n) break;
         int st = 0;
         msg[0] = '\0';
@@ -95,7 +116,10 @@ static void work(sd_map_pool *p, int worker, void (*report)(sd_map_pool *, void 
          * the first failing one, so every index before that still runs. */
         if (i < atomic_load(&p->limit)) {
             st = p->fn(p->ctx, p, i, worker, msg, sizeof msg);
-            if (st) lower_limit(p, i);
+            if (st) {
+                lower_limit(p, i);
+                tell_failure(p, i);
+            }
         }
         item_done(p, worker, i, st, msg);
         if (report) report(p, rctx);
@@ -139,11 +163,18 @@ static void report_single(sd_map_pool *p, void *ctx)
 size_t sd_map_parallel(size_t n, int threads, sd_map_item_fn fn, void *ctx, void (*on_progress)(void *, double),
                        void *pctx, int *status, char *err, size_t errlen)
 {
+    return sd_map_parallel_from(NULL, n, threads, fn, ctx, on_progress, pctx, status, err, errlen);
+}
+
+size_t sd_map_parallel_from(const sd_work_source *src, size_t n, int threads, sd_map_item_fn fn, void *ctx,
+                            void (*on_progress)(void *, double), void *pctx, int *status, char *err, size_t errlen)
+{
     sd_map_pool p;
     memset(&p, 0, sizeof p);
     p.n = n;
     p.fn = fn;
     p.ctx = ctx;
+    p.src = src;
     atomic_init(&p.next, 0);
     atomic_init(&p.limit, n);
     p.fail_index = n;
@@ -519,8 +550,8 @@ int sd_map_run(const sd_config *c, const sd_map_options *o, sd_map_result **out,
         r->ny = ny;
         r->total = total;
         int status = 0;
-        r->npoints = sd_map_parallel(total, nw, run_point, &mc, o->on_progress, o->ctx, &status, r->fault,
-                                     sizeof r->fault);
+        r->npoints = sd_map_parallel_from(o->source, total, nw, run_point, &mc, o->on_progress, o->ctx, &status,
+                                          r->fault, sizeof r->fault);
         r->status = status;
         if (r->npoints < total && status == POINT_STOPPED) {
             rc = SD_MAP_STOPPED;

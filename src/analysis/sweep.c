@@ -173,6 +173,7 @@ struct pool {
     const sd_sweep_options *o;
     segment *seg;
     size_t nseg, next;
+    int running;            /* worker threads still taking segments */
     pthread_mutex_t lock;
     pthread_cond_t cond;
     int threaded;
@@ -366,13 +367,28 @@ static int take_resumed(segment *s, const sd_sweep_result *res, char *err, size_
     return 0;
 }
 
+/* The next segment to run here (nseg: none left): the next in order, or
+ * the one the source hands out (spurdyn/map.h: sd_work_source). Segments
+ * never fail as pool items do (a faulted segment just ends early), so the
+ * source's failed() is not used. */
+static size_t take_segment(pool *pl)
+{
+    if (pl->threaded) pthread_mutex_lock(&pl->lock);
+    size_t i = pl->nseg;
+    if (pl->o->source) {
+        if (!pl->o->source->claim(pl->o->source->ctx, &i) || i >= pl->nseg) i = pl->nseg;
+    } else if (pl->next < pl->nseg) {
+        i = pl->next++;
+    }
+    if (pl->threaded) pthread_mutex_unlock(&pl->lock);
+    return i;
+}
+
 static void *worker(void *arg)
 {
     pool *pl = arg;
     for (;;) {
-        pthread_mutex_lock(&pl->lock);
-        size_t i = pl->next < pl->nseg ? pl->next++ : pl->nseg;
-        pthread_mutex_unlock(&pl->lock);
+        size_t i = take_segment(pl);
         if (i == pl->nseg) break;
         run_segment(&pl->seg[i]);
         pthread_mutex_lock(&pl->lock);
@@ -380,6 +396,10 @@ static void *worker(void *arg)
         pthread_cond_signal(&pl->cond);
         pthread_mutex_unlock(&pl->lock);
     }
+    pthread_mutex_lock(&pl->lock);
+    pl->running--;
+    pthread_cond_signal(&pl->cond);
+    pthread_mutex_unlock(&pl->lock);
     return NULL;
 }
 
@@ -463,18 +483,17 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
     if (nthreads > 1 && !pthread_mutex_init(&pl.lock, NULL)) {
         if (!pthread_cond_init(&pl.cond, NULL)) {
             pl.threaded = 1;
+            double last = -1.0;
+            pthread_mutex_lock(&pl.lock);
             for (int t = 0; t < nthreads; ++t) {
                 if (pthread_create(&tid[t], NULL, worker, &pl)) break;
                 ++started;
+                ++pl.running;
             }
-            double last = -1.0;
-            pthread_mutex_lock(&pl.lock);
             for (;;) {
-                size_t fin = 0;
-                for (size_t i = 0; i < nseg; ++i) fin += (size_t)seg[i].finished;
-                /* No worker could start (or all ended early): finish the
-                 * remaining segments here. */
-                if (fin == nseg || started == 0) break;
+                /* Every worker has run out of segments (or none could
+                 * start): whatever is left runs here. */
+                if (pl.running == 0) break;
                 double f = total_progress(&pl);
                 if (o->on_progress && f - last >= 0.005) {
                     last = f;
@@ -493,8 +512,7 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
         pl.threaded = 0;
     }
     /* Single-threaded (or left over): run here, reporting between values. */
-    for (size_t i = 0; i < nseg; ++i) {
-        if (seg[i].finished) continue;
+    for (size_t i; (i = take_segment(&pl)) < nseg;) {
         run_segment(&seg[i]);
         seg[i].finished = 1;
         if (o->on_progress) o->on_progress(o->ctx, total_progress(&pl));

@@ -10,7 +10,10 @@
 
 enum { EXIT_OK = 0, EXIT_FAILURE_IO = 1, EXIT_USAGE = 2, EXIT_NUMERICAL = 3 };
 
+typedef struct cli_dist cli_dist; /* dist.h */
+
 typedef struct {
+    cli_dist *dist;         /* set by a distributed command; NULL: serial */
     const char *config_file;
     const char *outdir;
     int quiet, json, help, dump;
@@ -25,7 +28,9 @@ typedef struct {
 int cli_parse(int argc, char **argv, const char *cmd, const char *extra, cli_options *o);
 
 /* The effective configuration: defaults, then the file, then each --set.
- * NULL after printing the one-line error. */
+ * NULL after printing the one-line error. On the workers of a distributed
+ * run (o->dist, dist.h) it is rank 0's effective configuration instead;
+ * NULL when rank 0 ended before the run started. */
 sd_config *cli_load_config(const cli_options *o);
 
 void cli_error(const char *fmt, ...);
@@ -44,13 +49,23 @@ typedef struct {
 void cli_progress_init(cli_progress *p, const char *label, int quiet);
 void cli_progress_update(cli_progress *p, double fraction);
 void cli_progress_done(cli_progress *p);
+/* The bar of a sweep, map or basins run; in a distributed run (dist.h)
+ * rank 0 shows the items stored by all ranks (resumed ones included) out
+ * of total, not its own pool's fraction. */
+typedef struct {
+    cli_progress bar;
+    cli_dist *d;
+    size_t resumed, total;
+} cli_run_progress;
+void cli_run_progress_update(void *run_progress, double fraction); /* the analyses' on_progress */
+void cli_run_progress_tick(void *run_progress);                    /* cli_dist_end's progress */
 
 int cmd_info(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_config(int argc, char **argv);
-int cmd_sweep(int argc, char **argv);
-int cmd_map(int argc, char **argv);
-int cmd_basins(int argc, char **argv);
+int cmd_sweep(int argc, char **argv, cli_dist *d);
+int cmd_map(int argc, char **argv, cli_dist *d);
+int cmd_basins(int argc, char **argv, cli_dist *d);
 int cmd_response(int argc, char **argv);
 /* "A:B:N" (real A, B; integer N) and a whole-string integer (cmd_map.c). */
 int cli_parse_range(const char *text, double *a, double *b, long *n);

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "dist.h"
 #include "spurdyn/basins.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/output.h"
@@ -44,8 +45,9 @@ static const char *help =
 
 static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
 
-int cmd_basins(int argc, char **argv)
+int cmd_basins(int argc, char **argv, cli_dist *d)
 {
+    if (cli_dist_worker(d)) return EXIT_OK;
     int plot = cli_take_flag(&argc, argv, "--plot");
     char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
     if (!rest) return cli_error("basins: out of memory"), EXIT_FAILURE_IO;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "dist.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/map.h"
 #include "spurdyn/output.h"
@@ -92,8 +93,6 @@ static int parse_axis(const char *text, sd_map_axis *ax, char *keybuf, size_t n)
     return cli_parse_range(c + 1, &ax->from, &ax->to, &ax->points);
 }
 
-static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
-
 static void write_rows(FILE *f, const sd_map_result *r, int tle)
 {
     fputs("x_value,y_value,period,tle,x_min,x_max,disengaged_fraction,back_contact\n", f);
@@ -107,7 +106,7 @@ static void write_rows(FILE *f, const sd_map_result *r, int tle)
     }
 }
 
-int cmd_map(int argc, char **argv)
+int cmd_map(int argc, char **argv, cli_dist *d)
 {
     int resume = cli_take_flag(&argc, argv, "--resume");
     int plot = cli_take_flag(&argc, argv, "--plot");
@@ -140,6 +139,7 @@ int cmd_map(int argc, char **argv)
     int prc = cli_parse(nrest, rest, "map", "o", &o);
     free(rest);
     if (prc) return EXIT_USAGE;
+    o.dist = d;
     if (o.help) {
         fputs(help, stdout);
         return EXIT_OK;
@@ -159,7 +159,7 @@ int cmd_map(int argc, char **argv)
     long nt = 0;
     if (threads && (!cli_parse_long(threads, &nt) || nt < 1 || nt > 1024))
         USAGE("map: --threads '%s': invalid (allowed: integer in [1, 1024])", threads);
-    mo.threads = (int)nt;
+    mo.threads = cli_dist_threads(d, (int)nt);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
@@ -170,7 +170,7 @@ int cmd_map(int argc, char **argv)
         return EXIT_USAGE;
     }
     const char *dir = o.outdir ? o.outdir : "out";
-    if (sd_make_dir(dir, err, sizeof err)) {
+    if (!cli_dist_worker(d) && sd_make_dir(dir, err, sizeof err)) {
         cli_error("map: -o %s: %s", dir, err);
         sd_config_free(c);
         return EXIT_USAGE;
@@ -187,7 +187,8 @@ int cmd_map(int argc, char **argv)
      * (spurdyn/checkpoint.h; its identity is the version, args and cfg). */
     size_t total = (size_t)mo.x.points * (size_t)mo.y.points;
     sd_checkpoint *ck = NULL;
-    int ckrc = cli_checkpoint_open("map", dir, args, cfg, resume, &ck);
+    int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("map", dir, args, cfg, resume, &ck);
+    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck)) != 0) sd_checkpoint_close(ck, err, sizeof err);
     if (ckrc) {
         free(cfg);
         sd_config_free(c);
@@ -211,20 +212,58 @@ int cmd_map(int argc, char **argv)
     mo.on_point = cli_checkpoint_map_point;
     mo.should_stop = cli_checkpoint_should_stop;
     mo.hook_ctx = &hk;
+    mo.source = cli_dist_source(d, total, done);
 
     cli_stop_signals_install();
-    cli_progress bar;
-    cli_progress_init(&bar, "map", o.quiet);
-    mo.on_progress = progress;
-    mo.ctx = &bar;
+    cli_run_progress mp = {.d = d, .resumed = resumed, .total = total};
+    cli_progress_init(&mp.bar, "map", o.quiet);
+    mo.on_progress = cli_run_progress_update;
+    mo.ctx = &mp;
     sd_map_result *r = NULL;
     int mrc = sd_map_run(c, &mo, &r, err, sizeof err);
-    cli_progress_done(&bar);
+    size_t stored = 0;
+    char derr[512];
+    int dstop = cli_dist_end(d, mrc == SD_MAP_STOPPED || cli_stop_signal(), &hk.ck, &stored, cli_run_progress_tick, &mp,
+                             derr, sizeof derr);
+    if (cli_dist_active(d) && !cli_dist_worker(d)) {
+        /* Every rank is done: take the result from the checkpoint, which
+         * now holds every point, exactly as a serial --resume would
+         * (dist.h). Only a failing point is computed again. */
+        hk.written = stored;
+        if (derr[0]) {
+            hk.failed = 1;
+            snprintf(hk.err, sizeof hk.err, "%s", derr);
+        }
+        sd_map_result_free(r);
+        r = NULL;
+        free(done);
+        free(done_pts);
+        size_t all = 0;
+        done = NULL;
+        done_pts = NULL;
+        mrc = SD_MAP_STOPPED;
+        if (!dstop && !sd_checkpoint_map_points(hk.ck, total, &done, &done_pts, &all, err, sizeof err)) {
+            mo.resume_done = done;
+            mo.resume_points = done_pts;
+            mo.source = NULL;
+            mo.threads = 1;
+            mrc = sd_map_run(c, &mo, &r, err, sizeof err);
+        }
+    }
+    cli_progress_done(&mp.bar);
     free(done);
     free(done_pts);
     mo.resume_done = NULL;
     mo.resume_points = NULL;
-    if (mrc == SD_MAP_STOPPED || cli_stop_signal()) {
+    if (cli_dist_worker(d)) {
+        sd_checkpoint_close(hk.ck, err, sizeof err);
+        cli_stop_signals_restore();
+        sd_map_result_free(r);
+        free(cfg);
+        sd_config_free(c);
+        return EXIT_OK; /* the status is rank 0's (cli_dist_finish) */
+    }
+    if (mrc == SD_MAP_STOPPED || cli_stop_signal() || dstop) {
         /* Ctrl-C, kill or a checkpoint write error: no final files; the
          * checkpoint keeps every finished point. */
         cli_stop_signals_restore();
@@ -281,8 +320,10 @@ int cmd_map(int argc, char **argv)
     } else if (!o.quiet) {
         char from_ck[64] = "";
         if (resumed) snprintf(from_ck, sizeof from_ck, " (%zu points from the checkpoint)", resumed);
-        printf("spurdyn %s map: %s (%zu of %zu points, %zu x %zu) -> %s/%s\n", SPURDYN_VERSION,
-               mrc == SD_MAP_OK ? "complete" : "INCOMPLETE", r->npoints, r->total, r->nx, r->ny, dir, from_ck);
+        char ranks[256];
+        cli_dist_describe(d, "points", ranks, sizeof ranks);
+        printf("spurdyn %s map: %s (%zu of %zu points, %zu x %zu)%s -> %s/%s\n", SPURDYN_VERSION,
+               mrc == SD_MAP_OK ? "complete" : "INCOMPLETE", r->npoints, r->total, r->nx, r->ny, ranks, dir, from_ck);
     }
     sd_map_result_free(r);
     free(cfg);

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "dist.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/output.h"
 #include "spurdyn/plot.h"
@@ -72,8 +73,6 @@ static int parse_long(const char *s, long *v)
     return end != s && *end == '\0' && errno == 0;
 }
 
-static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
-
 static const char *impact_name(int i) { return i ? "on" : "off"; }
 static const char *direction_name(int d) { return d == SD_SWEEP_DOWN ? "down" : "up"; }
 
@@ -104,7 +103,7 @@ static void write_points(FILE *f, const sd_sweep_result *r)
     }
 }
 
-int cmd_sweep(int argc, char **argv)
+int cmd_sweep(int argc, char **argv, cli_dist *d)
 {
     int want_plot = cli_take_flag(&argc, argv, "--plot");
     int resume = cli_take_flag(&argc, argv, "--resume");
@@ -146,6 +145,7 @@ int cmd_sweep(int argc, char **argv)
     int prc = cli_parse(nrest, rest, "sweep", "o", &o);
     free(rest);
     if (prc) return EXIT_USAGE;
+    o.dist = d;
     if (o.help) {
         fputs(help, stdout);
         return EXIT_OK;
@@ -171,7 +171,7 @@ int cmd_sweep(int argc, char **argv)
     long nt = 0;
     if (threads && (!parse_long(threads, &nt) || nt < 1 || nt > 1024))
         USAGE("sweep: --threads '%s': invalid (allowed: integer in [1, 1024])", threads);
-    so.threads = (int)nt;
+    so.threads = cli_dist_threads(d, (int)nt);
     so.param = param;
 
     sd_config *c = cli_load_config(&o);
@@ -183,7 +183,7 @@ int cmd_sweep(int argc, char **argv)
         return EXIT_USAGE;
     }
     const char *dir = o.outdir ? o.outdir : "out";
-    if (sd_make_dir(dir, err, sizeof err)) {
+    if (!cli_dist_worker(d) && sd_make_dir(dir, err, sizeof err)) {
         cli_error("sweep: -o %s: %s", dir, err);
         sd_config_free(c);
         return EXIT_USAGE;
@@ -201,7 +201,8 @@ int cmd_sweep(int argc, char **argv)
     /* The checkpoint DIR/.checkpoint: every finished value, for --resume
      * (spurdyn/checkpoint.h; its identity is the version, args and cfg). */
     sd_checkpoint *ck = NULL;
-    int ckrc = cli_checkpoint_open("sweep", dir, args, cfg, resume, &ck);
+    int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("sweep", dir, args, cfg, resume, &ck);
+    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck)) != 0) sd_checkpoint_close(ck, err, sizeof err);
     if (ckrc) {
         free(cfg);
         sd_config_free(c);
@@ -224,17 +225,52 @@ int cmd_sweep(int argc, char **argv)
     size_t nseg = (size_t)((so.directions & 1) + (so.directions >> 1)) *
                   (size_t)(so.impact ? (so.impact & 1) + (so.impact >> 1) : 1);
 
+    /* Distributed: the segments are the items handed out (dist.h). */
+    so.source = cli_dist_source(d, nseg, NULL);
+
     cli_stop_signals_install();
-    cli_progress bar;
-    cli_progress_init(&bar, "sweep", o.quiet);
-    so.on_progress = progress;
-    so.ctx = &bar;
+    cli_run_progress rp = {.d = d, .resumed = resumed, .total = nseg * (size_t)so.points};
+    cli_progress_init(&rp.bar, "sweep", o.quiet);
+    so.on_progress = cli_run_progress_update;
+    so.ctx = &rp;
     sd_sweep_result *r = NULL;
     int src = sd_sweep_run(c, &so, &r, err, sizeof err);
-    cli_progress_done(&bar);
+    size_t stored = 0;
+    char derr[512];
+    int dstop = cli_dist_end(d, src == SD_SWEEP_STOPPED || cli_stop_signal(), &hk.ck, &stored,
+                             cli_run_progress_tick, &rp, derr, sizeof derr);
+    if (cli_dist_active(d) && !cli_dist_worker(d)) {
+        /* Every rank is done: the result comes from the checkpoint, which
+         * now holds every value, exactly as a serial --resume would
+         * (dist.h); only a failing value is computed again. */
+        hk.written = stored;
+        if (derr[0]) {
+            hk.failed = 1;
+            snprintf(hk.err, sizeof hk.err, "%s", derr);
+        }
+        sd_sweep_result_free(r);
+        sd_sweep_result_free(done);
+        r = done = NULL;
+        src = SD_SWEEP_STOPPED;
+        if (!dstop && !sd_checkpoint_sweep_rows(hk.ck, &done, err, sizeof err)) {
+            so.resume = done;
+            so.source = NULL;
+            so.threads = 1;
+            src = sd_sweep_run(c, &so, &r, err, sizeof err);
+        }
+    }
+    cli_progress_done(&rp.bar);
     sd_sweep_result_free(done);
     so.resume = done = NULL;
-    if (src == SD_SWEEP_STOPPED || cli_stop_signal()) {
+    if (cli_dist_worker(d)) {
+        sd_checkpoint_close(hk.ck, err, sizeof err);
+        cli_stop_signals_restore();
+        sd_sweep_result_free(r);
+        free(cfg);
+        sd_config_free(c);
+        return EXIT_OK; /* the status is rank 0's (cli_dist_finish) */
+    }
+    if (src == SD_SWEEP_STOPPED || cli_stop_signal() || dstop) {
         /* Ctrl-C, kill or a checkpoint write error: no final files; the
          * checkpoint keeps every finished value. */
         cli_stop_signals_restore();
@@ -298,9 +334,11 @@ int cmd_sweep(int argc, char **argv)
     } else if (!o.quiet) {
         char from_ck[64] = "";
         if (resumed) snprintf(from_ck, sizeof from_ck, " (%zu values from the checkpoint)", resumed);
-        printf("spurdyn %s sweep: %s (%zu of %zu values, %zu segment%s, %zu Poincare points) -> %s/%s\n",
+        char ranks[256];
+        cli_dist_describe(d, "values", ranks, sizeof ranks);
+        printf("spurdyn %s sweep: %s (%zu of %zu values, %zu segment%s, %zu Poincare points)%s -> %s/%s\n",
                SPURDYN_VERSION, src == SD_SWEEP_OK ? "complete" : "INCOMPLETE", r->nrows, r->values_total,
-               r->segments, r->segments == 1 ? "" : "s", r->npoincare, dir, from_ck);
+               r->segments, r->segments == 1 ? "" : "s", r->npoincare, ranks, dir, from_ck);
     }
     sd_sweep_result_free(r);
     free(cfg);

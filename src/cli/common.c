@@ -3,11 +3,13 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
+#include "dist.h"
 #include "spurdyn/schema.h"
 
 void cli_error(const char *fmt, ...)
@@ -77,6 +79,19 @@ sd_config *cli_load_config(const cli_options *o)
         cli_error("internal error: invalid configuration schema");
         return NULL;
     }
+    if (cli_dist_active(o->dist)) {
+        char *text = cli_dist_receive_config(o->dist);
+        if (cli_dist_worker(o->dist)) {
+            int rc = text ? sd_config_load_text(c, "<configuration of rank 0>", text, err, sizeof err) : -1;
+            if (rc > 0) fprintf(stderr, "%s\n", err);
+            free(text);
+            if (rc) {
+                sd_config_free(c);
+                return NULL;
+            }
+            return c;
+        }
+    }
     if (o->config_file && sd_config_load_file(c, o->config_file, err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         sd_config_free(c);
@@ -134,4 +149,18 @@ void cli_progress_done(cli_progress *p)
     if (!p->enabled) return;
     fprintf(stderr, "\r%*s\r", 70, "");
     fflush(stderr);
+}
+
+void cli_run_progress_tick(void *ctx)
+{
+    cli_run_progress *rp = ctx;
+    size_t done = rp->resumed + cli_dist_stored(rp->d);
+    cli_progress_update(&rp->bar, rp->total ? (double)done / (double)rp->total : 1.0);
+}
+
+void cli_run_progress_update(void *ctx, double fraction)
+{
+    cli_run_progress *rp = ctx;
+    if (cli_dist_active(rp->d)) cli_run_progress_tick(ctx);
+    else cli_progress_update(&rp->bar, fraction);
 }

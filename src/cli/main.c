@@ -4,23 +4,27 @@
 #include <string.h>
 
 #include "cli.h"
+#include "dist.h"
 #include "spurdyn/version.h"
 
+/* run_dist: the commands that can be distributed over MPI ranks (dist.h);
+ * under mpirun the others run on rank 0 only. */
 static const struct {
     const char *name;
     int (*run)(int argc, char **argv);
     const char *summary;
+    int (*run_dist)(int argc, char **argv, cli_dist *d);
 } commands[] = {
-    {"info", cmd_info, "geometry, stiffness and physical scales of the configured pair"},
-    {"simulate", cmd_simulate, "one steady-state simulation; writes CSV/JSON results to -o DIR"},
-    {"sweep", cmd_sweep, "bifurcation sweep of one key with continuation; writes CSVs to -o DIR"},
-    {"map", cmd_map, "2-D parameter map (period, TLE, extremes) of two keys; writes map.csv"},
-    {"basins", cmd_basins, "basins of attraction over initial states (x0, v0); writes CSVs"},
-    {"response", cmd_response, "frequency/parameter response (RMS, peaks, DTE) up and down; writes CSV"},
-    {"paper", cmd_paper, "the data of the paper's Figs. 4, 6, 8-13 and the reproduction claims"},
-    {"plot", cmd_plot, "a figure (PNG/SVG/PDF) of a result directory: phase, poincare, force, ..."},
-    {"report", cmd_report, "DIR/report.html: figures, parameter and summary tables of a result directory"},
-    {"config", cmd_config, "--dump: the complete default configuration with comments"},
+    {"info", cmd_info, "geometry, stiffness and physical scales of the configured pair", NULL},
+    {"simulate", cmd_simulate, "one steady-state simulation; writes CSV/JSON results to -o DIR", NULL},
+    {"sweep", NULL, "bifurcation sweep of one key with continuation; writes CSVs to -o DIR", cmd_sweep},
+    {"map", NULL, "2-D parameter map (period, TLE, extremes) of two keys; writes map.csv", cmd_map},
+    {"basins", NULL, "basins of attraction over initial states (x0, v0); writes CSVs", cmd_basins},
+    {"response", cmd_response, "frequency/parameter response (RMS, peaks, DTE) up and down; writes CSV", NULL},
+    {"paper", cmd_paper, "the data of the paper's Figs. 4, 6, 8-13 and the reproduction claims", NULL},
+    {"plot", cmd_plot, "a figure (PNG/SVG/PDF) of a result directory: phase, poincare, force, ...", NULL},
+    {"report", cmd_report, "DIR/report.html: figures, parameter and summary tables of a result directory", NULL},
+    {"config", cmd_config, "--dump: the complete default configuration with comments", NULL},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
@@ -49,7 +53,7 @@ static void command_list(char *buf, size_t n)
         k += (size_t)snprintf(buf + k, n - k, "%s%s", i ? ", " : "", commands[i].name);
 }
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv, cli_dist *d)
 {
     char list[256];
     command_list(list, sizeof list);
@@ -66,8 +70,17 @@ int main(int argc, char **argv)
         usage(stdout);
         return EXIT_OK;
     }
-    for (size_t i = 0; i < NCOMMANDS; ++i)
-        if (!strcmp(cmd, commands[i].name)) return commands[i].run(argc - 2, argv + 2);
+    for (size_t i = 0; i < NCOMMANDS; ++i) {
+        if (strcmp(cmd, commands[i].name)) continue;
+        if (commands[i].run_dist) return commands[i].run_dist(argc - 2, argv + 2, d);
+        return cli_dist_worker(d) ? EXIT_OK : commands[i].run(argc - 2, argv + 2);
+    }
     cli_error("unknown command '%s' (allowed: %s)", cmd, list);
     return EXIT_USAGE;
+}
+
+int main(int argc, char **argv)
+{
+    cli_dist *d = cli_dist_init(&argc, &argv);
+    return cli_dist_finish(d, run(argc, argv, d));
 }

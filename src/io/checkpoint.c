@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,6 +36,9 @@ struct sd_checkpoint {
     size_t discarded;
     char *line;               /* formatting buffer of append */
     size_t linecap;
+    sd_checkpoint_send_fn send; /* forwarding checkpoint: where appends go (no file) */
+    void *send_ctx;
+    pthread_mutex_t lock;     /* serialises append */
 };
 
 enum { TAG_SWEEP = 1, TAG_MAP = 2 };
@@ -321,6 +325,7 @@ static void ck_free(sd_checkpoint *ck)
 {
     if (!ck) return;
     if (ck->fd >= 0) close(ck->fd);
+    pthread_mutex_destroy(&ck->lock);
     free(ck->path);
     free(ck->rec);
     free(ck->ints);
@@ -455,6 +460,12 @@ int sd_checkpoint_open(const char *dir, const char *kind, const char *identity, 
         return SD_CKPT_ERR_NOMEM;
     }
     ck->fd = -1;
+    if (pthread_mutex_init(&ck->lock, NULL)) {
+        free(ck->path);
+        free(ck);
+        snprintf(err, errlen, "out of memory");
+        return SD_CKPT_ERR_NOMEM;
+    }
     ck->sync_interval = sync_interval;
     ck->last_sync = now_seconds();
     int rc = resume ? load_existing(ck, kind, identity, err, errlen) : 1;
@@ -480,7 +491,45 @@ void sd_checkpoint_record(const sd_checkpoint *ck, size_t i, const long **ints, 
     *nd = r->nd;
 }
 
+int sd_checkpoint_forward(sd_checkpoint_send_fn send, void *ctx, sd_checkpoint **out)
+{
+    *out = NULL;
+    sd_checkpoint *ck = calloc(1, sizeof *ck);
+    if (!ck) return SD_CKPT_ERR_NOMEM;
+    if (pthread_mutex_init(&ck->lock, NULL)) {
+        free(ck);
+        return SD_CKPT_ERR_NOMEM;
+    }
+    ck->fd = -1;
+    ck->send = send;
+    ck->send_ctx = ctx;
+    *out = ck;
+    return SD_CKPT_OK;
+}
+
+int sd_checkpoint_add_loaded(sd_checkpoint *ck, const long *ints, size_t ni, const double *reals, size_t nd)
+{
+    return push_record(ck, ints, ni, reals, nd) ? SD_CKPT_ERR_NOMEM : SD_CKPT_OK;
+}
+
+static int append_locked(sd_checkpoint *ck, const long *ints, size_t ni, const double *reals, size_t nd, char *err,
+                         size_t errlen);
+
 int sd_checkpoint_append(sd_checkpoint *ck, const long *ints, size_t ni, const double *reals, size_t nd, char *err,
+                         size_t errlen)
+{
+    if (ck->send) {
+        if (!ck->send(ck->send_ctx, ints, ni, reals, nd)) return SD_CKPT_OK;
+        snprintf(err, errlen, "cannot send a record to the process keeping the checkpoint");
+        return SD_CKPT_ERR_IO;
+    }
+    pthread_mutex_lock(&ck->lock);
+    int rc = append_locked(ck, ints, ni, reals, nd, err, errlen);
+    pthread_mutex_unlock(&ck->lock);
+    return rc;
+}
+
+static int append_locked(sd_checkpoint *ck, const long *ints, size_t ni, const double *reals, size_t nd, char *err,
                          size_t errlen)
 {
     size_t need = 64 + 22 * ni + 17 * nd;
@@ -508,6 +557,10 @@ int sd_checkpoint_append(sd_checkpoint *ck, const long *ints, size_t ni, const d
         return SD_CKPT_ERR_IO;
     }
     ck->dirty = 1;
+    if (push_record(ck, ints, ni, reals, nd)) {
+        snprintf(err, errlen, "out of memory");
+        return SD_CKPT_ERR_NOMEM;
+    }
     if (ck->sync_interval >= 0) {
         double t = ck->sync_interval > 0 ? now_seconds() : 0.0;
         if (ck->sync_interval == 0 || t - ck->last_sync >= ck->sync_interval) {
@@ -526,6 +579,10 @@ int sd_checkpoint_close(sd_checkpoint *ck, char *err, size_t errlen)
 {
     if (!ck) return 0;
     int rc = 0;
+    if (ck->fd < 0) { /* forwarding: no file */
+        ck_free(ck);
+        return 0;
+    }
     if (ck->dirty && fsync(ck->fd)) {
         snprintf(err, errlen, "%s: sync failed: %s", ck->path, strerror(errno));
         rc = SD_CKPT_ERR_IO;

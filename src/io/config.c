@@ -1095,7 +1095,28 @@ static char *dir_of(const char *path)
     return dup_range(path, (size_t)(slash - path));
 }
 
+static int load_stream(sd_config *c, const char *path, FILE *given, char *err, size_t errlen);
+
 int sd_config_load_file(sd_config *c, const char *path, char *err, size_t errlen)
+{
+    return load_stream(c, path, NULL, err, errlen);
+}
+
+int sd_config_load_text(sd_config *c, const char *name, const char *text, char *err, size_t errlen)
+{
+    /* fmemopen needs a non-empty buffer; an empty text is an empty file. */
+    if (!text[0]) return 0;
+    FILE *fp = fmemopen((void *)text, strlen(text), "rb");
+    if (!fp) {
+        snprintf(err, errlen, "%s: cannot read: %s", name, strerror(errno));
+        return SD_CFG_ERR_READ;
+    }
+    return load_stream(c, name, fp, err, errlen);
+}
+
+/* path names the file in messages; given (closed here) is the stream to
+ * read, NULL: open path. */
+static int load_stream(sd_config *c, const char *path, FILE *given, char *err, size_t errlen)
 {
     sbuf msg = sb_make(err, errlen);
     load_ctx *x = calloc(1, sizeof *x);
@@ -1106,6 +1127,7 @@ int sd_config_load_file(sd_config *c, const char *path, char *err, size_t errlen
     if (files)
         c->files = files;
     if (!x || !pend || !dir || !path_copy || !files) {
+        if (given) fclose(given);
         free(x);
         free(pend);
         free(dir);
@@ -1120,7 +1142,7 @@ int sd_config_load_file(sd_config *c, const char *path, char *err, size_t errlen
     x->msg = msg;
 
     int status = 0;
-    x->fp = fopen(path, "rb");
+    x->fp = given ? given : fopen(path, "rb");
     if (!x->fp) {
         sb_printf(&x->msg, "%s: cannot read: %s", path, strerror(errno));
         status = SD_CFG_ERR_READ;
