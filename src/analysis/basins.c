@@ -15,6 +15,9 @@
 #include "spurdyn/pair.h"
 #include "spurdyn/simulate.h"
 #include "spurdyn/sweep.h"
+#include "attractor.h"
+
+_Static_assert(SD_ATTR_FREE_POINTS == SD_BASINS_CHAOTIC_POINTS, "the non-periodic point count of spurdyn/basins.h");
 
 sd_basins_options sd_basins_options_default(void)
 {
@@ -53,11 +56,8 @@ int sd_basins_check(const sd_config *c, const sd_basins_options *o, char *err, s
 /* ----- per cell ------------------------------------------------------------ */
 
 typedef struct {
-    int period;
+    sd_attr a;               /* period, box, p points (periodic) or the first <= 64; kind = TLE > 0 */
     double tle;
-    double box[4];
-    double *pts;             /* p points (periodic) or the first <= 64 */
-    size_t npts;
 } cell_data;
 
 typedef struct {
@@ -127,44 +127,14 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
         return col.nomem ? SD_ERR_NOMEM : rc != SD_OK ? rc : SD_ERR_BADARG;
     }
     cell_data *d = &bc->cells[i];
-    d->period = sum.period;
     d->tle = NAN;
-    d->box[0] = d->box[2] = INFINITY;
-    d->box[1] = d->box[3] = -INFINITY;
-    for (size_t k = 0; k < col.n; ++k) {
-        double x = col.pts[2 * k], v = col.pts[2 * k + 1];
-        if (x < d->box[0]) d->box[0] = x;
-        if (x > d->box[1]) d->box[1] = x;
-        if (v < d->box[2]) d->box[2] = v;
-        if (v > d->box[3]) d->box[3] = v;
-    }
-    size_t keep;
-    if (d->period > 0 && (size_t)d->period <= col.n) {
-        /* The last p points, rotated to start at the smallest x. */
-        keep = (size_t)d->period;
-        size_t base = col.n - keep, best = 0;
-        for (size_t k = 1; k < keep; ++k)
-            if (col.pts[2 * (base + k)] < col.pts[2 * (base + best)]) best = k;
-        d->pts = malloc(2 * keep * sizeof *d->pts);
-        if (d->pts)
-            for (size_t k = 0; k < keep; ++k) {
-                size_t s = base + (best + k) % keep;
-                d->pts[2 * k] = col.pts[2 * s];
-                d->pts[2 * k + 1] = col.pts[2 * s + 1];
-            }
-    } else {
-        d->period = 0;
-        keep = col.n < SD_BASINS_CHAOTIC_POINTS ? col.n : SD_BASINS_CHAOTIC_POINTS;
-        d->pts = malloc(2 * keep * sizeof *d->pts);
-        if (d->pts) memcpy(d->pts, col.pts, 2 * keep * sizeof *d->pts);
-    }
+    int arc = sd_attr_describe(col.pts, col.n, 2, sum.period, &d->a);
     free(col.pts);
-    if (!d->pts) {
+    if (arc) {
         snprintf(err, errlen, "%s: out of memory", where);
         return SD_ERR_NOMEM;
     }
-    d->npts = keep;
-    if (d->period == 0) {
+    if (d->a.period == 0) {
         sd_lyap_options lo = sd_lyap_options_default();
         lo.transient_periods = 0;
         lo.periods = so.record_periods;
@@ -177,36 +147,12 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
             return lrc != SD_OK ? lrc : SD_ERR_BADARG;
         }
         d->tle = lr.exponent[0];
+        d->a.kind = d->tle > 0.0;
     }
     return 0;
 }
 
 /* ----- matching ------------------------------------------------------------ */
-
-static int near(const double *a, const double *b, double tol)
-{
-    double scale = tol * (1.0 + fabs(a[0]) + fabs(a[1]));
-    return fabs(a[0] - b[0]) <= scale && fabs(a[1] - b[1]) <= scale;
-}
-
-static int same_attractor(const cell_data *a, const cell_data *rep, double tol)
-{
-    if (a->period != rep->period) return 0;
-    if (a->period > 0) {
-        for (size_t k = 0; k < a->npts; ++k) {
-            int found = 0;
-            for (size_t j = 0; j < rep->npts && !found; ++j) found = near(a->pts + 2 * k, rep->pts + 2 * j, tol);
-            if (!found) return 0;
-        }
-        return 1;
-    }
-    if ((a->tle > 0.0) != (rep->tle > 0.0)) return 0;
-    double wa = tol * (1.0 + fmax(fabs(a->box[0]), fabs(a->box[1])) + fmax(fabs(a->box[2]), fabs(a->box[3])));
-    double wr = tol * (1.0 + fmax(fabs(rep->box[0]), fabs(rep->box[1])) + fmax(fabs(rep->box[2]), fabs(rep->box[3])));
-    double w = wa + wr;
-    return a->box[0] <= rep->box[1] + w && rep->box[0] <= a->box[1] + w && a->box[2] <= rep->box[3] + w &&
-           rep->box[2] <= a->box[3] + w;
-}
 
 void sd_basins_result_free(sd_basins_result *r)
 {
@@ -251,21 +197,21 @@ int sd_basins_run(const sd_config *c, const sd_basins_options *o, sd_basins_resu
 
     /* Number the attractors by first appearance in row-major order. */
     size_t *rep = malloc((r->ncells ? r->ncells : 1) * sizeof *rep);
+    int *number = malloc((r->ncells ? r->ncells : 1) * sizeof *number);
     size_t nrep = 0, npts = 0;
-    int nomem = !rep;
+    int nomem = !rep || !number;
+    if (!nomem) {
+        sd_attr_number(bc.cells, sizeof *bc.cells, r->ncells, 2, tol, number, rep, &nrep);
+        for (size_t a = 0; a < nrep; ++a) npts += bc.cells[rep[a]].a.npts;
+    }
     for (size_t i = 0; i < r->ncells && !nomem; ++i) {
         const cell_data *d = &bc.cells[i];
-        size_t a = 0;
-        while (a < nrep && !same_attractor(d, &bc.cells[rep[a]], tol)) ++a;
-        if (a == nrep) {
-            rep[nrep++] = i;
-            npts += d->npts;
-        }
         r->cells[i].x0 = sd_sweep_value(o->x0_from, o->x0_to, o->x0_points, (long)(i % nx));
         r->cells[i].v0 = sd_sweep_value(o->v0_from, o->v0_to, o->v0_points, (long)(i / nx));
-        r->cells[i].attractor = (int)a + 1;
-        r->cells[i].period = d->period;
+        r->cells[i].attractor = number[i];
+        r->cells[i].period = d->a.period;
     }
+    free(number);
     if (!nomem) {
         r->attractors = calloc(nrep ? nrep : 1, sizeof *r->attractors);
         r->points = malloc(2 * (npts ? npts : 1) * sizeof *r->points);
@@ -273,11 +219,11 @@ int sd_basins_run(const sd_config *c, const sd_basins_options *o, sd_basins_resu
     }
     if (!nomem) {
         for (size_t a = 0; a < nrep; ++a) {
-            const cell_data *d = &bc.cells[rep[a]];
+            const sd_attr *d = &bc.cells[rep[a]].a;
             sd_basins_attractor *t = &r->attractors[a];
             t->period = d->period;
-            t->tle = d->tle;
-            t->chaotic = d->period == 0 && d->tle > 0.0;
+            t->tle = bc.cells[rep[a]].tle;
+            t->chaotic = d->period == 0 && t->tle > 0.0;
             t->first_cell = rep[a];
             t->point_first = r->npoints;
             t->point_count = d->npts;
@@ -289,7 +235,7 @@ int sd_basins_run(const sd_config *c, const sd_basins_options *o, sd_basins_resu
         for (size_t i = 0; i < r->ncells; ++i) r->attractors[r->cells[i].attractor - 1].cells++;
     }
     free(rep);
-    for (size_t i = 0; i < total; ++i) free(bc.cells[i].pts);
+    for (size_t i = 0; i < total; ++i) sd_attr_clear(&bc.cells[i].a);
     free(bc.cells);
     sd_pair_free(p);
     if (nomem) {
