@@ -62,6 +62,16 @@ extern "C" {
 
 #define SD_BASINS_CHAOTIC_POINTS 64
 
+/* A finished cell as the resume and checkpoint hooks see it: exactly what
+ * the attractor matching uses (see above). */
+typedef struct sd_basins_cell_state_ {
+    int period;          /* detected period, 0: none */
+    double tle;          /* non-periodic: its TLE; NaN for periodic */
+    double box[4];       /* x_min, x_max, v_min, v_max of all its recorded section points */
+    size_t npts;         /* p, or min(64, solver.periods + 1) */
+    const double *pts;   /* npts points, (x, v) interleaved */
+} sd_basins_cell_state;
+
 typedef struct {
     double x0_from, x0_to;
     long x0_points;      /* >= 1 (1: from == to) */
@@ -70,6 +80,21 @@ typedef struct {
     int threads;         /* 0: number of online cores */
     void (*on_progress)(void *ctx, double fraction); /* caller's thread only */
     void *ctx;
+    /* Resuming (spurdyn/checkpoint.h) and distributing, all optional, as
+     * in spurdyn/map.h: resume_done[i] != 0 takes resume_cells[i] instead
+     * of simulating cell i; on_cell is called after each simulated cell
+     * (never concurrently; nonzero stops the run); should_stop is polled
+     * before each cell; once either asks, no cell starts and
+     * sd_basins_run returns SD_BASINS_STOPPED. source: cells taken from
+     * another process's sequence (sd_work_source); the result then has
+     * no cells and no attractors (numbering needs every cell: the caller
+     * collects them through on_cell and resumes from them). */
+    const unsigned char *resume_done;
+    const sd_basins_cell_state *resume_cells;
+    int (*on_cell)(void *hook_ctx, size_t index, const sd_basins_cell_state *cell);
+    int (*should_stop)(void *hook_ctx);
+    void *hook_ctx;
+    const struct sd_work_source_ *source;
 } sd_basins_options;
 
 sd_basins_options sd_basins_options_default(void);
@@ -103,7 +128,13 @@ typedef struct {
     char fault[512];
 } sd_basins_result;
 
-enum { SD_BASINS_OK = 0, SD_BASINS_ERR_ARG = 2, SD_BASINS_ERR_FAULT = 3, SD_BASINS_ERR_NOMEM = 4 };
+enum {
+    SD_BASINS_OK = 0,
+    SD_BASINS_ERR_ARG = 2,
+    SD_BASINS_ERR_FAULT = 3,
+    SD_BASINS_ERR_NOMEM = 4,
+    SD_BASINS_STOPPED = 5  /* should_stop or on_cell asked to stop; *out is NULL */
+};
 
 /* Checks without running: finite ranges, points in [1, 100000] (from ==
  * to exactly when points == 1), at most 10^8 cells, threads >= 0, the pair

@@ -55,6 +55,7 @@
 
 #include <stddef.h>
 
+#include "spurdyn/basins.h"
 #include "spurdyn/map.h"
 #include "spurdyn/sweep.h"
 
@@ -145,6 +146,17 @@ int sd_checkpoint_put_map_point(sd_checkpoint *ck, size_t index, const sd_map_po
  * number of distinct points loaded. Indices >= total: SD_CKPT_MISMATCH. */
 int sd_checkpoint_map_points(const sd_checkpoint *ck, size_t total, unsigned char **done, sd_map_point **points,
                              size_t *ndone, char *err, size_t errlen);
+
+/* Appends one finished basins cell (its index and state, spurdyn/basins.h). */
+int sd_checkpoint_put_basins_cell(sd_checkpoint *ck, size_t index, const sd_basins_cell_state *c, char *err,
+                                  size_t errlen);
+
+/* The loaded basins cells for sd_basins_options.resume_done /
+ * resume_cells: two arrays of `total` entries and *pts, the one buffer
+ * their points point into (all malloc'd; the caller frees the three);
+ * *ndone the number of distinct cells loaded. */
+int sd_checkpoint_basins_cells(const sd_checkpoint *ck, size_t total, unsigned char **done,
+                               sd_basins_cell_state **cells, double **pts, size_t *ndone, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -95,6 +95,19 @@ void sd_attr_number(const void *base, size_t stride, size_t n, size_t dim, doubl
     *nrep = m;
 }
 
+int sd_attr_restore(int period, const double *box, const double *pts, size_t npts, size_t dim, sd_attr *a)
+{
+    memset(a, 0, sizeof *a);
+    a->box = malloc((2 + npts) * dim * sizeof *a->box);
+    if (!a->box) return SD_ERR_NOMEM;
+    a->pts = a->box + 2 * dim;
+    a->npts = npts;
+    a->period = period;
+    memcpy(a->box, box, 2 * dim * sizeof *box);
+    if (npts) memcpy(a->pts, pts, npts * dim * sizeof *pts);
+    return 0;
+}
+
 void sd_attr_clear(sd_attr *a)
 {
     free(a->box);

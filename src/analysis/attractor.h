@@ -48,6 +48,10 @@ typedef struct {
  * sd_attr is a valid empty one for sd_attr_clear. */
 int sd_attr_describe(const double *pts, size_t n, size_t dim, int period, sd_attr *a);
 
+/* Fills *a from a stored description (box: 2 dim values, npts points):
+ * the inverse of reading a->period, a->box and a->pts. 0 or SD_ERR_NOMEM. */
+int sd_attr_restore(int period, const double *box, const double *pts, size_t npts, size_t dim, sd_attr *a);
+
 /* 1 if a matches the representative rep (see above), else 0. */
 int sd_attr_same(const sd_attr *a, const sd_attr *rep, size_t dim, double tol);
 

@@ -6,6 +6,7 @@
 #include "spurdyn/basins.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,7 +66,50 @@ typedef struct {
     const sd_gear_model *m;
     sd_sim_options so;
     cell_data *cells;
+    pthread_mutex_t hook_lock; /* serialises on_cell and should_stop; guards stop */
+    int stop;
 } basins_ctx;
+
+/* A pool status below the sd_status range: a cell not started because the
+ * caller asked to stop. */
+#define CELL_STOPPED (-1000)
+
+static int stop_requested(basins_ctx *bc)
+{
+    const sd_basins_options *o = bc->o;
+    if (!o->should_stop) return 0;
+    pthread_mutex_lock(&bc->hook_lock);
+    if (!bc->stop && o->should_stop(o->hook_ctx)) bc->stop = 1;
+    int s = bc->stop;
+    pthread_mutex_unlock(&bc->hook_lock);
+    return s;
+}
+
+static int resume_cell(basins_ctx *bc, size_t i, const char *where, char *err, size_t errlen)
+{
+    const sd_basins_cell_state *q = &bc->o->resume_cells[i];
+    cell_data *d = &bc->cells[i];
+    if (sd_attr_restore(q->period, q->box, q->pts, q->npts, 2, &d->a)) {
+        snprintf(err, errlen, "%s: out of memory", where);
+        return SD_ERR_NOMEM;
+    }
+    d->tle = q->tle;
+    d->a.kind = q->period == 0 && q->tle > 0.0;
+    return 0;
+}
+
+static int report_cell(basins_ctx *bc, size_t i)
+{
+    const sd_basins_options *o = bc->o;
+    if (!o->on_cell) return 0;
+    const cell_data *d = &bc->cells[i];
+    sd_basins_cell_state st = {d->a.period, d->tle, {d->a.box[0], d->a.box[1], d->a.box[2], d->a.box[3]},
+                               d->a.npts, d->a.pts};
+    pthread_mutex_lock(&bc->hook_lock);
+    if (o->on_cell(o->hook_ctx, i, &st)) bc->stop = 1;
+    pthread_mutex_unlock(&bc->hook_lock);
+    return 0;
+}
 
 typedef struct {
     double *pts;
@@ -114,6 +158,11 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
     char xb[40], vb[40], where[120];
     snprintf(where, sizeof where, "x0 = %s, v0 = %s", sd_sweep_format(so.x0, xb, sizeof xb),
              sd_sweep_format(so.v0, vb, sizeof vb));
+    if (o->resume_done && o->resume_done[i]) return resume_cell(bc, i, where, err, errlen);
+    if (stop_requested(bc)) {
+        snprintf(err, errlen, "stopped by the caller");
+        return CELL_STOPPED;
+    }
     collect col = {NULL, 0, 0, 0, pool, worker, 1.0};
     sd_sim_sink sink = {.on_poincare = on_point, .on_progress = on_progress, .ctx = &col};
     sd_sim_summary sum;
@@ -149,7 +198,7 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
         d->tle = lr.exponent[0];
         d->a.kind = d->tle > 0.0;
     }
-    return 0;
+    return report_cell(bc, i);
 }
 
 /* ----- matching ------------------------------------------------------------ */
@@ -172,8 +221,10 @@ int sd_basins_run(const sd_config *c, const sd_basins_options *o, sd_basins_resu
     sd_pair *p = sd_pair_from_config(c, err, errlen);
     if (!p) return SD_BASINS_ERR_ARG;
     size_t nx = (size_t)o->x0_points, nv = (size_t)o->v0_points, total = nx * nv;
-    basins_ctx bc = {o, sd_pair_get_model(p), sd_sim_options_from_config(c, sd_pair_get_model(p)),
-                     calloc(total, sizeof(cell_data))};
+    basins_ctx bc = {.o = o,
+                     .m = sd_pair_get_model(p),
+                     .so = sd_sim_options_from_config(c, sd_pair_get_model(p)),
+                     .cells = calloc(total, sizeof(cell_data))};
     bc.so.samples_per_period = 0; /* no samples needed: Poincaré points and events only */
     bc.so.spectrum_periods = 0;
     sd_basins_result *r = calloc(1, sizeof *r);
@@ -189,11 +240,30 @@ int sd_basins_run(const sd_config *c, const sd_basins_options *o, sd_basins_resu
     r->nv = nv;
     r->total = total;
     int status = 0;
-    r->ncells = sd_map_parallel(total, o->threads, run_cell, &bc, o->on_progress, o->ctx, &status, r->fault,
-                                sizeof r->fault);
+    if (pthread_mutex_init(&bc.hook_lock, NULL)) {
+        free(bc.cells);
+        sd_basins_result_free(r);
+        sd_pair_free(p);
+        snprintf(err, errlen, "out of memory");
+        return SD_BASINS_ERR_NOMEM;
+    }
+    r->ncells = sd_map_parallel_from(o->source, total, o->threads, run_cell, &bc, o->on_progress, o->ctx, &status,
+                                     r->fault, sizeof r->fault);
+    pthread_mutex_destroy(&bc.hook_lock);
     r->status = status;
     rc = r->ncells < total ? SD_BASINS_ERR_FAULT : SD_BASINS_OK;
+    if (rc && status == CELL_STOPPED) {
+        for (size_t i = 0; i < total; ++i) sd_attr_clear(&bc.cells[i].a);
+        free(bc.cells);
+        sd_basins_result_free(r);
+        sd_pair_free(p);
+        snprintf(err, errlen, "stopped by the caller");
+        return SD_BASINS_STOPPED;
+    }
     double tol = bc.so.period_tol;
+    /* With a source this process ran only some cells: numbering needs all
+     * of them, so it is left to whoever collects them (spurdyn/basins.h). */
+    if (o->source) r->ncells = 0;
 
     /* Number the attractors by first appearance in row-major order. */
     size_t *rep = malloc((r->ncells ? r->ncells : 1) * sizeof *rep);

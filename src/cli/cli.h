@@ -100,6 +100,7 @@ typedef struct {
 /* hook_ctx: a cli_checkpoint_hooks */
 int cli_checkpoint_sweep_value(void *ctx, size_t segment, size_t k, const sd_sweep_row *row, const double *poincare);
 int cli_checkpoint_map_point(void *ctx, size_t index, const sd_map_point *p);
+int cli_checkpoint_basins_cell(void *ctx, size_t index, const sd_basins_cell_state *c);
 int cli_checkpoint_should_stop(void *ctx);
 /* After a stopped run: closes the checkpoint, prints one line, returns the
  * exit status (128 + signal, or 1 when the checkpoint could not be written). */

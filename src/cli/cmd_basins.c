@@ -19,7 +19,7 @@
 
 static const char *help =
     "usage: spurdyn basins --x0 A:B:N --v0 A:B:M [--threads N] [-c FILE]\n"
-    "                      [--set section.key=value ...] [-o DIR] [--plot] [-q]\n"
+    "                      [--set section.key=value ...] [-o DIR] [--plot] [--resume] [-q]\n"
     "Basins of attraction at the configured parameters: every initial state\n"
     "(x0, v0) of the N x M grid is simulated for solver.transient + solver.periods\n"
     "mesh periods and its attractor identified by its Poincare set:\n"
@@ -40,15 +40,16 @@ static const char *help =
     "  basins.h5       HDF5 copy (/cells, /attractors, /points) with units, the\n"
     "                  version and the configuration as attributes\n"
     "  --plot          also basins.png (cells coloured by attractor) and stiffness.png\n"
+    "  --resume        continue an interrupted run from DIR/.checkpoint (every finished\n"
+    "                  cell; removed once the files are written), as for spurdyn map\n"
+    "Under mpirun -np N the cells are shared out over the ranks (docs/CLUSTER.md).\n"
     "Exit status: 0 ok, 2 bad input, 3 numerical fault at a cell (the rows before it\n"
     "are kept, the CSVs end with '# INCOMPLETE: ...'), 1 output error.\n";
 
-static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
-
 int cmd_basins(int argc, char **argv, cli_dist *d)
 {
-    if (cli_dist_worker(d)) return EXIT_OK;
     int plot = cli_take_flag(&argc, argv, "--plot");
+    int resume = cli_take_flag(&argc, argv, "--resume");
     char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
     if (!rest) return cli_error("basins: out of memory"), EXIT_FAILURE_IO;
     int nrest = 0;
@@ -72,6 +73,7 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
     int prc = cli_parse(nrest, rest, "basins", "o", &o);
     free(rest);
     if (prc) return EXIT_USAGE;
+    o.dist = d;
     if (o.help) {
         fputs(help, stdout);
         return EXIT_OK;
@@ -86,7 +88,7 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
     long nt = 0;
     if (threads && (!cli_parse_long(threads, &nt) || nt < 1 || nt > 1024))
         USAGE("basins: --threads '%s': invalid (allowed: integer in [1, 1024])", threads);
-    bo.threads = (int)nt;
+    bo.threads = cli_dist_threads(d, (int)nt);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
@@ -97,7 +99,7 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
         return EXIT_USAGE;
     }
     const char *dir = o.outdir ? o.outdir : "out";
-    if (sd_make_dir(dir, err, sizeof err)) {
+    if (!cli_dist_worker(d) && sd_make_dir(dir, err, sizeof err)) {
         cli_error("basins: -o %s: %s", dir, err);
         sd_config_free(c);
         return EXIT_USAGE;
@@ -108,15 +110,104 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
              sd_sweep_format(bo.v0_to, b[3], sizeof b[3]), bo.v0_points);
     char *cfg = sd_config_text(c, 0);
 
-    cli_progress bar;
-    cli_progress_init(&bar, "basins", o.quiet);
-    bo.on_progress = progress;
-    bo.ctx = &bar;
+    /* The checkpoint DIR/.checkpoint: every finished cell, for --resume
+     * (spurdyn/checkpoint.h); distributed runs go through it (dist.h). */
+    size_t total = (size_t)bo.x0_points * (size_t)bo.v0_points;
+    sd_checkpoint *ck = NULL;
+    int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("basins", dir, args, cfg, resume, &ck);
+    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck)) != 0) sd_checkpoint_close(ck, err, sizeof err);
+    if (ckrc) {
+        free(cfg);
+        sd_config_free(c);
+        return ckrc;
+    }
+    unsigned char *done = NULL;
+    sd_basins_cell_state *done_cells = NULL;
+    double *done_pts = NULL;
+    size_t resumed = 0;
+    int lrc = sd_checkpoint_basins_cells(ck, total, &done, &done_cells, &done_pts, &resumed, err, sizeof err);
+    if (lrc) {
+        cli_error(lrc == SD_CKPT_MISMATCH ? "basins: --resume: %s (run without --resume to start afresh)"
+                                          : "basins: %s",
+                  err);
+        sd_checkpoint_close(ck, err, sizeof err);
+        free(cfg);
+        sd_config_free(c);
+        return lrc == SD_CKPT_MISMATCH ? EXIT_USAGE : EXIT_FAILURE_IO;
+    }
+    cli_checkpoint_hooks hk = {.ck = ck};
+    bo.resume_done = resumed ? done : NULL;
+    bo.resume_cells = done_cells;
+    bo.on_cell = cli_checkpoint_basins_cell;
+    bo.should_stop = cli_checkpoint_should_stop;
+    bo.hook_ctx = &hk;
+    bo.source = cli_dist_source(d, total, done);
+
+    cli_stop_signals_install();
+    cli_run_progress rp = {.d = d, .resumed = resumed, .total = total};
+    cli_progress_init(&rp.bar, "basins", o.quiet);
+    bo.on_progress = cli_run_progress_update;
+    bo.ctx = &rp;
     sd_basins_result *r = NULL;
     int brc = sd_basins_run(c, &bo, &r, err, sizeof err);
-    cli_progress_done(&bar);
+    size_t stored = 0;
+    char derr[512];
+    int dstop = cli_dist_end(d, brc == SD_BASINS_STOPPED || cli_stop_signal(), &hk.ck, &stored,
+                             cli_run_progress_tick, &rp, derr, sizeof derr);
+    if (cli_dist_active(d) && !cli_dist_worker(d)) {
+        /* Every rank is done: the result comes from the checkpoint, which
+         * now holds every cell, exactly as a serial --resume would
+         * (dist.h); only a failing cell is simulated again. */
+        hk.written = stored;
+        if (derr[0]) {
+            hk.failed = 1;
+            snprintf(hk.err, sizeof hk.err, "%s", derr);
+        }
+        sd_basins_result_free(r);
+        r = NULL;
+        free(done);
+        free(done_cells);
+        free(done_pts);
+        done = NULL;
+        done_cells = NULL;
+        done_pts = NULL;
+        size_t all = 0;
+        brc = SD_BASINS_STOPPED;
+        if (!dstop && !sd_checkpoint_basins_cells(hk.ck, total, &done, &done_cells, &done_pts, &all, err,
+                                                  sizeof err)) {
+            bo.resume_done = done;
+            bo.resume_cells = done_cells;
+            bo.source = NULL;
+            bo.threads = 1;
+            brc = sd_basins_run(c, &bo, &r, err, sizeof err);
+        }
+    }
+    cli_progress_done(&rp.bar);
+    free(done);
+    free(done_cells);
+    free(done_pts);
+    if (cli_dist_worker(d)) {
+        sd_checkpoint_close(hk.ck, err, sizeof err);
+        cli_stop_signals_restore();
+        sd_basins_result_free(r);
+        free(cfg);
+        sd_config_free(c);
+        return EXIT_OK; /* the status is rank 0's (cli_dist_finish) */
+    }
+    if (brc == SD_BASINS_STOPPED || cli_stop_signal() || dstop) {
+        /* Ctrl-C, kill or a checkpoint write error: no final files; the
+         * checkpoint keeps every finished cell. */
+        cli_stop_signals_restore();
+        int ret = cli_checkpoint_stopped("basins", dir, &hk, resumed + hk.written, total, "cells");
+        sd_basins_result_free(r);
+        free(cfg);
+        sd_config_free(c);
+        return ret;
+    }
     if (!r) {
+        cli_stop_signals_restore();
         cli_error("basins: %s", err);
+        cli_checkpoint_finish("basins", dir, &hk, 0);
         free(cfg);
         sd_config_free(c);
         return brc == SD_BASINS_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
@@ -164,14 +255,22 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
         werr = sd_outfile_commit(f, err, sizeof err);
     }
     if (!werr && sd_h5_write_basins(dir, r, args, cfg, err, sizeof err)) werr = 1;
+    /* The checkpoint goes only after the final files are committed. */
+    int frc = cli_checkpoint_finish("basins", dir, &hk, !werr);
+    cli_stop_signals_restore();
     if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
     if (werr) {
         cli_error("basins: %s", err);
         if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
+    } else if (frc && rc == EXIT_OK) {
+        rc = frc;
     } else if (!o.quiet) {
-        printf("spurdyn %s basins: %s (%zu of %zu cells, %zu attractor%s) -> %s/\n", SPURDYN_VERSION,
+        char from_ck[64] = "", ranks[256];
+        if (resumed) snprintf(from_ck, sizeof from_ck, " (%zu cells from the checkpoint)", resumed);
+        cli_dist_describe(d, "cells", ranks, sizeof ranks);
+        printf("spurdyn %s basins: %s (%zu of %zu cells, %zu attractor%s)%s -> %s/%s\n", SPURDYN_VERSION,
                brc == SD_BASINS_OK ? "complete" : "INCOMPLETE", r->ncells, r->total, r->nattractors,
-               r->nattractors == 1 ? "" : "s", dir);
+               r->nattractors == 1 ? "" : "s", ranks, dir, from_ck);
         for (size_t a = 0; a < r->nattractors; ++a) {
             const sd_basins_attractor *t = &r->attractors[a];
             printf("  attractor %zu: ", a + 1);

@@ -100,6 +100,18 @@ int cli_checkpoint_map_point(void *ctx, size_t index, const sd_map_point *p)
     return 0;
 }
 
+int cli_checkpoint_basins_cell(void *ctx, size_t index, const sd_basins_cell_state *c)
+{
+    cli_checkpoint_hooks *h = ctx;
+    if (h->failed) return 1;
+    if (sd_checkpoint_put_basins_cell(h->ck, index, c, h->err, sizeof h->err)) {
+        h->failed = 1;
+        return 1;
+    }
+    h->written++;
+    return 0;
+}
+
 int cli_checkpoint_should_stop(void *ctx)
 {
     (void)ctx;

@@ -41,7 +41,7 @@ struct sd_checkpoint {
     pthread_mutex_t lock;     /* serialises append */
 };
 
-enum { TAG_SWEEP = 1, TAG_MAP = 2 };
+enum { TAG_SWEEP = 1, TAG_MAP = 2, TAG_BASINS = 3 };
 
 /* ----- small pieces ---------------------------------------------------------- */
 
@@ -780,6 +780,78 @@ int sd_checkpoint_map_points(const sd_checkpoint *ck, size_t total, unsigned cha
             .back_contact = (int)iv[3],
             .impact = (int)iv[4],
         };
+        ++*ndone;
+    }
+    return 0;
+}
+
+/* ----- basins -------------------------------------------------------------------- */
+
+enum { BC_NI = 4, BC_ND = 5 }; /* + 2 npts doubles */
+
+int sd_checkpoint_put_basins_cell(sd_checkpoint *ck, size_t index, const sd_basins_cell_state *c, char *err,
+                                  size_t errlen)
+{
+    size_t nd = BC_ND + 2 * c->npts;
+    double *dv = malloc(nd * sizeof *dv);
+    if (!dv) {
+        snprintf(err, errlen, "out of memory");
+        return SD_CKPT_ERR_NOMEM;
+    }
+    const long iv[BC_NI] = {TAG_BASINS, (long)index, c->period, (long)c->npts};
+    dv[0] = c->tle;
+    memcpy(dv + 1, c->box, sizeof c->box);
+    if (c->npts) memcpy(dv + BC_ND, c->pts, 2 * c->npts * sizeof *dv);
+    int rc = sd_checkpoint_append(ck, iv, BC_NI, dv, nd, err, errlen);
+    free(dv);
+    return rc;
+}
+
+int sd_checkpoint_basins_cells(const sd_checkpoint *ck, size_t total, unsigned char **done,
+                               sd_basins_cell_state **cells, double **pts, size_t *ndone, char *err, size_t errlen)
+{
+    size_t npts = 0;
+    for (size_t i = 0; i < ck->nrec; ++i) {
+        const long *iv;
+        const double *dv;
+        size_t ni, nd;
+        sd_checkpoint_record(ck, i, &iv, &ni, &dv, &nd);
+        if (ni != BC_NI || iv[0] != TAG_BASINS || iv[1] < 0 || (size_t)iv[1] >= total || iv[3] < 0 ||
+            nd != BC_ND + 2 * (size_t)iv[3])
+            return wrong_kind(ck, i, err, errlen);
+        npts += (size_t)iv[3];
+    }
+    *done = calloc(total ? total : 1, 1);
+    *cells = calloc(total ? total : 1, sizeof **cells);
+    *pts = malloc(2 * (npts ? npts : 1) * sizeof **pts);
+    *ndone = 0;
+    if (!*done || !*cells || !*pts) {
+        free(*done);
+        free(*cells);
+        free(*pts);
+        *done = NULL;
+        *cells = NULL;
+        *pts = NULL;
+        snprintf(err, errlen, "out of memory");
+        return SD_CKPT_ERR_NOMEM;
+    }
+    size_t used = 0;
+    for (size_t i = 0; i < ck->nrec; ++i) {
+        const long *iv;
+        const double *dv;
+        size_t ni, nd;
+        sd_checkpoint_record(ck, i, &iv, &ni, &dv, &nd);
+        size_t k = (size_t)iv[1], n = (size_t)iv[3];
+        if ((*done)[k]) continue;
+        (*done)[k] = 1;
+        sd_basins_cell_state *c = &(*cells)[k];
+        c->period = (int)iv[2];
+        c->tle = dv[0];
+        memcpy(c->box, dv + 1, sizeof c->box);
+        c->npts = n;
+        c->pts = *pts + 2 * used;
+        if (n) memcpy(*pts + 2 * used, dv + BC_ND, 2 * n * sizeof **pts);
+        used += n;
         ++*ndone;
     }
     return 0;
