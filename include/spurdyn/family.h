@@ -1,0 +1,302 @@
+/* spurdyn/family.h — analyses on a user's own system: a parametrised
+ * family of piecewise-smooth systems (spurdyn/solver.h) defined in C, and
+ * on it the steady state at one parameter vector, a one-parameter
+ * bifurcation sweep with state continuation, a two-parameter map and the
+ * basins of attraction over two state coordinates — the generic
+ * counterparts of spurdyn/sweep.h, map.h and basins.h, which exist only for
+ * the gear configuration.
+ *
+ * The family. For a parameter vector p (nparams doubles) and a start
+ * state y0 (dim doubles, at t = 0) the user's make() fills an sd_system
+ * (its params pointing into `storage`, storage_size zeroed bytes the
+ * library allocates for this one trajectory — so no user allocation, and
+ * every worker thread has its own discrete state), optionally the
+ * sd_tangent_system (it comes zeroed; leave jacobian NULL when there is
+ * none: then no TLE can be asked for) and the forcing period T. make must
+ * set the discrete state in storage to agree with y0, must not keep
+ * pointers to p or y0, and is called concurrently from worker threads
+ * with the same ctx (read it only). The vector field must be T-periodic in
+ * t: every run starts at t = 0 and lasts a whole number of periods, so a
+ * run's final state is a state at forcing phase 0, the phase the next
+ * run of a continuation starts from. release (optional) is called before
+ * the storage is freed.
+ *
+ *   static int make(void *ctx, const double *p, const double *y0, void *storage,
+ *                   sd_family_instance *in, char *err, size_t errlen)
+ *   {   duffing *q = storage;  q->F = p[0]; ...
+ *       in->sys = (sd_system){2, rhs, 0, NULL, NULL, NULL, NULL, q};
+ *       in->tan.jacobian = jacobian;
+ *       in->period = 2 * M_PI;
+ *       return 0; }  // nonzero (with err) when p is not admissible
+ *   sd_family fam = {.dim = 2, .nparams = 1, .storage_size = sizeof(duffing), .make = make};
+ *
+ * One run (sd_family_steady) at p from y0: `transient` periods
+ * discarded, then `periods` periods recorded: the Poincaré points
+ * y(t_rec + i T), i = 1 .. periods (t_rec = transient T), the minimum and
+ * maximum of coordinate `coord` and, when guard >= 0, the grazing
+ * indicator min |g_guard| (the user guard's value) — both over the step
+ * ends, dense_checks interior dense-output points of every step, the
+ * window's start and the states before and after every event of the
+ * window (so a guard that fires gives 0: contact; a value that tends to 0
+ * along a sweep announces grazing). Period: sd_detect_period_strided
+ * (spurdyn/classify.h) with max_period and period_tol. TLE (tle 1, or
+ * tle 2 and no period detected — the class of a periodic run does not
+ * need it):
+ * sd_lyapunov_variational from the final state at t_end with
+ * sd_lyap_options_default(), transient 0, tle_periods periods (0: as
+ * `periods`), nexp 1, the run's solver options; its top_error is the
+ * block-mean standard error. Motion: sd_classify (spurdyn/classify.h)
+ * with the period, the TLE and its error, and the Poincaré points.
+ *
+ * The sweep (sd_family_sweep_run): parameter `param` stepped over the
+ * values sd_sweep_value(from, to, points, i) (spurdyn/sweep.h) with the
+ * other parameters at base[]; "up" visits i = 0, 1, ..., "down" the
+ * reverse; each direction is one segment starting from y0 and continuing
+ * from the previous value's final state (so up and down follow different
+ * branches where attractors coexist: hysteresis, jumps). The segments are
+ * independent, run on sd_map_parallel (spurdyn/map.h), each writing only
+ * its own rows; the result is bit-identical for any thread count. Rows:
+ * up before down, each in visiting order. A failing value ends its
+ * segment (continuation past a failed state is meaningless) with the rows
+ * before it; the other segment runs to its end; result->fault names the
+ * first failure in row order and the return is SD_FAMILY_ERR_FAULT.
+ *
+ * The map (sd_family_map_run): parameters x.index and y.index over two
+ * grids (y outer), the others at base[], every point one run from the
+ * same y0 (no continuation). Points are dynamically scheduled on
+ * sd_map_parallel and stored at their own index (bit-identical for any
+ * thread count); on a failure the result holds exactly the points before
+ * the first failing index (as spurdyn/map.h).
+ *
+ * The basins (sd_family_basins_run): at fixed param[], state coordinates
+ * x.index and y.index over two grids (y outer), the other coordinates
+ * from y0; one run per cell (sd_family_basins_options_default sets
+ * run.tle = 2: a TLE only for cells without a period), the
+ * attractor described by its Poincaré set and matched in row-major cell
+ * order with the gear basins' rule (src/analysis/attractor.h; tolerance
+ * run.period_tol): periodic cells by period and points, the others by
+ * motion class (chaotic, quasi-periodic, unresolved) and overlapping
+ * bounding boxes. Numbering by first appearance, independent of the
+ * thread count. Faults as for the map.
+ *
+ * Errors. Every function checks its options first (sd_family_*_check,
+ * which also calls make at the end values to verify what it returns: dim,
+ * a positive period, a guard index < nguards, a Jacobian when tle is
+ * asked for) and returns SD_FAMILY_ERR_ARG with one line in err naming
+ * the field (e.g. "sweep.points = 1 (allowed: integer in [2, 1000000])")
+ * without running anything. No global state; the family, base and y0 are
+ * only read and must stay valid during the call.
+ */
+#ifndef SPURDYN_FAMILY_H
+#define SPURDYN_FAMILY_H
+
+#include <stddef.h>
+
+#include "spurdyn/classify.h"
+#include "spurdyn/solver.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SD_FAMILY_MAX_DIM 64
+#define SD_FAMILY_MAX_PARAMS 64
+
+/* ----- the family --------------------------------------------------------- */
+
+typedef struct {
+    sd_system sys;           /* dim must equal the family's */
+    sd_tangent_system tan;   /* zeroed on entry; jacobian NULL: no TLE */
+    double period;           /* forcing period T > 0 */
+} sd_family_instance;
+
+typedef int (*sd_family_make_fn)(void *ctx, const double *param, const double *y0, void *storage,
+                                 sd_family_instance *inst, char *err, size_t errlen);
+
+typedef struct {
+    size_t dim;                       /* state dimension, 1 .. SD_FAMILY_MAX_DIM */
+    size_t nparams;                   /* parameter vector length, 1 .. SD_FAMILY_MAX_PARAMS */
+    size_t storage_size;              /* zeroed bytes per trajectory for the system's params */
+    sd_family_make_fn make;
+    void (*release)(void *ctx, void *storage); /* optional */
+    void *ctx;                        /* shared, read-only */
+    const char *const *param_names;   /* optional: nparams names for messages */
+} sd_family;
+
+/* ----- one steady-state run ----------------------------------------------- */
+
+typedef struct {
+    sd_solver_options solver;   /* sd_solver_options_default() */
+    long transient;             /* periods discarded (200) */
+    long periods;               /* periods recorded = Poincaré points (200), 1 .. 10^7 */
+    int max_period;             /* largest period searched (64), 1 .. 10000 */
+    double period_tol;          /* (1e-6) */
+    int coord;                  /* coordinate of coord_min/max (0) */
+    int guard;                  /* guard index of the grazing indicator, -1: none (-1) */
+    int dense_checks;           /* interior dense points per step for the extremes (4), 0 .. 1000 */
+    int tle;                    /* top Lyapunov exponent: 0 none, 1 every run, 2 only runs
+                                   without a detected period (0) */
+    long tle_periods;           /* its averaging periods, 0: = periods (0) */
+    sd_classify_options classify; /* sd_classify_options_default() */
+} sd_family_run_options;
+
+sd_family_run_options sd_family_run_options_default(void);
+
+typedef struct {
+    int status;                 /* SD_OK or a negative sd_status */
+    int period;                 /* 0: none up to max_period */
+    double tle, tle_error;      /* NaN when not requested */
+    sd_motion motion;
+    double coord_min, coord_max;
+    double guard_min;           /* min |g_guard| over the window; NaN when guard < 0 */
+} sd_family_steady_result;
+
+enum {
+    SD_FAMILY_OK = 0,
+    SD_FAMILY_ERR_ARG = 2,      /* bad options; nothing ran */
+    SD_FAMILY_ERR_FAULT = 3,    /* a run failed; partial result */
+    SD_FAMILY_ERR_NOMEM = 4
+};
+
+/* Checks the family and run options (make is called once at param, y0).
+ * 0 or SD_FAMILY_ERR_ARG with one line in err. */
+int sd_family_steady_check(const sd_family *f, const double *param, const double *y0,
+                           const sd_family_run_options *o, char *err, size_t errlen);
+
+/* One run. poincare: room for o->periods * dim doubles (required), y_end:
+ * dim doubles or NULL. Returns SD_FAMILY_OK, SD_FAMILY_ERR_ARG (nothing ran) or
+ * SD_FAMILY_ERR_FAULT (out->status says why, err names the place). */
+int sd_family_steady(const sd_family *f, const double *param, const double *y0, const sd_family_run_options *o,
+                     double *poincare, double *y_end, sd_family_steady_result *out, char *err, size_t errlen);
+
+/* ----- grids ---------------------------------------------------------------- */
+
+typedef struct {
+    size_t index;        /* parameter index (sweep, map) or state coordinate (basins) */
+    double from, to;     /* values sd_sweep_value(from, to, points, i) */
+    long points;         /* sweep: >= 2; map, basins: >= 1 (1: from == to) */
+} sd_family_axis;
+
+/* ----- the sweep ------------------------------------------------------------ */
+
+enum { SD_FAMILY_UP = 1, SD_FAMILY_DOWN = 2 };
+
+typedef struct {
+    sd_family_axis param;       /* the swept parameter */
+    int directions;             /* SD_FAMILY_UP | SD_FAMILY_DOWN (UP) */
+    const double *base;         /* nparams values; base[param.index] is ignored */
+    const double *y0;           /* dim: start state of each segment */
+    sd_family_run_options run;
+    int threads;                /* 0: online cores */
+    void (*on_progress)(void *ctx, double fraction); /* caller's thread only; NULL: none */
+    void *ctx;
+} sd_family_sweep_options;
+
+sd_family_sweep_options sd_family_sweep_options_default(void);
+
+typedef struct {
+    double value;
+    int direction;               /* SD_FAMILY_UP or SD_FAMILY_DOWN */
+    sd_family_steady_result r;
+    size_t poincare_first;       /* points poincare[dim first .. dim (first + count)) */
+    size_t poincare_count;       /* = run.periods */
+} sd_family_row;
+
+typedef struct {
+    size_t dim;
+    sd_family_row *rows;         /* up before down, each in visiting order */
+    size_t nrows;
+    double *poincare;            /* dim-strided */
+    double *end;                 /* final state of each row: end[dim i ..) */
+    size_t segments, values_total;
+    int status;                  /* SD_OK or the first failure's sd_status */
+    char fault[512];
+} sd_family_sweep_result;
+
+int sd_family_sweep_check(const sd_family *f, const sd_family_sweep_options *o, char *err, size_t errlen);
+int sd_family_sweep_run(const sd_family *f, const sd_family_sweep_options *o, sd_family_sweep_result **out,
+                        char *err, size_t errlen);
+void sd_family_sweep_result_free(sd_family_sweep_result *r);
+
+/* ----- the map ---------------------------------------------------------------- */
+
+typedef struct {
+    sd_family_axis x, y;         /* parameter indices (different); y outer */
+    const double *base;          /* nparams values */
+    const double *y0;            /* dim: start state of every point */
+    sd_family_run_options run;
+    int threads;
+    void (*on_progress)(void *ctx, double fraction);
+    void *ctx;
+} sd_family_map_options;
+
+sd_family_map_options sd_family_map_options_default(void);
+
+typedef struct {
+    double x_value, y_value;
+    sd_family_steady_result r;
+} sd_family_map_point;
+
+typedef struct {
+    sd_family_map_point *points; /* row-major, y outer: index iy nx + ix */
+    size_t npoints, nx, ny, total;
+    int status;
+    char fault[512];
+} sd_family_map_result;
+
+int sd_family_map_check(const sd_family *f, const sd_family_map_options *o, char *err, size_t errlen);
+int sd_family_map_run(const sd_family *f, const sd_family_map_options *o, sd_family_map_result **out, char *err,
+                      size_t errlen);
+void sd_family_map_result_free(sd_family_map_result *r);
+
+/* ----- the basins ----------------------------------------------------------- */
+
+typedef struct {
+    sd_family_axis x, y;         /* state coordinates (different); y outer */
+    const double *param;         /* nparams values */
+    const double *y0;            /* dim: the other coordinates of every start state */
+    sd_family_run_options run;   /* tle = 2 by default here */
+    int threads;
+    void (*on_progress)(void *ctx, double fraction);
+    void *ctx;
+} sd_family_basins_options;
+
+sd_family_basins_options sd_family_basins_options_default(void);
+
+typedef struct {
+    double x0, y0;               /* the cell's two start coordinates */
+    int attractor;               /* 1-based */
+    int period;
+    sd_motion motion;
+} sd_family_cell;
+
+typedef struct {
+    int period;                  /* 0: non-periodic */
+    sd_motion motion;
+    double tle, tle_error;       /* of the representative (NaN for periodic ones) */
+    size_t first_cell, cells;
+    size_t point_first, point_count; /* points[dim first ..): p points, or the first <= 64 */
+} sd_family_attractor;
+
+typedef struct {
+    size_t dim;
+    sd_family_cell *cells;       /* row-major, y outer */
+    size_t ncells, nx, ny, total;
+    sd_family_attractor *attractors;
+    size_t nattractors;
+    double *points;              /* dim-strided */
+    size_t npoints;
+    double *boxes;               /* 2 dim per attractor: min, max of each coordinate */
+    int status;
+    char fault[512];
+} sd_family_basins_result;
+
+int sd_family_basins_check(const sd_family *f, const sd_family_basins_options *o, char *err, size_t errlen);
+int sd_family_basins_run(const sd_family *f, const sd_family_basins_options *o, sd_family_basins_result **out,
+                         char *err, size_t errlen);
+void sd_family_basins_result_free(sd_family_basins_result *r);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

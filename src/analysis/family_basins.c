@@ -1,0 +1,198 @@
+/* family_basins.c — basins of attraction of a user family over two state
+ * coordinates (spurdyn/family.h): one run per cell on sd_map_parallel,
+ * each cell's attractor described by its Poincaré set and numbered by
+ * first appearance with the shared matching of src/analysis/attractor.h. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "attractor.h"
+#include "family_internal.h"
+#include "spurdyn/family.h"
+#include "spurdyn/map.h"
+#include "spurdyn/sweep.h"
+
+sd_family_basins_options sd_family_basins_options_default(void)
+{
+    sd_family_basins_options o;
+    memset(&o, 0, sizeof o);
+    o.x.points = o.y.points = 1;
+    o.y.index = 1;
+    o.run = sd_family_run_options_default();
+    o.run.tle = 2;
+    return o;
+}
+
+#define FAIL(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); return SD_FAMILY_ERR_ARG; } while (0)
+
+int sd_family_basins_check(const sd_family *f, const sd_family_basins_options *o, char *err, size_t errlen)
+{
+    if (err && errlen) err[0] = '\0';
+    if (sd_family_check_basic_(f, &o->run, err, errlen) ||
+        sd_family_check_axis_(&o->x, 1, f->dim, "basins.x", err, errlen) ||
+        sd_family_check_axis_(&o->y, 1, f->dim, "basins.y", err, errlen) ||
+        sd_family_check_vector_(o->param, f->nparams, "basins.param", err, errlen) ||
+        sd_family_check_vector_(o->y0, f->dim, "basins.y0", err, errlen))
+        return SD_FAMILY_ERR_ARG;
+    if (o->x.index == o->y.index)
+        FAIL("basins.x.index = basins.y.index = %zu (allowed: two different state coordinates)", o->x.index);
+    if ((double)o->x.points * (double)o->y.points > SD_FAMILY_MAX_CELLS)
+        FAIL("basins: %ld x %ld cells (allowed: at most 1e8 in all)", o->x.points, o->y.points);
+    if (o->threads < 0) FAIL("basins.threads = %d (allowed: integer >= 1, 0 for all cores)", o->threads);
+    double y[SD_FAMILY_MAX_DIM];
+    memcpy(y, o->y0, f->dim * sizeof *y);
+    y[o->x.index] = o->x.from;
+    y[o->y.index] = o->y.from;
+    return sd_family_probe_(f, o->param, y, &o->run, err, errlen);
+}
+
+typedef struct {
+    sd_attr a;               /* first member: sd_attr_number reads the cells with a stride */
+    double tle, tle_error;
+    sd_motion motion;
+} cell_data;
+
+typedef struct {
+    const sd_family *f;
+    const sd_family_basins_options *o;
+    cell_data *cells;
+} basins_ctx;
+
+static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *err, size_t errlen)
+{
+    (void)pool, (void)worker;
+    basins_ctx *c = ctx;
+    const sd_family *f = c->f;
+    const sd_family_basins_options *o = c->o;
+    size_t nx = (size_t)o->x.points, dim = f->dim;
+    double y[SD_FAMILY_MAX_DIM];
+    memcpy(y, o->y0, dim * sizeof *y);
+    y[o->x.index] = sd_sweep_value(o->x.from, o->x.to, o->x.points, (long)(i % nx));
+    y[o->y.index] = sd_sweep_value(o->y.from, o->y.to, o->y.points, (long)(i / nx));
+    double *poincare = malloc((size_t)o->run.periods * dim * sizeof *poincare);
+    if (!poincare) {
+        snprintf(err, errlen, "out of memory");
+        return SD_ERR_NOMEM;
+    }
+    char why[400];
+    sd_family_steady_result r;
+    int rc = sd_family_run_(f, o->param, y, &o->run, poincare, NULL, &r, why, sizeof why);
+    cell_data *d = &c->cells[i];
+    if (rc == SD_OK) {
+        rc = sd_attr_describe(poincare, (size_t)o->run.periods, dim, r.period, &d->a);
+        if (rc) snprintf(why, sizeof why, "out of memory");
+    }
+    free(poincare);
+    if (rc) {
+        char xb[40], yb[40];
+        snprintf(err, errlen, "y[%zu] = %s, y[%zu] = %s: %s", o->x.index, sd_sweep_format(y[o->x.index], xb, sizeof xb),
+                 o->y.index, sd_sweep_format(y[o->y.index], yb, sizeof yb), why);
+        return rc;
+    }
+    d->tle = r.tle;
+    d->tle_error = r.tle_error;
+    d->motion = r.motion;
+    d->a.kind = (int)r.motion;
+    return 0;
+}
+
+void sd_family_basins_result_free(sd_family_basins_result *r)
+{
+    if (!r) return;
+    free(r->cells);
+    free(r->attractors);
+    free(r->points);
+    free(r->boxes);
+    free(r);
+}
+
+/* Numbers the attractors of the completed cells and fills the result. */
+static int collect(const sd_family_basins_options *o, size_t dim, cell_data *cells, sd_family_basins_result *r)
+{
+    size_t n = r->ncells ? r->ncells : 1, nrep = 0, npts = 0;
+    size_t *rep = malloc(n * sizeof *rep);
+    int *number = malloc(n * sizeof *number);
+    if (!rep || !number) {
+        free(rep);
+        free(number);
+        return SD_ERR_NOMEM;
+    }
+    sd_attr_number(cells, sizeof *cells, r->ncells, dim, o->run.period_tol, number, rep, &nrep);
+    for (size_t a = 0; a < nrep; ++a) npts += cells[rep[a]].a.npts;
+    r->attractors = calloc(nrep ? nrep : 1, sizeof *r->attractors);
+    r->points = malloc(dim * (npts ? npts : 1) * sizeof *r->points);
+    r->boxes = malloc(2 * dim * (nrep ? nrep : 1) * sizeof *r->boxes);
+    if (!r->attractors || !r->points || !r->boxes) {
+        free(rep);
+        free(number);
+        return SD_ERR_NOMEM;
+    }
+    size_t nx = (size_t)o->x.points;
+    for (size_t i = 0; i < r->ncells; ++i) {
+        sd_family_cell *q = &r->cells[i];
+        q->x0 = sd_sweep_value(o->x.from, o->x.to, o->x.points, (long)(i % nx));
+        q->y0 = sd_sweep_value(o->y.from, o->y.to, o->y.points, (long)(i / nx));
+        q->attractor = number[i];
+        q->period = cells[i].a.period;
+        q->motion = cells[i].motion;
+    }
+    for (size_t a = 0; a < nrep; ++a) {
+        const cell_data *d = &cells[rep[a]];
+        sd_family_attractor *t = &r->attractors[a];
+        t->period = d->a.period;
+        t->motion = d->motion;
+        t->tle = d->tle;
+        t->tle_error = d->tle_error;
+        t->first_cell = rep[a];
+        t->point_first = r->npoints;
+        t->point_count = d->a.npts;
+        memcpy(r->points + dim * r->npoints, d->a.pts, dim * d->a.npts * sizeof(double));
+        memcpy(r->boxes + 2 * dim * a, d->a.box, 2 * dim * sizeof(double));
+        r->npoints += d->a.npts;
+    }
+    r->nattractors = nrep;
+    for (size_t i = 0; i < r->ncells; ++i) r->attractors[r->cells[i].attractor - 1].cells++;
+    free(rep);
+    free(number);
+    return 0;
+}
+
+int sd_family_basins_run(const sd_family *f, const sd_family_basins_options *o, sd_family_basins_result **out,
+                         char *err, size_t errlen)
+{
+    *out = NULL;
+    int rc = sd_family_basins_check(f, o, err, errlen);
+    if (rc) return rc;
+    sd_family_basins_result *r = calloc(1, sizeof *r);
+    cell_data *cells = NULL;
+    if (r) {
+        r->dim = f->dim;
+        r->nx = (size_t)o->x.points;
+        r->ny = (size_t)o->y.points;
+        r->total = r->nx * r->ny;
+        r->cells = calloc(r->total, sizeof *r->cells);
+        cells = calloc(r->total, sizeof *cells);
+    }
+    int nomem = !r || !r->cells || !cells;
+    if (!nomem) {
+        basins_ctx c = {f, o, cells};
+        r->ncells = sd_map_parallel(r->total, o->threads, run_cell, &c, o->on_progress, o->ctx, &r->status, r->fault,
+                                    sizeof r->fault);
+        nomem = collect(o, f->dim, cells, r) != 0;
+    }
+    if (cells)
+        for (size_t i = 0; i < r->total; ++i) sd_attr_clear(&cells[i].a);
+    free(cells);
+    if (nomem) {
+        sd_family_basins_result_free(r);
+        snprintf(err, errlen, "out of memory");
+        return SD_FAMILY_ERR_NOMEM;
+    }
+    *out = r;
+    if (r->ncells < r->total) {
+        snprintf(err, errlen, "%s", r->fault);
+        return SD_FAMILY_ERR_FAULT;
+    }
+    return SD_FAMILY_OK;
+}

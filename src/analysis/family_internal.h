@@ -1,0 +1,38 @@
+/* family_internal.h — internal: the checks and names shared by the family
+ * analyses (family.c, family_sweep.c, family_map.c, family_basins.c). */
+#ifndef SPURDYN_ANALYSIS_FAMILY_INTERNAL_H
+#define SPURDYN_ANALYSIS_FAMILY_INTERNAL_H
+
+#include <stddef.h>
+
+#include "spurdyn/family.h"
+
+/* The family itself and the run options (make not called). */
+int sd_family_check_basic_(const sd_family *f, const sd_family_run_options *o, char *err, size_t errlen);
+
+/* An axis: finite ends, points in [min_points, 1000000], from == to
+ * exactly when points == 1, index < limit. what: "sweep.param", ... */
+int sd_family_check_axis_(const sd_family_axis *a, long min_points, size_t limit, const char *what, char *err,
+                          size_t errlen);
+
+/* n finite doubles (v non-NULL). */
+int sd_family_check_vector_(const double *v, size_t n, const char *what, char *err, size_t errlen);
+
+/* "name = value" of parameter i (param_names or "p[i]") into buf. */
+const char *sd_family_param_name_(const sd_family *f, size_t i, char *buf, size_t n);
+
+/* Calls make at (param, y0) and checks what it returns (dim, period,
+ * guard index, Jacobian when run.tle); SD_FAMILY_ERR_ARG with
+ * "p[0] = ..., p[1] = ...: why" in err. */
+int sd_family_probe_(const sd_family *f, const double *param, const double *y0, const sd_family_run_options *o,
+                     char *err, size_t errlen);
+
+/* sd_family_steady without the checks: returns SD_OK or the negative
+ * sd_status of the failure (err: what, without the place). */
+int sd_family_run_(const sd_family *f, const double *param, const double *y0, const sd_family_run_options *o,
+                   double *poincare, double *y_end, sd_family_steady_result *out, char *err, size_t errlen);
+
+/* Most points of a map or cells of a basins grid. */
+#define SD_FAMILY_MAX_CELLS 100000000.0
+
+#endif
