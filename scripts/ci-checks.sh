@@ -7,17 +7,19 @@
 #                                             (default: all, in that order)
 #
 #   asan      build-asan/: gcc with -fsanitize=address,undefined
-#             -fno-sanitize-recover=all and -DSPURDYN_WERROR=ON (this is also
-#             the gcc -Werror build: same -O2 as the release build), the
-#             whole ctest suite (leaks fail too)
+#             -fno-sanitize-recover=all, -DSPURDYN_WERROR=ON and
+#             -DSPURDYN_MPI=OFF (this is also the gcc -Werror build and the
+#             build without MPI: same -O2 as the release build), the whole
+#             ctest suite (leaks fail too)
 #   valgrind  a representative `spurdyn simulate` (fig8b, impact on) under
 #             valgrind --leak-check=full: no errors and no leaks
 #   fuzz      build-fuzz/: fuzz/fuzz_config (clang, libFuzzer + ASan/UBSan):
 #             the reproducers in fuzz/regressions/, then FUZZ_SECONDS (60)
 #             seconds on the seed corpus fuzz/corpus/ (the corpus it grows
 #             stays in a temporary directory)
-#   werror    build-werror-clang/: clang with -DSPURDYN_WERROR=ON (gcc's is
-#             the asan step's build)
+#   werror    build-werror-clang/: clang with -DSPURDYN_WERROR=ON and
+#             -DSPURDYN_MPI=ON (gcc's is the asan step's build; gcc with MPI
+#             is the `make test` build)
 #
 # Prints the time of each step and the total; exits nonzero at the first
 # failing step. JOBS (default nproc) sets the build and ctest parallelism.
@@ -46,7 +48,9 @@ configure() { # DIR CMAKE-ARGS...
 
 step_asan() {
   need gcc
-  configure build-asan -DCMAKE_C_COMPILER=gcc -DSPURDYN_WERROR=ON \
+  # Without MPI: this is also the check that spurdyn builds and passes its
+  # tests with no MPI (OpenMPI's own allocations would drown LeakSanitizer).
+  configure build-asan -DCMAKE_C_COMPILER=gcc -DSPURDYN_WERROR=ON -DSPURDYN_MPI=OFF \
     -DCMAKE_C_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"
   cmake --build build-asan -j "$JOBS" >"$T/build.log" 2>&1 ||
     { grep -E 'error|warning' "$T/build.log" | head -40; say "gcc -Werror sanitizer build failed"; exit 1; }
@@ -105,7 +109,7 @@ step_fuzz() {
 step_werror() {
   need clang
   for cc in clang; do
-    configure "build-werror-$cc" -DCMAKE_C_COMPILER="$cc" -DSPURDYN_WERROR=ON
+    configure "build-werror-$cc" -DCMAKE_C_COMPILER="$cc" -DSPURDYN_WERROR=ON -DSPURDYN_MPI=ON
     cmake --build "build-werror-$cc" -j "$JOBS" >"$T/build.log" 2>&1 || { grep -E 'error|warning' "$T/build.log" | head -40; say "$cc -Werror build failed"; exit 1; }
     say "werror: $cc builds without warnings"
   done

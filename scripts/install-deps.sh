@@ -10,9 +10,11 @@ need+=(libcairo2-dev fonts-dejavu-core libhdf5-dev python3-h5py)
 # ---- end of figures/HDF5 block ----
 # ---- CI extras (scripts/ci-checks.sh): only with --ci, never for `make run` ----
 # clang and libFuzzer (libclang-rt-14-dev) for fuzz/, valgrind for the leak check,
-# chromium for the headless rendering of the HTML report (tests/cli_report.sh).
+# chromium for the headless rendering of the HTML report (tests/cli_report.sh),
+# OpenMPI for the distributed runs and their 2-rank test (tests/mpi_compare.sh;
+# MPI is optional: without it the build has no `mpirun` support).
 if [ "${1:-}" = "--ci" ]; then
-  need+=(clang libclang-rt-14-dev valgrind chromium)
+  need+=(clang libclang-rt-14-dev valgrind chromium libopenmpi-dev openmpi-bin)
 fi
 # ---- end of CI extras block ----
 missing=()

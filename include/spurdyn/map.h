@@ -155,7 +155,9 @@ typedef struct {
     int (*should_stop)(void *hook_ctx);
     void *hook_ctx;
     /* Points taken from another process's sequence (see sd_work_source
-     * above; NULL: all points run here). */
+     * above; NULL: all points run here). With a source the points are
+     * only passed to on_point, not kept: the result has npoints 0 (so
+     * that no rank of a distributed run holds the whole grid). */
     const sd_work_source *source;
 } sd_map_options;
 

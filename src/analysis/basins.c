@@ -98,11 +98,10 @@ static int resume_cell(basins_ctx *bc, size_t i, const char *where, char *err, s
     return 0;
 }
 
-static int report_cell(basins_ctx *bc, size_t i)
+static int report_cell(basins_ctx *bc, size_t i, const cell_data *d)
 {
     const sd_basins_options *o = bc->o;
     if (!o->on_cell) return 0;
-    const cell_data *d = &bc->cells[i];
     sd_basins_cell_state st = {d->a.period, d->tle, {d->a.box[0], d->a.box[1], d->a.box[2], d->a.box[3]},
                                d->a.npts, d->a.pts};
     pthread_mutex_lock(&bc->hook_lock);
@@ -175,7 +174,10 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
         free(col.pts);
         return col.nomem ? SD_ERR_NOMEM : rc != SD_OK ? rc : SD_ERR_BADARG;
     }
-    cell_data *d = &bc->cells[i];
+    /* With a source the cell is only reported, not kept (spurdyn/basins.h):
+     * a distributed run of 10^6 cells must not hold them on every rank. */
+    cell_data local = {0};
+    cell_data *d = bc->cells ? &bc->cells[i] : &local;
     d->tle = NAN;
     int arc = sd_attr_describe(col.pts, col.n, 2, sum.period, &d->a);
     free(col.pts);
@@ -193,12 +195,15 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
         int lrc = sd_gear_lyapunov(bc->m, sum.y_end, &lo, &lr);
         if (lrc != SD_OK || lr.n < 1) {
             snprintf(err, errlen, "%s: TLE: %s", where, lrc != SD_OK ? sd_status_string(lrc) : "no exponent");
+            sd_attr_clear(&local.a);
             return lrc != SD_OK ? lrc : SD_ERR_BADARG;
         }
         d->tle = lr.exponent[0];
         d->a.kind = d->tle > 0.0;
     }
-    return report_cell(bc, i);
+    int rrc = report_cell(bc, i, d);
+    sd_attr_clear(&local.a);
+    return rrc;
 }
 
 /* ----- matching ------------------------------------------------------------ */
@@ -224,12 +229,12 @@ int sd_basins_run(const sd_config *c, const sd_basins_options *o, sd_basins_resu
     basins_ctx bc = {.o = o,
                      .m = sd_pair_get_model(p),
                      .so = sd_sim_options_from_config(c, sd_pair_get_model(p)),
-                     .cells = calloc(total, sizeof(cell_data))};
+                     .cells = o->source ? NULL : calloc(total, sizeof(cell_data))};
     bc.so.samples_per_period = 0; /* no samples needed: Poincaré points and events only */
     bc.so.spectrum_periods = 0;
     sd_basins_result *r = calloc(1, sizeof *r);
-    if (r) r->cells = calloc(total, sizeof *r->cells);
-    if (!bc.cells || !r || !r->cells) {
+    if (r) r->cells = calloc(o->source ? 1 : total, sizeof *r->cells);
+    if ((!bc.cells && !o->source) || !r || !r->cells) {
         free(bc.cells);
         sd_basins_result_free(r);
         sd_pair_free(p);
@@ -253,7 +258,7 @@ int sd_basins_run(const sd_config *c, const sd_basins_options *o, sd_basins_resu
     r->status = status;
     rc = r->ncells < total ? SD_BASINS_ERR_FAULT : SD_BASINS_OK;
     if (rc && status == CELL_STOPPED) {
-        for (size_t i = 0; i < total; ++i) sd_attr_clear(&bc.cells[i].a);
+        for (size_t i = 0; bc.cells && i < total; ++i) sd_attr_clear(&bc.cells[i].a);
         free(bc.cells);
         sd_basins_result_free(r);
         sd_pair_free(p);
@@ -305,7 +310,7 @@ int sd_basins_run(const sd_config *c, const sd_basins_options *o, sd_basins_resu
         for (size_t i = 0; i < r->ncells; ++i) r->attractors[r->cells[i].attractor - 1].cells++;
     }
     free(rep);
-    for (size_t i = 0; i < total; ++i) sd_attr_clear(&bc.cells[i].a);
+    for (size_t i = 0; bc.cells && i < total; ++i) sd_attr_clear(&bc.cells[i].a);
     free(bc.cells);
     sd_pair_free(p);
     if (nomem) {

@@ -448,7 +448,7 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
             snprintf(err, errlen, "%s: resume: the stored point is not this grid point", where);
             return SD_ERR_BADARG;
         }
-        mc->points[i] = *q;
+        if (mc->points) mc->points[i] = *q;
         return 0;
     }
     if (stop_requested(mc)) {
@@ -494,7 +494,9 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
         }
         tle = lr.exponent[0];
     }
-    sd_map_point *r = &mc->points[i];
+    /* With a source the point is only reported, not kept (spurdyn/map.h). */
+    sd_map_point local;
+    sd_map_point *r = mc->points ? &mc->points[i] : &local;
     r->x_value = xv;
     r->y_value = yv;
     r->period = sum.period;
@@ -530,8 +532,9 @@ int sd_map_run(const sd_config *c, const sd_map_options *o, sd_map_result **out,
     if ((size_t)nw > total) nw = (int)total;
     sd_map_result *r = calloc(1, sizeof *r);
     map_ctx mc = {.o = o, .cfg = calloc((size_t)nw, sizeof(sd_config *))};
-    if (r) r->points = mc.points = calloc(total, sizeof *r->points);
-    if (!r || !mc.cfg || !mc.points || pthread_mutex_init(&mc.hook_lock, NULL)) {
+    if (r) r->points = calloc(o->source ? 1 : total, sizeof *r->points);
+    if (r && !o->source) mc.points = r->points;
+    if (!r || !mc.cfg || !r->points || pthread_mutex_init(&mc.hook_lock, NULL)) {
         sd_map_result_free(r);
         free(mc.cfg);
         snprintf(err, errlen, "out of memory");
@@ -560,6 +563,7 @@ int sd_map_run(const sd_config *c, const sd_map_options *o, sd_map_result **out,
             rc = SD_MAP_ERR_FAULT;
             snprintf(err, errlen, "%s", r->fault);
         }
+        if (o->source) r->npoints = 0;
     }
     for (int w = 0; w < nw; ++w) sd_config_free(mc.cfg[w]);
     free(mc.cfg);

@@ -115,7 +115,7 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
     size_t total = (size_t)bo.x0_points * (size_t)bo.v0_points;
     sd_checkpoint *ck = NULL;
     int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("basins", dir, args, cfg, resume, &ck);
-    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck)) != 0) sd_checkpoint_close(ck, err, sizeof err);
+    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck, 0)) != 0) sd_checkpoint_close(ck, err, sizeof err);
     if (ckrc) {
         free(cfg);
         sd_config_free(c);

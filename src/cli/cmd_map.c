@@ -188,7 +188,7 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     size_t total = (size_t)mo.x.points * (size_t)mo.y.points;
     sd_checkpoint *ck = NULL;
     int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("map", dir, args, cfg, resume, &ck);
-    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck)) != 0) sd_checkpoint_close(ck, err, sizeof err);
+    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck, 0)) != 0) sd_checkpoint_close(ck, err, sizeof err);
     if (ckrc) {
         free(cfg);
         sd_config_free(c);

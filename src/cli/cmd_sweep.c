@@ -202,7 +202,7 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
      * (spurdyn/checkpoint.h; its identity is the version, args and cfg). */
     sd_checkpoint *ck = NULL;
     int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("sweep", dir, args, cfg, resume, &ck);
-    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck)) != 0) sd_checkpoint_close(ck, err, sizeof err);
+    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck, 1)) != 0) sd_checkpoint_close(ck, err, sizeof err);
     if (ckrc) {
         free(cfg);
         sd_config_free(c);

@@ -57,12 +57,16 @@ int cli_dist_ranks(const cli_dist *d);  /* 1 when not distributed */
  * the workers now wait for the start. */
 char *cli_dist_receive_config(cli_dist *d);
 
-/* Rank 0, after opening its checkpoint *ck: broadcasts config_text and the
- * checkpoint's records and replaces *ck by a forwarding checkpoint holding
- * the same records, whose appends go to the file checkpoint (kept inside
- * d). Workers: makes *ck a forwarding checkpoint with rank 0's records that
- * sends its appends to rank 0. 0, or an exit status after one line. */
-int cli_dist_start(cli_dist *d, const char *config_text, sd_checkpoint **ck);
+/* Rank 0, after opening its checkpoint *ck: broadcasts config_text (and,
+ * with share_records, the checkpoint's records) and replaces *ck by a
+ * forwarding checkpoint holding the same records, whose appends go to the
+ * file checkpoint (kept inside d). Workers: makes *ck a forwarding
+ * checkpoint (with rank 0's records when shared) that sends its appends to
+ * rank 0. Sweeps share the records: a worker continues a resumed segment
+ * from its last value. Maps and basins do not: rank 0 simply never hands
+ * out a finished item, and a resumed 2000 x 2000 map would otherwise send
+ * hundreds of MB to every rank. 0, or an exit status after one line. */
+int cli_dist_start(cli_dist *d, const char *config_text, sd_checkpoint **ck, int share_records);
 
 /* Starts handing out the n items (done: the items already finished, not
  * handed out again; only read on rank 0, may be NULL) and returns the

@@ -266,7 +266,7 @@ static int send_record(void *ctx, const long *ints, size_t ni, const double *rea
     return rc;
 }
 
-int cli_dist_start(cli_dist *d, const char *config_text, sd_checkpoint **ck)
+int cli_dist_start(cli_dist *d, const char *config_text, sd_checkpoint **ck, int share_records)
 {
     if (!cli_dist_active(d)) return 0;
     sd_checkpoint *fw = NULL;
@@ -279,6 +279,7 @@ int cli_dist_start(cli_dist *d, const char *config_text, sd_checkpoint **ck)
             cli_error("out of memory");
             return EXIT_FAILURE_IO;
         }
+        if (!share_records) nwords = 0;
         long long hdr[3] = {0, (long long)strlen(config_text), (long long)nwords};
         MPI_Bcast(hdr, 3, MPI_LONG_LONG, 0, d->comm);
         MPI_Bcast((void *)config_text, (int)hdr[1], MPI_CHAR, 0, d->comm);

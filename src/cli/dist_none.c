@@ -28,9 +28,10 @@ char *cli_dist_receive_config(cli_dist *d)
     return NULL;
 }
 
-int cli_dist_start(cli_dist *d, const char *config_text, sd_checkpoint **ck)
+int cli_dist_start(cli_dist *d, const char *config_text, sd_checkpoint **ck, int share_records)
 {
     (void)d;
+    (void)share_records;
     (void)config_text;
     (void)ck;
     return 0;
