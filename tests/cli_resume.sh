@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tests/cli_resume.sh — interrupted sweeps and maps resume bit-identically
+# tests/cli_resume.sh — interrupted sweeps, maps and basins resume bit-identically
 # (`--resume`, DIR/.checkpoint, spurdyn/checkpoint.h): a reference run to
 # completion; the same run killed with kill -9 after several random delays
 # (one during the first value, one near the end, one killed twice), then
@@ -227,8 +227,37 @@ for kind in sweep map; do
   check "$kind: --resume without a checkpoint starts afresh: identical" '[ $rc -eq 0 ] && [ -z "$msg" ]' "rc=$rc $msg"
 done
 
+# ----- basins: kill -9 and SIGTERM, then --resume ------------------------------------
+BASINS=(basins --x0 -1.5:1.5:6 --v0 -1:1:4 --set solver.transient=2500 --set solver.periods=60 --threads 2)
+BASINS_FILES="basins.csv attractors.csv config.ini basins.h5"
+"$B" "${BASINS[@]}" -o "$T/basins-ref" >"$T/out" 2>"$T/err"; rc=$?
+check "basins: reference run exits 0 and leaves no checkpoint" '[ $rc -eq 0 ] && [ ! -e "$T/basins-ref/.checkpoint" ]' \
+  "rc=$rc $(head -1 "$T/err")"
+dir="$T/basins-k"
+kill9 at5 "$dir" "${BASINS[@]}"
+at=$(records "$dir")
+check "basins: kill -9 after 5 cells leaves $at records and no half-written file" \
+  '[ "$at" != no ] && [ "$at" -ge 5 ] && whole_so_far "$T/basins-ref" "$dir" "$BASINS_FILES" >/dev/null'
+"$B" "${BASINS[@]}" --threads 1 -o "$dir" --resume >"$T/out" 2>"$T/err"; rc=$?
+msg=$(same_files "$T/basins-ref" "$dir" "$BASINS_FILES")
+check "basins: --resume (another thread count) after kill -9: identical, $at cells from the checkpoint" \
+  '[ $rc -eq 0 ] && [ -z "$msg" ] && grep -q "($at cells from the checkpoint)" "$T/out"' "rc=$rc $msg $(cat "$T/out")"
+check "basins: the resumed run removes the checkpoint" '[ ! -e "$dir/.checkpoint" ]'
+dir="$T/basins-term"
+"$B" "${BASINS[@]}" -o "$dir" >/dev/null 2>"$T/err" &
+pid=$!
+for i in $(seq 1 1000); do [ "$(records "$dir")" != no ] && [ "$(records "$dir")" -ge 2 ] && break; sleep 0.005; done
+kill -TERM $pid
+wait $pid; rc=$?
+check "basins: SIGTERM exits 143 with one line, no final file, checkpoint kept" \
+  '[ $rc -eq 143 ] && [ "$(wc -l <"$T/err")" -eq 1 ] && [ ! -e "$dir/basins.csv" ] && [ -e "$dir/.checkpoint" ]' \
+  "rc=$rc $(cat "$T/err")"
+"$B" "${BASINS[@]}" -o "$dir" --resume >/dev/null 2>"$T/err"; rc=$?
+msg=$(same_files "$T/basins-ref" "$dir" "$BASINS_FILES")
+check "basins: --resume after SIGTERM: identical" '[ $rc -eq 0 ] && [ -z "$msg" ]' "rc=$rc $msg"
+
 # ----- help ------------------------------------------------------------------------
-for kind in sweep map; do
+for kind in sweep map basins; do
   check "$kind --help documents --resume" '"$B" $kind --help | grep -q -- "--resume"'
 done
 

@@ -110,4 +110,40 @@ int cli_checkpoint_stopped(const char *cmd, const char *dir, cli_checkpoint_hook
  * were committed. 0 or the exit status after one line. */
 int cli_checkpoint_finish(const char *cmd, const char *dir, cli_checkpoint_hooks *h, int committed);
 
+/* ----- the run skeleton of sweep, map and basins (job.c) ----- */
+/* What a command supplies: load() puts the checkpoint's records into its
+ * analysis options as the resumed items (*resumed: in progress units;
+ * *done: a mask of the finished items for the distributed hand-out, or
+ * NULL) and returns 0 or an exit status after one line; run() runs the
+ * analysis with items from src (NULL: all here) and threads (0: as the
+ * command set them) and returns 1 if it was stopped; discard() frees what
+ * run and load made, before the distributed result is assembled. */
+typedef struct {
+    int (*load)(void *ctx, const sd_checkpoint *ck, size_t *resumed, const unsigned char **done);
+    int (*run)(void *ctx, const sd_work_source *src, int threads);
+    void (*discard)(void *ctx);
+} cli_job_ops;
+typedef struct {
+    const char *cmd, *unit;       /* "map", "points" */
+    const char *dir, *args, *cfg; /* output directory; identity of the run (cli_run_identity) */
+    int resume, quiet, share_records;
+    size_t items, total;          /* items handed out; progress units (both the same but for sweeps) */
+    cli_dist *dist;
+    /* filled by cli_job_run */
+    cli_checkpoint_hooks hooks;   /* the analysis' hook_ctx (cli_checkpoint_*) */
+    cli_run_progress progress;    /* the analysis' on_progress ctx (cli_run_progress_update) */
+    size_t resumed;
+} cli_job;
+#define CLI_JOB_WORKER (-1)
+/* 0: the result is ready, write the files and call cli_job_finish;
+ * CLI_JOB_WORKER: a worker rank, whose part is done (return EXIT_OK);
+ * otherwise the exit status (an interrupted run has been reported). */
+int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx);
+/* After the files (committed: all written): removes the checkpoint. 0 or
+ * the exit status after one line. */
+int cli_job_finish(cli_job *j, int committed);
+/* "[ on N MPI ranks (...)] -> DIR/[ (K UNIT from the checkpoint)]" for the
+ * final message. */
+void cli_job_describe(const cli_job *j, char *buf, size_t n);
+
 #endif

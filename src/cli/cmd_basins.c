@@ -46,6 +46,62 @@ static const char *help =
     "Exit status: 0 ok, 2 bad input, 3 numerical fault at a cell (the rows before it\n"
     "are kept, the CSVs end with '# INCOMPLETE: ...'), 1 output error.\n";
 
+/* The basins' side of the run skeleton (cli.h: cli_job_ops). */
+typedef struct {
+    const sd_config *c;
+    sd_basins_options *o;
+    unsigned char *done;
+    sd_basins_cell_state *cells;
+    double *pts;
+    sd_basins_result *r;
+    int rc;
+    char err[1024];
+} basins_job;
+
+static void basins_job_discard(void *ctx)
+{
+    basins_job *b = ctx;
+    sd_basins_result_free(b->r);
+    free(b->done);
+    free(b->cells);
+    free(b->pts);
+    b->r = NULL;
+    b->done = NULL;
+    b->cells = NULL;
+    b->pts = NULL;
+    b->o->resume_done = NULL;
+    b->o->resume_cells = NULL;
+}
+
+static int basins_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, const unsigned char **done)
+{
+    basins_job *b = ctx;
+    basins_job_discard(b);
+    size_t total = (size_t)b->o->x0_points * (size_t)b->o->v0_points;
+    int rc = sd_checkpoint_basins_cells(ck, total, &b->done, &b->cells, &b->pts, resumed, b->err, sizeof b->err);
+    if (rc) {
+        cli_error(rc == SD_CKPT_MISMATCH ? "basins: --resume: %s (run without --resume to start afresh)"
+                                         : "basins: %s",
+                  b->err);
+        return rc == SD_CKPT_MISMATCH ? EXIT_USAGE : EXIT_FAILURE_IO;
+    }
+    b->o->resume_done = *resumed ? b->done : NULL;
+    b->o->resume_cells = b->cells;
+    *done = b->done;
+    return 0;
+}
+
+static int basins_job_run(void *ctx, const sd_work_source *src, int threads)
+{
+    basins_job *b = ctx;
+    b->o->source = src;
+    if (threads) b->o->threads = threads;
+    b->rc = sd_basins_run(b->c, b->o, &b->r, b->err, sizeof b->err);
+    return b->rc == SD_BASINS_STOPPED;
+}
+
+static const cli_job_ops basins_job_ops = {basins_job_load, basins_job_run, basins_job_discard};
+
 int cmd_basins(int argc, char **argv, cli_dist *d)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
@@ -110,104 +166,30 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
              sd_sweep_format(bo.v0_to, b[3], sizeof b[3]), bo.v0_points);
     char *cfg = sd_config_text(c, 0);
 
-    /* The checkpoint DIR/.checkpoint: every finished cell, for --resume
-     * (spurdyn/checkpoint.h); distributed runs go through it (dist.h). */
-    size_t total = (size_t)bo.x0_points * (size_t)bo.v0_points;
-    sd_checkpoint *ck = NULL;
-    int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("basins", dir, args, cfg, resume, &ck);
-    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck, 0)) != 0) sd_checkpoint_close(ck, err, sizeof err);
-    if (ckrc) {
-        free(cfg);
-        sd_config_free(c);
-        return ckrc;
-    }
-    unsigned char *done = NULL;
-    sd_basins_cell_state *done_cells = NULL;
-    double *done_pts = NULL;
-    size_t resumed = 0;
-    int lrc = sd_checkpoint_basins_cells(ck, total, &done, &done_cells, &done_pts, &resumed, err, sizeof err);
-    if (lrc) {
-        cli_error(lrc == SD_CKPT_MISMATCH ? "basins: --resume: %s (run without --resume to start afresh)"
-                                          : "basins: %s",
-                  err);
-        sd_checkpoint_close(ck, err, sizeof err);
-        free(cfg);
-        sd_config_free(c);
-        return lrc == SD_CKPT_MISMATCH ? EXIT_USAGE : EXIT_FAILURE_IO;
-    }
-    cli_checkpoint_hooks hk = {.ck = ck};
-    bo.resume_done = resumed ? done : NULL;
-    bo.resume_cells = done_cells;
+    /* Checkpoint, --resume and MPI: the shared skeleton (job.c). */
+    basins_job bj = {.c = c, .o = &bo};
+    cli_job job = {.cmd = "basins", .unit = "cells", .dir = dir, .args = args, .cfg = cfg, .resume = resume,
+                   .quiet = o.quiet, .items = (size_t)bo.x0_points * (size_t)bo.v0_points, .dist = d};
+    job.total = job.items;
     bo.on_cell = cli_checkpoint_basins_cell;
     bo.should_stop = cli_checkpoint_should_stop;
-    bo.hook_ctx = &hk;
-    bo.source = cli_dist_source(d, total, done);
-
-    cli_stop_signals_install();
-    cli_run_progress rp = {.d = d, .resumed = resumed, .total = total};
-    cli_progress_init(&rp.bar, "basins", o.quiet);
+    bo.hook_ctx = &job.hooks;
     bo.on_progress = cli_run_progress_update;
-    bo.ctx = &rp;
-    sd_basins_result *r = NULL;
-    int brc = sd_basins_run(c, &bo, &r, err, sizeof err);
-    size_t stored = 0;
-    char derr[512];
-    int dstop = cli_dist_end(d, brc == SD_BASINS_STOPPED || cli_stop_signal(), &hk.ck, &stored,
-                             cli_run_progress_tick, &rp, derr, sizeof derr);
-    if (cli_dist_active(d) && !cli_dist_worker(d)) {
-        /* Every rank is done: the result comes from the checkpoint, which
-         * now holds every cell, exactly as a serial --resume would
-         * (dist.h); only a failing cell is simulated again. */
-        hk.written = stored;
-        if (derr[0]) {
-            hk.failed = 1;
-            snprintf(hk.err, sizeof hk.err, "%s", derr);
-        }
-        sd_basins_result_free(r);
-        r = NULL;
-        free(done);
-        free(done_cells);
-        free(done_pts);
-        done = NULL;
-        done_cells = NULL;
-        done_pts = NULL;
-        size_t all = 0;
-        brc = SD_BASINS_STOPPED;
-        if (!dstop && !sd_checkpoint_basins_cells(hk.ck, total, &done, &done_cells, &done_pts, &all, err,
-                                                  sizeof err)) {
-            bo.resume_done = done;
-            bo.resume_cells = done_cells;
-            bo.source = NULL;
-            bo.threads = 1;
-            brc = sd_basins_run(c, &bo, &r, err, sizeof err);
-        }
-    }
-    cli_progress_done(&rp.bar);
-    free(done);
-    free(done_cells);
-    free(done_pts);
-    if (cli_dist_worker(d)) {
-        sd_checkpoint_close(hk.ck, err, sizeof err);
-        cli_stop_signals_restore();
+    bo.ctx = &job.progress;
+    int jrc = cli_job_run(&job, &basins_job_ops, &bj);
+    sd_basins_result *r = bj.r;
+    int brc = bj.rc;
+    bj.r = NULL;
+    basins_job_discard(&bj);
+    if (jrc) {
         sd_basins_result_free(r);
         free(cfg);
         sd_config_free(c);
-        return EXIT_OK; /* the status is rank 0's (cli_dist_finish) */
-    }
-    if (brc == SD_BASINS_STOPPED || cli_stop_signal() || dstop) {
-        /* Ctrl-C, kill or a checkpoint write error: no final files; the
-         * checkpoint keeps every finished cell. */
-        cli_stop_signals_restore();
-        int ret = cli_checkpoint_stopped("basins", dir, &hk, resumed + hk.written, total, "cells");
-        sd_basins_result_free(r);
-        free(cfg);
-        sd_config_free(c);
-        return ret;
+        return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
     }
     if (!r) {
-        cli_stop_signals_restore();
-        cli_error("basins: %s", err);
-        cli_checkpoint_finish("basins", dir, &hk, 0);
+        cli_error("basins: %s", bj.err);
+        cli_job_finish(&job, 0);
         free(cfg);
         sd_config_free(c);
         return brc == SD_BASINS_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
@@ -255,9 +237,7 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
         werr = sd_outfile_commit(f, err, sizeof err);
     }
     if (!werr && sd_h5_write_basins(dir, r, args, cfg, err, sizeof err)) werr = 1;
-    /* The checkpoint goes only after the final files are committed. */
-    int frc = cli_checkpoint_finish("basins", dir, &hk, !werr);
-    cli_stop_signals_restore();
+    int frc = cli_job_finish(&job, !werr);
     if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
     if (werr) {
         cli_error("basins: %s", err);
@@ -265,12 +245,11 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
     } else if (frc && rc == EXIT_OK) {
         rc = frc;
     } else if (!o.quiet) {
-        char from_ck[64] = "", ranks[256];
-        if (resumed) snprintf(from_ck, sizeof from_ck, " (%zu cells from the checkpoint)", resumed);
-        cli_dist_describe(d, "cells", ranks, sizeof ranks);
-        printf("spurdyn %s basins: %s (%zu of %zu cells, %zu attractor%s)%s -> %s/%s\n", SPURDYN_VERSION,
+        char tail[400];
+        cli_job_describe(&job, tail, sizeof tail);
+        printf("spurdyn %s basins: %s (%zu of %zu cells, %zu attractor%s)%s\n", SPURDYN_VERSION,
                brc == SD_BASINS_OK ? "complete" : "INCOMPLETE", r->ncells, r->total, r->nattractors,
-               r->nattractors == 1 ? "" : "s", ranks, dir, from_ck);
+               r->nattractors == 1 ? "" : "s", tail);
         for (size_t a = 0; a < r->nattractors; ++a) {
             const sd_basins_attractor *t = &r->attractors[a];
             printf("  attractor %zu: ", a + 1);

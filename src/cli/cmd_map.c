@@ -93,6 +93,58 @@ static int parse_axis(const char *text, sd_map_axis *ax, char *keybuf, size_t n)
     return cli_parse_range(c + 1, &ax->from, &ax->to, &ax->points);
 }
 
+/* The map's side of the run skeleton (cli.h: cli_job_ops). */
+typedef struct {
+    const sd_config *c;
+    sd_map_options *o;
+    unsigned char *done;
+    sd_map_point *done_pts;
+    sd_map_result *r;
+    int rc;
+    char err[1024];
+} map_job;
+
+static void map_job_discard(void *ctx)
+{
+    map_job *m = ctx;
+    sd_map_result_free(m->r);
+    free(m->done);
+    free(m->done_pts);
+    m->r = NULL;
+    m->done = NULL;
+    m->done_pts = NULL;
+    m->o->resume_done = NULL;
+    m->o->resume_points = NULL;
+}
+
+static int map_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, const unsigned char **done)
+{
+    map_job *m = ctx;
+    map_job_discard(m);
+    size_t total = (size_t)m->o->x.points * (size_t)m->o->y.points;
+    int rc = sd_checkpoint_map_points(ck, total, &m->done, &m->done_pts, resumed, m->err, sizeof m->err);
+    if (rc) {
+        cli_error(rc == SD_CKPT_MISMATCH ? "map: --resume: %s (run without --resume to start afresh)" : "map: %s",
+                  m->err);
+        return rc == SD_CKPT_MISMATCH ? EXIT_USAGE : EXIT_FAILURE_IO;
+    }
+    m->o->resume_done = *resumed ? m->done : NULL;
+    m->o->resume_points = m->done_pts;
+    *done = m->done;
+    return 0;
+}
+
+static int map_job_run(void *ctx, const sd_work_source *src, int threads)
+{
+    map_job *m = ctx;
+    m->o->source = src;
+    if (threads) m->o->threads = threads;
+    m->rc = sd_map_run(m->c, m->o, &m->r, m->err, sizeof m->err);
+    return m->rc == SD_MAP_STOPPED;
+}
+
+static const cli_job_ops map_job_ops = {map_job_load, map_job_run, map_job_discard};
+
 static void write_rows(FILE *f, const sd_map_result *r, int tle)
 {
     fputs("x_value,y_value,period,tle,x_min,x_max,disengaged_fraction,back_contact\n", f);
@@ -183,100 +235,30 @@ int cmd_map(int argc, char **argv, cli_dist *d)
              mo.y.points, impact ? impact : "as-configured", mo.tle ? " --tle" : "");
     char *cfg = sd_config_text(c, 0);
 
-    /* The checkpoint DIR/.checkpoint: every finished point, for --resume
-     * (spurdyn/checkpoint.h; its identity is the version, args and cfg). */
-    size_t total = (size_t)mo.x.points * (size_t)mo.y.points;
-    sd_checkpoint *ck = NULL;
-    int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("map", dir, args, cfg, resume, &ck);
-    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck, 0)) != 0) sd_checkpoint_close(ck, err, sizeof err);
-    if (ckrc) {
-        free(cfg);
-        sd_config_free(c);
-        return ckrc;
-    }
-    unsigned char *done = NULL;
-    sd_map_point *done_pts = NULL;
-    size_t resumed = 0;
-    int lrc = sd_checkpoint_map_points(ck, total, &done, &done_pts, &resumed, err, sizeof err);
-    if (lrc) {
-        cli_error(lrc == SD_CKPT_MISMATCH ? "map: --resume: %s (run without --resume to start afresh)" : "map: %s",
-                  err);
-        sd_checkpoint_close(ck, err, sizeof err);
-        free(cfg);
-        sd_config_free(c);
-        return lrc == SD_CKPT_MISMATCH ? EXIT_USAGE : EXIT_FAILURE_IO;
-    }
-    cli_checkpoint_hooks hk = {.ck = ck};
-    mo.resume_done = resumed ? done : NULL;
-    mo.resume_points = done_pts;
+    /* Checkpoint, --resume and MPI: the shared skeleton (job.c). */
+    map_job mj = {.c = c, .o = &mo};
+    cli_job job = {.cmd = "map", .unit = "points", .dir = dir, .args = args, .cfg = cfg, .resume = resume,
+                   .quiet = o.quiet, .items = (size_t)mo.x.points * (size_t)mo.y.points, .dist = d};
+    job.total = job.items;
     mo.on_point = cli_checkpoint_map_point;
     mo.should_stop = cli_checkpoint_should_stop;
-    mo.hook_ctx = &hk;
-    mo.source = cli_dist_source(d, total, done);
-
-    cli_stop_signals_install();
-    cli_run_progress mp = {.d = d, .resumed = resumed, .total = total};
-    cli_progress_init(&mp.bar, "map", o.quiet);
+    mo.hook_ctx = &job.hooks;
     mo.on_progress = cli_run_progress_update;
-    mo.ctx = &mp;
-    sd_map_result *r = NULL;
-    int mrc = sd_map_run(c, &mo, &r, err, sizeof err);
-    size_t stored = 0;
-    char derr[512];
-    int dstop = cli_dist_end(d, mrc == SD_MAP_STOPPED || cli_stop_signal(), &hk.ck, &stored, cli_run_progress_tick, &mp,
-                             derr, sizeof derr);
-    if (cli_dist_active(d) && !cli_dist_worker(d)) {
-        /* Every rank is done: take the result from the checkpoint, which
-         * now holds every point, exactly as a serial --resume would
-         * (dist.h). Only a failing point is computed again. */
-        hk.written = stored;
-        if (derr[0]) {
-            hk.failed = 1;
-            snprintf(hk.err, sizeof hk.err, "%s", derr);
-        }
-        sd_map_result_free(r);
-        r = NULL;
-        free(done);
-        free(done_pts);
-        size_t all = 0;
-        done = NULL;
-        done_pts = NULL;
-        mrc = SD_MAP_STOPPED;
-        if (!dstop && !sd_checkpoint_map_points(hk.ck, total, &done, &done_pts, &all, err, sizeof err)) {
-            mo.resume_done = done;
-            mo.resume_points = done_pts;
-            mo.source = NULL;
-            mo.threads = 1;
-            mrc = sd_map_run(c, &mo, &r, err, sizeof err);
-        }
-    }
-    cli_progress_done(&mp.bar);
-    free(done);
-    free(done_pts);
-    mo.resume_done = NULL;
-    mo.resume_points = NULL;
-    if (cli_dist_worker(d)) {
-        sd_checkpoint_close(hk.ck, err, sizeof err);
-        cli_stop_signals_restore();
+    mo.ctx = &job.progress;
+    int jrc = cli_job_run(&job, &map_job_ops, &mj);
+    sd_map_result *r = mj.r;
+    int mrc = mj.rc;
+    mj.r = NULL;
+    map_job_discard(&mj);
+    if (jrc) {
         sd_map_result_free(r);
         free(cfg);
         sd_config_free(c);
-        return EXIT_OK; /* the status is rank 0's (cli_dist_finish) */
-    }
-    if (mrc == SD_MAP_STOPPED || cli_stop_signal() || dstop) {
-        /* Ctrl-C, kill or a checkpoint write error: no final files; the
-         * checkpoint keeps every finished point. */
-        cli_stop_signals_restore();
-        int ret = cli_checkpoint_stopped("map", dir, &hk, resumed + hk.written, total, "points");
-        sd_map_result_free(r);
-        free(cfg);
-        sd_config_free(c);
-        return ret;
+        return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
     }
     if (!r) {
-        cli_stop_signals_restore();
-        cli_error("map: %s", err);
-        cli_checkpoint_finish("map", dir, &hk, 0);
+        cli_error("map: %s", mj.err);
+        cli_job_finish(&job, 0);
         free(cfg);
         sd_config_free(c);
         return mrc == SD_MAP_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
@@ -307,10 +289,7 @@ int cmd_map(int argc, char **argv, cli_dist *d)
         werr = sd_outfile_commit(f, err, sizeof err);
     }
     if (!werr && sd_h5_write_map(dir, r, mo.x.key, mo.y.key, args, cfg, mo.tle, err, sizeof err)) werr = 1;
-    /* The checkpoint goes only after the final files are committed; a
-     * signal while they were written is ignored (they are finished). */
-    int frc = cli_checkpoint_finish("map", dir, &hk, !werr);
-    cli_stop_signals_restore();
+    int frc = cli_job_finish(&job, !werr);
     if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
     if (werr) {
         cli_error("map: %s", err);
@@ -318,12 +297,10 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     } else if (frc && rc == EXIT_OK) {
         rc = frc;
     } else if (!o.quiet) {
-        char from_ck[64] = "";
-        if (resumed) snprintf(from_ck, sizeof from_ck, " (%zu points from the checkpoint)", resumed);
-        char ranks[256];
-        cli_dist_describe(d, "points", ranks, sizeof ranks);
-        printf("spurdyn %s map: %s (%zu of %zu points, %zu x %zu)%s -> %s/%s\n", SPURDYN_VERSION,
-               mrc == SD_MAP_OK ? "complete" : "INCOMPLETE", r->npoints, r->total, r->nx, r->ny, ranks, dir, from_ck);
+        char tail[400];
+        cli_job_describe(&job, tail, sizeof tail);
+        printf("spurdyn %s map: %s (%zu of %zu points, %zu x %zu)%s\n", SPURDYN_VERSION,
+               mrc == SD_MAP_OK ? "complete" : "INCOMPLETE", r->npoints, r->total, r->nx, r->ny, tail);
     }
     sd_map_result_free(r);
     free(cfg);

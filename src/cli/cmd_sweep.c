@@ -73,6 +73,50 @@ static int parse_long(const char *s, long *v)
     return end != s && *end == '\0' && errno == 0;
 }
 
+/* The sweep's side of the run skeleton (cli.h: cli_job_ops). */
+typedef struct {
+    const sd_config *c;
+    sd_sweep_options *o;
+    sd_sweep_result *done;
+    sd_sweep_result *r;
+    int rc;
+    char err[1024];
+} sweep_job;
+
+static void sweep_job_discard(void *ctx)
+{
+    sweep_job *w = ctx;
+    sd_sweep_result_free(w->r);
+    sd_sweep_result_free(w->done);
+    w->r = w->done = NULL;
+    w->o->resume = NULL;
+}
+
+static int sweep_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, const unsigned char **done)
+{
+    sweep_job *w = ctx;
+    sweep_job_discard(w);
+    if (sd_checkpoint_sweep_rows(ck, &w->done, w->err, sizeof w->err)) {
+        cli_error("sweep: --resume: %s (run without --resume to start afresh)", w->err);
+        return EXIT_USAGE;
+    }
+    w->o->resume = w->done;
+    *resumed = w->done ? w->done->nrows : 0;
+    *done = NULL; /* a segment is handed out even when resumed: it continues from its last value */
+    return 0;
+}
+
+static int sweep_job_run(void *ctx, const sd_work_source *src, int threads)
+{
+    sweep_job *w = ctx;
+    w->o->source = src;
+    if (threads) w->o->threads = threads;
+    w->rc = sd_sweep_run(w->c, w->o, &w->r, w->err, sizeof w->err);
+    return w->rc == SD_SWEEP_STOPPED;
+}
+
+static const cli_job_ops sweep_job_ops = {sweep_job_load, sweep_job_run, sweep_job_discard};
+
 static const char *impact_name(int i) { return i ? "on" : "off"; }
 static const char *direction_name(int d) { return d == SD_SWEEP_DOWN ? "down" : "up"; }
 
@@ -198,93 +242,33 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
              impact ? impact : "as-configured", so.tle ? " --tle" : "");
     char *cfg = sd_config_text(c, 0);
 
-    /* The checkpoint DIR/.checkpoint: every finished value, for --resume
-     * (spurdyn/checkpoint.h; its identity is the version, args and cfg). */
-    sd_checkpoint *ck = NULL;
-    int ckrc = cli_dist_worker(d) ? 0 : cli_checkpoint_open("sweep", dir, args, cfg, resume, &ck);
-    if (!ckrc && (ckrc = cli_dist_start(d, cfg, &ck, 1)) != 0) sd_checkpoint_close(ck, err, sizeof err);
-    if (ckrc) {
-        free(cfg);
-        sd_config_free(c);
-        return ckrc;
-    }
-    sd_sweep_result *done = NULL;
-    if (sd_checkpoint_sweep_rows(ck, &done, err, sizeof err)) {
-        cli_error("sweep: --resume: %s (run without --resume to start afresh)", err);
-        sd_checkpoint_close(ck, err, sizeof err);
-        free(cfg);
-        sd_config_free(c);
-        return EXIT_USAGE;
-    }
-    cli_checkpoint_hooks hk = {.ck = ck};
-    so.resume = done;
-    so.on_value = cli_checkpoint_sweep_value;
-    so.should_stop = cli_checkpoint_should_stop;
-    so.hook_ctx = &hk;
-    size_t resumed = done ? done->nrows : 0;
+    /* Checkpoint, --resume and MPI: the shared skeleton (job.c). In a
+     * distributed run the segments are the items handed out. */
     size_t nseg = (size_t)((so.directions & 1) + (so.directions >> 1)) *
                   (size_t)(so.impact ? (so.impact & 1) + (so.impact >> 1) : 1);
-
-    /* Distributed: the segments are the items handed out (dist.h). */
-    so.source = cli_dist_source(d, nseg, NULL);
-
-    cli_stop_signals_install();
-    cli_run_progress rp = {.d = d, .resumed = resumed, .total = nseg * (size_t)so.points};
-    cli_progress_init(&rp.bar, "sweep", o.quiet);
+    sweep_job sj = {.c = c, .o = &so};
+    cli_job job = {.cmd = "sweep", .unit = "values", .dir = dir, .args = args, .cfg = cfg, .resume = resume,
+                   .quiet = o.quiet, .share_records = 1, .items = nseg, .total = nseg * (size_t)so.points,
+                   .dist = d};
+    so.on_value = cli_checkpoint_sweep_value;
+    so.should_stop = cli_checkpoint_should_stop;
+    so.hook_ctx = &job.hooks;
     so.on_progress = cli_run_progress_update;
-    so.ctx = &rp;
-    sd_sweep_result *r = NULL;
-    int src = sd_sweep_run(c, &so, &r, err, sizeof err);
-    size_t stored = 0;
-    char derr[512];
-    int dstop = cli_dist_end(d, src == SD_SWEEP_STOPPED || cli_stop_signal(), &hk.ck, &stored,
-                             cli_run_progress_tick, &rp, derr, sizeof derr);
-    if (cli_dist_active(d) && !cli_dist_worker(d)) {
-        /* Every rank is done: the result comes from the checkpoint, which
-         * now holds every value, exactly as a serial --resume would
-         * (dist.h); only a failing value is computed again. */
-        hk.written = stored;
-        if (derr[0]) {
-            hk.failed = 1;
-            snprintf(hk.err, sizeof hk.err, "%s", derr);
-        }
-        sd_sweep_result_free(r);
-        sd_sweep_result_free(done);
-        r = done = NULL;
-        src = SD_SWEEP_STOPPED;
-        if (!dstop && !sd_checkpoint_sweep_rows(hk.ck, &done, err, sizeof err)) {
-            so.resume = done;
-            so.source = NULL;
-            so.threads = 1;
-            src = sd_sweep_run(c, &so, &r, err, sizeof err);
-        }
-    }
-    cli_progress_done(&rp.bar);
-    sd_sweep_result_free(done);
-    so.resume = done = NULL;
-    if (cli_dist_worker(d)) {
-        sd_checkpoint_close(hk.ck, err, sizeof err);
-        cli_stop_signals_restore();
+    so.ctx = &job.progress;
+    int jrc = cli_job_run(&job, &sweep_job_ops, &sj);
+    sd_sweep_result *r = sj.r;
+    int src = sj.rc;
+    sj.r = NULL;
+    sweep_job_discard(&sj);
+    if (jrc) {
         sd_sweep_result_free(r);
         free(cfg);
         sd_config_free(c);
-        return EXIT_OK; /* the status is rank 0's (cli_dist_finish) */
-    }
-    if (src == SD_SWEEP_STOPPED || cli_stop_signal() || dstop) {
-        /* Ctrl-C, kill or a checkpoint write error: no final files; the
-         * checkpoint keeps every finished value. */
-        cli_stop_signals_restore();
-        int ret = cli_checkpoint_stopped("sweep", dir, &hk, resumed + hk.written, nseg * (size_t)so.points,
-                                         "values");
-        sd_sweep_result_free(r);
-        free(cfg);
-        sd_config_free(c);
-        return ret;
+        return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
     }
     if (!r) {
-        cli_stop_signals_restore();
-        cli_error("sweep: %s", err);
-        cli_checkpoint_finish("sweep", dir, &hk, 0);
+        cli_error("sweep: %s", sj.err);
+        cli_job_finish(&job, 0);
         free(cfg);
         sd_config_free(c);
         return src == SD_SWEEP_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
@@ -321,24 +305,18 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     /* HDF5 copy of the tables and the figures (spurdyn/h5out.h, plot.h) */
     if (!werr && sd_h5_write_sweep(dir, r, param, NULL, args, cfg, err, sizeof err)) werr = 1;
     if (!werr && want_plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
-    /* The final files are in place (or failed): the checkpoint goes only
-     * after they are committed. A signal while they were written is
-     * ignored: they are finished. */
-    int frc = cli_checkpoint_finish("sweep", dir, &hk, !werr);
-    cli_stop_signals_restore();
+    int frc = cli_job_finish(&job, !werr);
     if (werr) {
         cli_error("sweep: %s", err);
         if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
     } else if (frc && rc == EXIT_OK) {
         rc = frc;
     } else if (!o.quiet) {
-        char from_ck[64] = "";
-        if (resumed) snprintf(from_ck, sizeof from_ck, " (%zu values from the checkpoint)", resumed);
-        char ranks[256];
-        cli_dist_describe(d, "values", ranks, sizeof ranks);
-        printf("spurdyn %s sweep: %s (%zu of %zu values, %zu segment%s, %zu Poincare points)%s -> %s/%s\n",
+        char tail[400];
+        cli_job_describe(&job, tail, sizeof tail);
+        printf("spurdyn %s sweep: %s (%zu of %zu values, %zu segment%s, %zu Poincare points)%s\n",
                SPURDYN_VERSION, src == SD_SWEEP_OK ? "complete" : "INCOMPLETE", r->nrows, r->values_total,
-               r->segments, r->segments == 1 ? "" : "s", r->npoincare, ranks, dir, from_ck);
+               r->segments, r->segments == 1 ? "" : "s", r->npoincare, tail);
     }
     sd_sweep_result_free(r);
     free(cfg);

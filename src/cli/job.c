@@ -1,0 +1,92 @@
+/* job.c — the skeleton that `spurdyn sweep`, `map` and `basins` share
+ * around their analysis (cli.h: cli_job): open (or resume) the checkpoint,
+ * start a distributed run (dist.h), run, collect the other ranks' items
+ * and assemble the result from the checkpoint, or report an interrupted
+ * run; afterwards remove the checkpoint once the final files are
+ * committed. The commands keep only what differs: their options, how they
+ * load the checkpoint's records into their analysis, and their files. */
+#include <stdio.h>
+
+#include "cli.h"
+#include "dist.h"
+
+int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
+{
+    cli_dist *d = j->dist;
+    sd_checkpoint *ck = NULL;
+    char err[1024];
+    int rc = cli_dist_worker(d) ? 0 : cli_checkpoint_open(j->cmd, j->dir, j->args, j->cfg, j->resume, &ck);
+    if (!rc && (rc = cli_dist_start(d, j->cfg, &ck, j->share_records)) != 0) sd_checkpoint_close(ck, err, sizeof err);
+    if (rc) return rc;
+    j->hooks = (cli_checkpoint_hooks){.ck = ck};
+    const unsigned char *done = NULL;
+    if ((rc = ops->load(ctx, ck, &j->resumed, &done)) != 0) {
+        sd_checkpoint_close(ck, err, sizeof err);
+        j->hooks.ck = NULL;
+        return rc;
+    }
+    const sd_work_source *src = cli_dist_source(d, j->items, done);
+
+    cli_stop_signals_install();
+    j->progress = (cli_run_progress){.d = d, .resumed = j->resumed, .total = j->total};
+    cli_progress_init(&j->progress.bar, j->cmd, j->quiet);
+    int stopped = ops->run(ctx, src, 0);
+    size_t stored = 0;
+    char derr[512];
+    int dstop = cli_dist_end(d, stopped || cli_stop_signal(), &j->hooks.ck, &stored, cli_run_progress_tick,
+                             &j->progress, derr, sizeof derr);
+    if (cli_dist_active(d) && !cli_dist_worker(d)) {
+        /* Every rank is done: the checkpoint now holds every item, and the
+         * result is taken from it exactly as a serial --resume would take
+         * it (dist.h); only a failing item is computed again. */
+        j->hooks.written = stored;
+        if (derr[0]) {
+            j->hooks.failed = 1;
+            snprintf(j->hooks.err, sizeof j->hooks.err, "%s", derr);
+        }
+        ops->discard(ctx);
+        stopped = 1;
+        size_t all = 0;
+        if (!dstop) {
+            if ((rc = ops->load(ctx, j->hooks.ck, &all, &done)) != 0) {
+                cli_progress_done(&j->progress.bar);
+                cli_stop_signals_restore();
+                sd_checkpoint_close(j->hooks.ck, err, sizeof err);
+                j->hooks.ck = NULL;
+                return rc;
+            }
+            stopped = ops->run(ctx, NULL, 1);
+        }
+    }
+    cli_progress_done(&j->progress.bar);
+    if (cli_dist_worker(d)) {
+        cli_stop_signals_restore();
+        sd_checkpoint_close(j->hooks.ck, err, sizeof err);
+        j->hooks.ck = NULL;
+        return CLI_JOB_WORKER;
+    }
+    if (stopped || dstop || cli_stop_signal()) {
+        /* Ctrl-C, kill or a checkpoint write error: no final files; the
+         * checkpoint keeps every finished item. */
+        cli_stop_signals_restore();
+        return cli_checkpoint_stopped(j->cmd, j->dir, &j->hooks, j->resumed + j->hooks.written, j->total, j->unit);
+    }
+    return 0;
+}
+
+int cli_job_finish(cli_job *j, int committed)
+{
+    /* The checkpoint goes only after the final files are committed; a
+     * signal while they were written is ignored (they are finished). */
+    int rc = cli_checkpoint_finish(j->cmd, j->dir, &j->hooks, committed);
+    cli_stop_signals_restore();
+    return rc;
+}
+
+void cli_job_describe(const cli_job *j, char *buf, size_t n)
+{
+    char from_ck[80] = "", ranks[256];
+    if (j->resumed) snprintf(from_ck, sizeof from_ck, " (%zu %s from the checkpoint)", j->resumed, j->unit);
+    cli_dist_describe(j->dist, j->unit, ranks, sizeof ranks);
+    snprintf(buf, n, "%s -> %s/%s", ranks, j->dir, from_ck);
+}
