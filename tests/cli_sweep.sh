@@ -60,7 +60,7 @@ else
 fi
 
 h=$(header "$T/a/sweep.csv")
-if [ "$h" = "value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,disengaged_fraction,back_contact" ]; then
+if [ "$h" = "value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,disengaged_fraction,back_contact,tle_error,motion" ]; then
   ok "sweep.csv header"
 else
   bad "sweep.csv header" "$h"
@@ -86,8 +86,10 @@ for f in sweep.csv bifurcation.csv; do
   if grep -q -- '--threads' "$T/a/$f"; then bad "$f: --threads is not in the provenance"; else ok "$f: --threads is not in the provenance"; fi
 done
 shape=$(grep -v '^#' "$T/a/sweep.csv" | tail -n +2 | awk -F, '
-  NF != 11 { print "fields " NF; exit }
+  NF != 13 { print "fields " NF; exit }
   $5 != "" { print "tle not empty: " $5; exit }
+  $12 != "" { print "tle_error not empty: " $12; exit }
+  ($4 > 0 && $13 != "periodic") || ($4 == 0 && $13 != "unresolved") { print "motion " $13 " with period " $4; exit }
   $2 != "up" && $2 != "down" { print "direction " $2; exit }
   $3 != "on" && $3 != "off" { print "impact " $3; exit }
   $11 != 0 && $11 != 1 { print "back_contact " $11; exit }
@@ -95,7 +97,7 @@ shape=$(grep -v '^#' "$T/a/sweep.csv" | tail -n +2 | awk -F, '
   { order = order $2 "/" $3 ":" $1 " " }
   END { print order }')
 want="up/on:1 up/on:1.2 up/on:1.4 up/on:1.6 down/on:1.6 down/on:1.4 down/on:1.2 down/on:1 up/off:1 up/off:1.2 up/off:1.4 up/off:1.6 down/off:1.6 down/off:1.4 down/off:1.2 down/off:1 "
-if [ "$shape" = "$want" ]; then ok "sweep.csv: 11 fields, tle empty, rows in the fixed order"; else bad "sweep.csv fields and order" "$shape"; fi
+if [ "$shape" = "$want" ]; then ok "sweep.csv: 13 fields, tle and tle_error empty, motion periodic where a period was found (else unresolved), rows in the fixed order"; else bad "sweep.csv fields and order" "$shape"; fi
 
 # ----- determinism over thread counts ---------------------------------------
 "$B" "${SWEEP[@]}" --threads 2 -o "$T/b" -q; rc=$?

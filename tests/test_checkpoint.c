@@ -160,12 +160,12 @@ static int same_sweep(const sd_sweep_result *a, const sd_sweep_result *b)
     for (size_t i = 0; i < a->nrows; ++i) {
         const sd_sweep_row *p = &a->rows[i], *q = &b->rows[i];
         const double dp[] = {p->value, p->tle, p->x_min, p->x_max, p->x_rms, p->F_max, p->disengaged_fraction,
-                             p->x_end, p->v_end};
+                             p->x_end, p->v_end, p->tle_error};
         const double dq[] = {q->value, q->tle, q->x_min, q->x_max, q->x_rms, q->F_max, q->disengaged_fraction,
-                             q->x_end, q->v_end};
-        if (!same_bits(dp, dq, 9) || p->direction != q->direction || p->impact != q->impact ||
+                             q->x_end, q->v_end, q->tle_error};
+        if (!same_bits(dp, dq, 10) || p->direction != q->direction || p->impact != q->impact ||
             p->period != q->period || p->back_contact != q->back_contact || p->poincare_first != q->poincare_first ||
-            p->poincare_count != q->poincare_count)
+            p->poincare_count != q->poincare_count || p->motion != q->motion)
             return 0;
     }
     return same_bits(a->poincare, b->poincare, 2 * a->npoincare);
@@ -266,10 +266,12 @@ static int same_map(const sd_map_result *a, const sd_map_result *b)
     if (a->npoints != b->npoints || a->status != b->status || strcmp(a->fault, b->fault)) return 0;
     for (size_t i = 0; i < a->npoints; ++i) {
         const sd_map_point *p = &a->points[i], *q = &b->points[i];
-        const double dp[] = {p->x_value, p->y_value, p->tle, p->x_min, p->x_max, p->disengaged_fraction};
-        const double dq[] = {q->x_value, q->y_value, q->tle, q->x_min, q->x_max, q->disengaged_fraction};
-        if (!same_bits(dp, dq, 6) || p->period != q->period || p->back_contact != q->back_contact ||
-            p->impact != q->impact)
+        const double dp[] = {p->x_value, p->y_value, p->tle, p->x_min, p->x_max, p->disengaged_fraction,
+                             p->tle_error};
+        const double dq[] = {q->x_value, q->y_value, q->tle, q->x_min, q->x_max, q->disengaged_fraction,
+                             q->tle_error};
+        if (!same_bits(dp, dq, 7) || p->period != q->period || p->back_contact != q->back_contact ||
+            p->impact != q->impact || p->motion != q->motion)
             return 0;
     }
     return 1;

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "spurdyn/classify.h"
 #include "spurdyn/map.h"
 #include "spurdyn/schema.h"
 #include "spurdyn/solver.h"
@@ -42,7 +43,7 @@ static int same_map(const sd_map_result *a, const sd_map_result *b)
         if (!same_double(p->x_value, q->x_value) || !same_double(p->y_value, q->y_value) || p->period != q->period ||
             !same_double(p->tle, q->tle) || !same_double(p->x_min, q->x_min) || !same_double(p->x_max, q->x_max) ||
             !same_double(p->disengaged_fraction, q->disengaged_fraction) || p->back_contact != q->back_contact ||
-            p->impact != q->impact)
+            p->impact != q->impact || !same_double(p->tle_error, q->tle_error) || p->motion != q->motion)
             return 0;
     }
     return 1;
@@ -88,6 +89,59 @@ static void test_pool(void)
     for (int i = 0; i < 40; ++i) atomic_init(&pc.runs[i], 0);
     CHECK(sd_map_parallel(9, 3, item, &pc, NULL, NULL, &status, err, sizeof err) == 9 && status == 0 && !err[0],
           "pool: no failure returns n, status 0, empty message");
+}
+
+/* A source handing out every third index, as another process's share
+ * would look (spurdyn/map.h: sd_work_source); stops after a failure. */
+typedef struct {
+    size_t next, n;
+    int failures;
+    size_t failed_index;
+} third_source;
+
+static int third_claim(void *ctx, size_t *i)
+{
+    third_source *s = ctx;
+    if (s->failures || s->next >= s->n) return 0;
+    *i = s->next;
+    s->next += 3;
+    return 1;
+}
+
+static void third_failed(void *ctx, size_t i)
+{
+    third_source *s = ctx;
+    s->failures++;
+    s->failed_index = i;
+}
+
+static void test_pool_source(void)
+{
+    for (int t = 1; t <= 3; ++t) {
+        pool_ctx pc;
+        for (int i = 0; i < 40; ++i) atomic_init(&pc.runs[i], 0);
+        third_source ts = {0, 40, 0, 0};
+        sd_work_source src = {third_claim, third_failed, &ts};
+        int status = 0;
+        char err[64];
+        sd_map_parallel_from(&src, 40, t, item, &pc, NULL, NULL, &status, err, sizeof err);
+        /* Indices 0, 3, 6, 9 (fails: -7) are handed out and run once; other
+         * workers may have claimed and run a few later multiples of 3
+         * before the failure reached the source (at most once each, and
+         * then a leading run 12, 15, ...); nothing else runs. */
+        int ok = 1, gap = 0;
+        for (int i = 0; i < 40; ++i) {
+            int r = atomic_load(&pc.runs[i]);
+            int good = i % 3 ? r == 0 : i <= 9 ? r == 1 : r <= 1 && !(gap && r);
+            if (i % 3 == 0 && i > 9 && r == 0) gap = 1;
+            if (!good) {
+                fprintf(stderr, "  threads %d: index %d ran %d times\n", t, i, r);
+                ok = 0;
+            }
+        }
+        CHECK(ok, "pool with a source: only the source's indices run, each once, in order up to the failure");
+        CHECK(ts.failures == 1 && ts.failed_index == 9 && status == -7, "pool with a source: failed() told of item 9");
+    }
 }
 
 /* ----- arguments ---------------------------------------------------------- */
@@ -246,13 +300,15 @@ static void test_linear_region(void)
         for (size_t i = 0; i < r->npoints; ++i) {
             const sd_map_point *p = &r->points[i];
             int good = p->period == 1 && p->disengaged_fraction == 0.0 && !p->back_contact && p->x_min > 1.0 &&
-                       p->tle < 0.0 && p->impact == 0;
+                       p->tle < 0.0 && p->impact == 0 && p->motion == SD_MOTION_PERIODIC && p->tle_error > 0.0 &&
+                       p->tle_error < 0.1 * -p->tle;
             if (!good)
                 fprintf(stderr, "  omega %g load %g: period %d disengaged %g back %d x_min %g tle %g\n", p->x_value,
                         p->y_value, p->period, p->disengaged_fraction, p->back_contact, p->x_min, p->tle);
             ok &= good;
         }
-        CHECK(r->npoints == 20 && ok, "period 1, permanent contact, negative TLE everywhere");
+        CHECK(r->npoints == 20 && ok,
+              "period 1, permanent contact, negative TLE (error < 10 %) everywhere, classified periodic");
     }
     sd_map_result_free(r);
     sd_config_free(c);
@@ -300,10 +356,41 @@ static void test_faults(void)
     sd_config_free(c);
 }
 
+static void test_chaotic_point(void)
+{
+    /* Fig. 8(a)'s pair (zeta 0.2, epsilon 0.15, D 1, impact with the
+     * paper's Hertz variant) at omega = 1.55, Fbar = 0.1: no period up to
+     * 64 and a TLE far above its error; omega = 1.6 next to it is period 2
+     * with a negative TLE. The classification must follow both. */
+    static const char *const sets[] = {"model.damping=0.2", "model.ste=0.15", "model.backlash=1",
+                                       "impact.hertz=paper", "solver.transient=500", "solver.periods=200", NULL};
+    sd_config *c = config(sets);
+    sd_map_options o = sd_map_options_default();
+    o.x = (sd_map_axis){"model.omega", 1.55, 1.6, 2};
+    o.y = (sd_map_axis){"model.load", 0.1, 0.1, 1};
+    o.tle = 1;
+    sd_map_result *r = NULL;
+    char err[512];
+    CHECK(sd_map_run(c, &o, &r, err, sizeof err) == SD_MAP_OK && r && r->npoints == 2, "fig. 8a neighbourhood map runs");
+    if (r && r->npoints == 2) {
+        const sd_map_point *a = &r->points[0], *b = &r->points[1];
+        fprintf(stderr, "  omega 1.55: period %d TLE %.4f +- %.4f %s; 1.6: period %d TLE %.4f %s\n", a->period, a->tle,
+                a->tle_error, sd_motion_name((sd_motion)a->motion), b->period, b->tle,
+                sd_motion_name((sd_motion)b->motion));
+        CHECK(a->period == 0 && a->tle > 3.0 * a->tle_error && a->tle > 0.01 && a->motion == SD_MOTION_CHAOTIC,
+              "omega 1.55: no period, TLE > 3 sigma and > 0.01, classified chaotic");
+        CHECK(b->period == 2 && b->tle < 0.0 && b->motion == SD_MOTION_PERIODIC, "omega 1.6: period 2, periodic");
+    }
+    sd_map_result_free(r);
+    sd_config_free(c);
+}
+
 int main(void)
 {
     main_thread = pthread_self();
     test_pool();
+    test_pool_source();
+    test_chaotic_point();
     test_arguments();
     test_threads_and_grid();
     test_linear_region();

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "spurdyn/classify.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
 #include "spurdyn/simulate.h"
@@ -39,7 +40,8 @@ static int same_row(const sd_sweep_row *a, const sd_sweep_row *b)
            same_double(a->x_max, b->x_max) && same_double(a->x_rms, b->x_rms) && same_double(a->F_max, b->F_max) &&
            same_double(a->disengaged_fraction, b->disengaged_fraction) && a->back_contact == b->back_contact &&
            same_double(a->x_end, b->x_end) && same_double(a->v_end, b->v_end) &&
-           a->poincare_first == b->poincare_first && a->poincare_count == b->poincare_count;
+           a->poincare_first == b->poincare_first && a->poincare_count == b->poincare_count &&
+           same_double(a->tle_error, b->tle_error) && a->motion == b->motion;
 }
 
 static int same_result(const sd_sweep_result *a, const sd_sweep_result *b)
@@ -195,11 +197,15 @@ static void test_threads(void)
         long idx = dir[s] == SD_SWEEP_UP ? (long)k : 3 - (long)k;
         if (w->direction != dir[s] || w->impact != imp[s] || w->value != sd_sweep_value(1.0, 1.6, 4, idx))
             order_ok = 0;
-        if (w->poincare_first != next || w->poincare_count != 21 || !isnan(w->tle)) shape_ok = 0;
+        if (w->poincare_first != next || w->poincare_count != 21 || !isnan(w->tle) || !isnan(w->tle_error))
+            shape_ok = 0;
+        /* without a TLE the class rests on the period alone (spurdyn/classify.h) */
+        if (w->motion != (w->period > 0 ? SD_MOTION_PERIODIC : SD_MOTION_UNRESOLVED)) shape_ok = 0;
         next += w->poincare_count;
     }
     CHECK(order_ok, "rows: impact on before off, up before down, values in visiting order");
-    CHECK(shape_ok, "rows: contiguous Poincare ranges, tle NaN when not requested");
+    CHECK(shape_ok, "rows: contiguous Poincare ranges, tle and its error NaN when not requested, motion periodic "
+                    "exactly where a period was found, else unresolved");
     for (int k = 0; k < 3; ++k) sd_sweep_result_free(r[k]);
     sd_config_free(c);
 }

@@ -168,6 +168,8 @@ typedef struct sd_map_point_ {
     double x_value, y_value;
     int period;                  /* detected period (mesh periods), 0: none up to output.max_period */
     double tle;                  /* NaN when not requested */
+    double tle_error;            /* its standard error; NaN without TLE */
+    int motion;                  /* sd_motion (spurdyn/classify.h) from period, TLE and Poincaré points */
     double x_min, x_max;         /* over the recorded window */
     double disengaged_fraction;  /* time fraction in the disengaged state */
     int back_contact;            /* 1: x reached -D */

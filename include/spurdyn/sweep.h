@@ -138,6 +138,9 @@ typedef struct sd_sweep_row_ {
     int impact;                  /* impact.enabled of the run: 0 or 1 */
     int period;                  /* detected period (mesh periods), 0: none up to output.max_period */
     double tle;                  /* top Lyapunov exponent; NaN when not requested */
+    double tle_error;            /* its standard error (spurdyn/lyapunov.h top_error); NaN without TLE */
+    int motion;                  /* sd_motion (spurdyn/classify.h, default options) from period, TLE and the
+                                  * row's Poincaré points: without TLE periodic or unresolved */
     double x_min, x_max, x_rms;  /* over the recorded window */
     double F_max;                /* largest dynamic mesh force */
     double disengaged_fraction;  /* time fraction in the disengaged state */

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "spurdyn/classify.h"
 #include "spurdyn/lyapunov.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
@@ -418,16 +419,42 @@ static int stop_requested(map_ctx *mc)
     return stop;
 }
 
+/* Per point: the progress share and the recorded section points (for the
+ * motion class, spurdyn/classify.h). */
 typedef struct {
     sd_map_pool *pool;
     int worker;
     double weight;
+    double *pts;
+    size_t n, cap;
+    int nomem;
 } point_progress;
 
 static void sim_progress(void *ctx, double f)
 {
     point_progress *pp = ctx;
     sd_map_partial(pp->pool, pp->worker, pp->weight * f);
+}
+
+static int sim_poincare(void *ctx, long n, double tau, const double *y)
+{
+    point_progress *pp = ctx;
+    (void)n;
+    (void)tau;
+    if (pp->n == pp->cap) {
+        size_t cap = pp->cap ? 2 * pp->cap : 256;
+        double *q = realloc(pp->pts, 2 * cap * sizeof *q);
+        if (!q) {
+            pp->nomem = 1;
+            return 1;
+        }
+        pp->pts = q;
+        pp->cap = cap;
+    }
+    pp->pts[2 * pp->n] = y[0];
+    pp->pts[2 * pp->n + 1] = y[1];
+    pp->n++;
+    return 0;
 }
 
 static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *err, size_t errlen)
@@ -468,17 +495,24 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
     sd_sim_options so = sd_sim_options_from_config(cfg, m);
     if (so.samples_per_period <= 0) so.samples_per_period = 64;
     so.spectrum_periods = 0;
-    point_progress pp = {pool, worker, o->tle ? 0.5 : 1.0};
-    sd_sim_sink sink = {.on_progress = sim_progress, .ctx = &pp};
+    point_progress pp = {pool, worker, o->tle ? 0.5 : 1.0, NULL, 0, 0, 0};
+    sd_sim_sink sink = {.on_poincare = sim_poincare, .on_progress = sim_progress, .ctx = &pp};
     sd_sim_summary sum;
     int rc = sd_simulate(m, &so, &sink, &sum);
+    if (rc != SD_OK && pp.nomem) {
+        snprintf(err, errlen, "%s: out of memory", where);
+        free(pp.pts);
+        sd_pair_free(p);
+        return SD_ERR_NOMEM;
+    }
     if (rc != SD_OK) {
+        free(pp.pts);
         snprintf(err, errlen, "%s: %s at tau = %.10g (x = %.10g, v = %.10g)", where, sd_status_string(rc),
                  sum.tau_end, sum.y_end[0], sum.y_end[1]);
         sd_pair_free(p);
         return rc;
     }
-    double tle = NAN;
+    double tle = NAN, tle_error = NAN;
     if (o->tle) {
         sd_lyap_options lo = sd_lyap_options_default();
         lo.transient_periods = 0;
@@ -489,11 +523,17 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
         int lrc = sd_gear_lyapunov(m, sum.y_end, &lo, &lr);
         if (lrc != SD_OK || lr.n < 1) {
             snprintf(err, errlen, "%s: TLE: %s", where, lrc != SD_OK ? sd_status_string(lrc) : "no exponent");
+            free(pp.pts);
             sd_pair_free(p);
             return lrc != SD_OK ? lrc : SD_ERR_BADARG;
         }
         tle = lr.exponent[0];
+        tle_error = lr.top_error;
     }
+    sd_classify_options co = sd_classify_options_default();
+    sd_classify_result cr;
+    sd_classify(sum.period, tle, tle_error, pp.pts, pp.n, 2, &co, &cr);
+    free(pp.pts);
     /* With a source the point is only reported, not kept (spurdyn/map.h). */
     sd_map_point local;
     sd_map_point *r = mc->points ? &mc->points[i] : &local;
@@ -501,6 +541,8 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
     r->y_value = yv;
     r->period = sum.period;
     r->tle = tle;
+    r->tle_error = tle_error;
+    r->motion = (int)cr.motion;
     r->x_min = sum.x_min;
     r->x_max = sum.x_max;
     r->disengaged_fraction = sum.time_fraction[SD_STATE_DISENGAGED];

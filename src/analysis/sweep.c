@@ -13,6 +13,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "spurdyn/classify.h"
 #include "spurdyn/lyapunov.h"
 #include "spurdyn/map.h"
 #include "spurdyn/pair.h"
@@ -293,7 +294,7 @@ static void run_segment(segment *s)
             sd_pair_free(p);
             return;
         }
-        double tle = NAN;
+        double tle = NAN, tle_error = NAN;
         if (o->tle) {
             sd_lyap_options lo = sd_lyap_options_default();
             lo.transient_periods = 0;
@@ -310,14 +311,20 @@ static void run_segment(segment *s)
                 return;
             }
             tle = lr.exponent[0];
+            tle_error = lr.top_error;
         }
         sd_pair_free(p);
+        sd_classify_options co = sd_classify_options_default();
+        sd_classify_result cr;
+        sd_classify(sum.period, tle, tle_error, s->pts + 2 * first, s->npts - first, 2, &co, &cr);
         sd_sweep_row *r = &s->rows[s->nrows++];
         r->value = val;
         r->direction = s->direction;
         r->impact = sd_config_get_bool(s->cfg, "impact.enabled");
         r->period = sum.period;
         r->tle = tle;
+        r->tle_error = tle_error;
+        r->motion = (int)cr.motion;
         r->x_min = sum.x_min;
         r->x_max = sum.x_max;
         r->x_rms = sum.x_rms;

@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "dist.h"
+#include "spurdyn/classify.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/map.h"
 #include "spurdyn/output.h"
@@ -29,12 +30,14 @@ static const char *help =
     "where attractors coexist a point shows the one reached from that state).\n"
     "  --tle        top Lyapunov exponent per point (solver.periods periods from the final state)\n"
     "  --impact     on/off overrides impact.enabled (default: as configured)\n"
-    "  --threads N  worker threads (default: number of cores); points are handed out\n"
-    "               dynamically, the output does not depend on N\n"
+    "  --threads N  worker threads (default: number of cores; 1 per rank under mpirun);\n"
+    "               points are handed out dynamically, the output does not depend on N\n"
+    "Under mpirun -np N the points are shared out over the ranks (docs/CLUSTER.md).\n"
     "Writes to DIR (default out/):\n"
-    "  map.csv      x_value,y_value,period,tle,x_min,x_max,disengaged_fraction,back_contact\n"
-    "               row-major, y outer (tle empty without --tle; period 0: none up to\n"
-    "               output.max_period; back_contact 1: x reached -D)\n"
+    "  map.csv      x_value,y_value,period,tle,x_min,x_max,disengaged_fraction,back_contact,\n"
+    "               tle_error,motion, row-major, y outer (tle and its standard error empty\n"
+    "               without --tle; period 0: none up to output.max_period; back_contact 1:\n"
+    "               x reached -D; motion: periodic, quasi-periodic, chaotic or unresolved)\n"
     "  config.ini   the full effective configuration\n"
     "  map.h5       HDF5 copy of map.csv (/rows) with units, the version and the\n"
     "               configuration as attributes\n"
@@ -147,14 +150,17 @@ static const cli_job_ops map_job_ops = {map_job_load, map_job_run, map_job_disca
 
 static void write_rows(FILE *f, const sd_map_result *r, int tle)
 {
-    fputs("x_value,y_value,period,tle,x_min,x_max,disengaged_fraction,back_contact\n", f);
+    fputs("x_value,y_value,period,tle,x_min,x_max,disengaged_fraction,back_contact,tle_error,motion\n", f);
     for (size_t i = 0; i < r->npoints; ++i) {
         const sd_map_point *p = &r->points[i];
-        char xb[40], yb[40], tb[40] = "";
-        if (tle) snprintf(tb, sizeof tb, "%.12g", p->tle);
-        fprintf(f, "%s,%s,%d,%s,%.12g,%.12g,%.12g,%d\n", sd_sweep_format(p->x_value, xb, sizeof xb),
+        char xb[40], yb[40], tb[40] = "", eb[40] = "";
+        if (tle) {
+            snprintf(tb, sizeof tb, "%.12g", p->tle);
+            snprintf(eb, sizeof eb, "%.3g", p->tle_error);
+        }
+        fprintf(f, "%s,%s,%d,%s,%.12g,%.12g,%.12g,%d,%s,%s\n", sd_sweep_format(p->x_value, xb, sizeof xb),
                 sd_sweep_format(p->y_value, yb, sizeof yb), p->period, tb, p->x_min, p->x_max,
-                p->disengaged_fraction, p->back_contact);
+                p->disengaged_fraction, p->back_contact, eb, sd_motion_name((sd_motion)p->motion));
     }
 }
 

@@ -10,6 +10,7 @@
 
 #include "cli.h"
 #include "dist.h"
+#include "spurdyn/classify.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/output.h"
 #include "spurdyn/plot.h"
@@ -28,13 +29,17 @@ static const char *help =
     "  --direction  up: A to B, down: B to A, both: two independent sweeps (default up)\n"
     "  --impact     on/off overrides impact.enabled, both runs each (default: as configured)\n"
     "  --tle        top Lyapunov exponent per value (solver.periods periods from the final state)\n"
-    "  --threads N  worker threads (default: number of cores); the (direction, impact)\n"
-    "               segments run in parallel, so at most 4 threads are used; the output\n"
-    "               does not depend on N\n"
+    "  --threads N  worker threads (default: number of cores; 1 per rank under mpirun);\n"
+    "               the (direction, impact) segments run in parallel, so at most 4\n"
+    "               threads (or MPI ranks, docs/CLUSTER.md) are used; the output does\n"
+    "               not depend on N\n"
     "Writes to DIR (default out/):\n"
     "  sweep.csv         value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,\n"
-    "                    disengaged_fraction,back_contact (tle empty without --tle;\n"
-    "                    period 0: none up to output.max_period; back_contact 1: x reached -D)\n"
+    "                    disengaged_fraction,back_contact,tle_error,motion (tle and its\n"
+    "                    standard error empty without --tle; period 0: none up to\n"
+    "                    output.max_period; back_contact 1: x reached -D; motion:\n"
+    "                    periodic, quasi-periodic, chaotic or unresolved, from the period,\n"
+    "                    the TLE against 3 standard errors and the Poincare set, docs/MODEL.md)\n"
     "  bifurcation.csv   value,direction,impact,x,v for every recorded Poincare point\n"
     "  config.ini        the full effective configuration\n"
     "  sweep.h5          HDF5 copy of both tables (/rows, /bifurcation) with units, the\n"
@@ -122,14 +127,19 @@ static const char *direction_name(int d) { return d == SD_SWEEP_DOWN ? "down" : 
 
 static void write_rows(FILE *f, const sd_sweep_result *r, int tle)
 {
-    fputs("value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,disengaged_fraction,back_contact\n", f);
+    fputs("value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,disengaged_fraction,back_contact,tle_error,"
+          "motion\n",
+          f);
     for (size_t i = 0; i < r->nrows; ++i) {
         const sd_sweep_row *w = &r->rows[i];
-        char vb[40], tb[40] = "";
-        if (tle) snprintf(tb, sizeof tb, "%.12g", w->tle);
-        fprintf(f, "%s,%s,%s,%d,%s,%.12g,%.12g,%.12g,%.12g,%.12g,%d\n", sd_sweep_format(w->value, vb, sizeof vb),
+        char vb[40], tb[40] = "", eb[40] = "";
+        if (tle) {
+            snprintf(tb, sizeof tb, "%.12g", w->tle);
+            snprintf(eb, sizeof eb, "%.3g", w->tle_error);
+        }
+        fprintf(f, "%s,%s,%s,%d,%s,%.12g,%.12g,%.12g,%.12g,%.12g,%d,%s,%s\n", sd_sweep_format(w->value, vb, sizeof vb),
                 direction_name(w->direction), impact_name(w->impact), w->period, tb, w->x_min, w->x_max, w->x_rms,
-                w->F_max, w->disengaged_fraction, w->back_contact);
+                w->F_max, w->disengaged_fraction, w->back_contact, eb, sd_motion_name((sd_motion)w->motion));
     }
 }
 

@@ -616,13 +616,14 @@ int sd_checkpoint_remove(const char *dir, char *err, size_t errlen)
 
 /* ----- sweeps ------------------------------------------------------------------ */
 
-enum { SW_NI = 8, SW_ND = 9 };
+enum { SW_NI = 9, SW_ND = 10 };
 
 int sd_checkpoint_put_sweep_row(sd_checkpoint *ck, size_t segment, size_t k, const sd_sweep_row *row,
                                 const double *pts, char *err, size_t errlen)
 {
     const long iv[SW_NI] = {TAG_SWEEP,   (long)segment,     (long)k,           row->direction,
-                            row->impact, row->period,       row->back_contact, (long)row->poincare_count};
+                            row->impact, row->period,       row->back_contact, (long)row->poincare_count,
+                            row->motion};
     size_t nd = SW_ND + 2 * row->poincare_count;
     double *dv = malloc(nd * sizeof *dv);
     if (!dv) {
@@ -630,7 +631,7 @@ int sd_checkpoint_put_sweep_row(sd_checkpoint *ck, size_t segment, size_t k, con
         return SD_CKPT_ERR_NOMEM;
     }
     const double head[SW_ND] = {row->value, row->tle,   row->x_min, row->x_max, row->x_rms,
-                                row->F_max, row->disengaged_fraction, row->x_end, row->v_end};
+                                row->F_max, row->disengaged_fraction, row->x_end, row->v_end, row->tle_error};
     memcpy(dv, head, sizeof head);
     if (row->poincare_count) memcpy(dv + SW_ND, pts, 2 * row->poincare_count * sizeof *pts);
     int rc = sd_checkpoint_append(ck, iv, SW_NI, dv, nd, err, errlen);
@@ -711,6 +712,8 @@ int sd_checkpoint_sweep_rows(const sd_checkpoint *ck, sd_sweep_result **out, cha
             .back_contact = (int)iv[6],
             .x_end = dv[7],
             .v_end = dv[8],
+            .tle_error = dv[9],
+            .motion = (int)iv[8],
             .poincare_first = r->npoincare,
             .poincare_count = (size_t)iv[7],
         };
@@ -731,12 +734,13 @@ nomem:
 
 /* ----- maps -------------------------------------------------------------------- */
 
-enum { MP_NI = 5, MP_ND = 6 };
+enum { MP_NI = 6, MP_ND = 7 };
 
 int sd_checkpoint_put_map_point(sd_checkpoint *ck, size_t index, const sd_map_point *p, char *err, size_t errlen)
 {
-    const long iv[MP_NI] = {TAG_MAP, (long)index, p->period, p->back_contact, p->impact};
-    const double dv[MP_ND] = {p->x_value, p->y_value, p->tle, p->x_min, p->x_max, p->disengaged_fraction};
+    const long iv[MP_NI] = {TAG_MAP, (long)index, p->period, p->back_contact, p->impact, p->motion};
+    const double dv[MP_ND] = {p->x_value, p->y_value, p->tle, p->x_min, p->x_max, p->disengaged_fraction,
+                              p->tle_error};
     return sd_checkpoint_append(ck, iv, MP_NI, dv, MP_ND, err, errlen);
 }
 
@@ -779,6 +783,8 @@ int sd_checkpoint_map_points(const sd_checkpoint *ck, size_t total, unsigned cha
             .disengaged_fraction = dv[5],
             .back_contact = (int)iv[3],
             .impact = (int)iv[4],
+            .tle_error = dv[6],
+            .motion = (int)iv[5],
         };
         ++*ndone;
     }

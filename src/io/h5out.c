@@ -12,6 +12,7 @@
 #include <hdf5.h>
 
 #include "spurdyn/basins.h"
+#include "spurdyn/classify.h"
 #include "spurdyn/gear.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/map.h"
@@ -239,6 +240,9 @@ static hid_t enum_type(const char *(*name)(int), int first, int count)
 }
 
 static const char *direction_label(int d) { return d == SD_SWEEP_DOWN ? "down" : "up"; }
+static const char *motion_label(int m) { return sd_motion_name((sd_motion)m); }
+#define MOTION_DOC                                                                                                \
+    "motion class (spurdyn/classify.h; enum: unresolved = 0, periodic = 1, quasi-periodic = 2, chaotic = 3)"
 
 /* ----- sweep.h5 ------------------------------------------------------------------------- */
 
@@ -269,6 +273,7 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
         signed char v = (signed char)d;
         H5Tenum_insert(dir_t, direction_label(d), &v);
     }
+    hid_t mot_t = enum_type(motion_label, SD_MOTION_UNRESOLVED, 4);
     const colspec rows[] = {
         {"value", vu, "value of the swept key", COL_F64, -1},
         {"direction", "", "sweep direction (enum: up = 1, down = 2)", COL_I8, dir_t},
@@ -285,6 +290,8 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
         {"v_end", "dimensionless", "final v = dx/dtau", COL_F64, -1},
         {"poincare_first", "", "index of the row's first point in /bifurcation", COL_U64, -1},
         {"poincare_count", "", "number of the row's points in /bifurcation", COL_U64, -1},
+        {"tle_error", "1/tau", "standard error of the TLE (8 block means); NaN when not requested", COL_F64, -1},
+        {"motion", "", MOTION_DOC, COL_I8, mot_t},
     };
     const size_t nr = sizeof rows / sizeof rows[0];
     table t;
@@ -300,10 +307,10 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
                 for (size_t i = 0; i < r->nrows; ++i) {
                     const sd_sweep_row *w = &r->rows[i];
                     const double dv[] = {w->value, 0, 0, 0, w->tle, w->x_min, w->x_max, w->x_rms, w->F_max,
-                                         w->disengaged_fraction, 0, w->x_end, w->v_end, 0, 0};
+                                         w->disengaged_fraction, 0, w->x_end, w->v_end, 0, 0, w->tle_error, 0};
                     const long long iv[] = {0, w->direction, w->impact, w->period, 0, 0, 0, 0, 0, 0,
                                             w->back_contact, 0, 0, (long long)w->poincare_first,
-                                            (long long)w->poincare_count};
+                                            (long long)w->poincare_count, 0, w->motion};
                     d[i] = dv[j];
                     q[i] = iv[j];
                     c[i] = (signed char)iv[j];
@@ -362,6 +369,7 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
     }
     table_close(&h, &t);
     H5Tclose(dir_t);
+    H5Tclose(mot_t);
     return h5_close(&h, !h.failed, err, errlen);
 }
 
@@ -617,6 +625,7 @@ int sd_h5_write_map(const char *dir, const sd_map_result *r, const char *x_key, 
     attr_long(&h, h.file, "nx", (long long)r->nx);
     attr_long(&h, h.file, "ny", (long long)r->ny);
     attr_long(&h, h.file, "total", (long long)r->total);
+    hid_t mot_t = enum_type(motion_label, SD_MOTION_UNRESOLVED, 4);
     const colspec spec[] = {
         {"x_value", xu, "value of the x key (fast index)", COL_F64, -1},
         {"y_value", yu, "value of the y key (slow index)", COL_F64, -1},
@@ -627,11 +636,13 @@ int sd_h5_write_map(const char *dir, const sd_map_result *r, const char *x_key, 
         {"disengaged_fraction", "1", "time fraction in the disengaged state", COL_F64, -1},
         {"back_contact", "", "1: x reached -D (back-side contact)", COL_I8, -1},
         {"impact", "", "impact.enabled of the run (1: meshing impact on)", COL_I8, -1},
+        {"tle_error", "1/tau", "standard error of the TLE (8 block means); NaN without --tle", COL_F64, -1},
+        {"motion", "", MOTION_DOC, COL_I8, mot_t},
     };
     size_t n = r->npoints;
-    double *d = malloc(6 * (n ? n : 1) * sizeof *d);
+    double *d = malloc(7 * (n ? n : 1) * sizeof *d);
     long long *per = malloc((n ? n : 1) * sizeof *per);
-    signed char *bc = malloc(2 * (n ? n : 1));
+    signed char *bc = malloc(3 * (n ? n : 1));
     if (!d || !per || !bc) {
         h.failed = 1;
     } else {
@@ -646,13 +657,17 @@ int sd_h5_write_map(const char *dir, const sd_map_result *r, const char *x_key, 
             per[i] = p->period;
             bc[i] = (signed char)p->back_contact;
             bc[n + i] = (signed char)p->impact;
+            d[6 * n + i] = tle ? p->tle_error : NAN;
+            bc[2 * n + i] = (signed char)p->motion;
         }
-        const void *cols[] = {d, d + n, per, d + 2 * n, d + 3 * n, d + 4 * n, d + 5 * n, bc, bc + n};
+        const void *cols[] = {d, d + n, per, d + 2 * n, d + 3 * n, d + 4 * n, d + 5 * n, bc, bc + n, d + 6 * n,
+                              bc + 2 * n};
         fixed_table(&h, "/rows", spec, sizeof spec / sizeof spec[0], n, cols);
     }
     free(d);
     free(per);
     free(bc);
+    H5Tclose(mot_t);
     return h5_close(&h, !h.failed, err, errlen);
 }
 
