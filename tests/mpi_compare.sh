@@ -5,7 +5,8 @@
 # stopped by SIGTERM keeps its checkpoint and resumes identically on 2 ranks
 # and serially; a lost worker rank (kill -9) aborts the job and the resume
 # does not redo the finished points; bad input exits 2 with one spurdyn line;
-# an error of rank 0 alone (a mismatched --resume) exits 2 without hanging.
+# an error of rank 0 alone (a mismatched --resume) exits 2 without hanging;
+# SIGTERM to one worker alone stops the whole job (143) and resumes identically.
 #
 #   bash tests/mpi_compare.sh path/to/spurdyn path/to/mpirun
 #
@@ -104,15 +105,37 @@ for how in mpi serial; do
     "grep -q '($n points from the checkpoint)' $d.out" "$(cat $d.out)"
 done
 
+# rank of a running `spurdyn map ... -o DIR` (its pid), from OMPI_COMM_WORLD_RANK
+rank_pid() {
+  local p
+  for p in $(pgrep -f "spurdyn map .* -o $2" || true); do
+    if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$1"; then echo "$p"; return; fi
+  done
+}
+
+# ---- SIGTERM to one worker only: the whole job stops, exit 143 ----
+d=wterm
+"${MPI[@]}" "$B" "${SLOW[@]}" -q -o $d >/dev/null 2>$d.err &
+pid=$!
+for _ in $(seq 1 600); do [ "$(records $d)" -ge 2 ] && break; sleep 0.1; done
+w=$(rank_pid 1 $d)
+[ -n "$w" ] && kill -TERM "$w"
+wait $pid
+st=$?
+settle $d
+n=$(records $d)
+check "SIGTERM to rank 1 only: the job stops with 143 (got $st), no map.csv, $n points kept" \
+  "[ -n '$w' ] && [ $st -eq 143 ] && [ ! -e $d/map.csv ] && [ $n -ge 2 ] && [ $n -lt 12 ]" "$(cat $d.err)"
+check "SIGTERM to rank 1 only: rank 0 says so in one line" "grep -q 'interrupted by SIGTERM' $d.err" "$(cat $d.err)"
+"${MPI[@]}" "$B" "${SLOW[@]}" --resume -o $d >$d.out 2>&1
+check "SIGTERM to rank 1 only: resumed output identical to the serial run" "same slow1 $d $MAP_FILES" "$(cat $d.out)"
+
 # ---- a lost worker rank (kill -9): the job aborts, the resume redoes no finished point ----
 d=lost
 "${MPI[@]}" "$B" "${SLOW[@]}" -q -o $d >/dev/null 2>$d.err &
 pid=$!
 for _ in $(seq 1 600); do [ "$(records $d)" -ge 3 ] && break; sleep 0.1; done
-worker=""
-for p in $(pgrep -f "spurdyn map" || true); do
-  if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then worker=$p; fi
-done
+worker=$(rank_pid 1 $d)
 if [ -n "$worker" ]; then
   kill -KILL "$worker"
   wait $pid

@@ -96,6 +96,7 @@ typedef struct {
     size_t written;                   /* records appended by this run */
     int failed;
     char err[512];
+    int signal;                       /* a signal another MPI rank got (0: none; dist.h) */
 } cli_checkpoint_hooks;
 /* hook_ctx: a cli_checkpoint_hooks */
 int cli_checkpoint_sweep_value(void *ctx, size_t segment, size_t k, const sd_sweep_row *row, const double *poincare);

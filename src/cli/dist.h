@@ -86,6 +86,10 @@ size_t cli_dist_stored(cli_dist *d);
 int cli_dist_end(cli_dist *d, int stopped, sd_checkpoint **ck, size_t *stored, void (*progress)(void *), void *ctx,
                  char *err, size_t errlen);
 
+/* Rank 0 after cli_dist_end: the signal that stopped a worker (0: none,
+ * or the worker was stopped otherwise), for the exit status. */
+int cli_dist_stop_signal(const cli_dist *d);
+
 /* Rank 0 after cli_dist_end: " on N MPI ranks (UNIT computed per rank: a b
  * ...)" for the final message; "" when not distributed. */
 void cli_dist_describe(const cli_dist *d, const char *unit, char *buf, size_t n);

@@ -40,7 +40,7 @@ struct cli_dist {
     sd_checkpoint *file;     /* the real checkpoint (rank 0) */
     size_t stored;           /* records appended in this run, all ranks */
     size_t *per_rank;        /* ... and by each rank */
-    int any_stopped;
+    int any_stopped;         /* the first worker's stop: its signal, or 1 */
     int workers_done;
     pthread_t thread;
     int thread_running;
@@ -314,7 +314,7 @@ size_t cli_dist_stored(cli_dist *d)
 /* Rank 0, under d->lock: the next item, or n. */
 static size_t next_item(cli_dist *d)
 {
-    if (d->failed || d->io_failed || cli_stop_signal()) return d->n;
+    if (d->failed || d->io_failed || d->any_stopped || cli_stop_signal()) return d->n;
     while (d->next < d->n && d->done && d->done[d->next]) d->next++;
     return d->next < d->n ? d->next++ : d->n;
 }
@@ -398,8 +398,11 @@ static void *dispatcher(void *arg)
         } else if (st.MPI_TAG == TAG_DONE) {
             int stopped = 0;
             MPI_Recv(&stopped, 1, MPI_INT, st.MPI_SOURCE, TAG_DONE, d->comm, MPI_STATUS_IGNORE);
+            /* A worker stopped by a signal: the job is being taken down
+             * (or that rank was told to stop), so nothing new starts
+             * anywhere; the checkpoint keeps what finished. */
             pthread_mutex_lock(&d->lock);
-            d->any_stopped |= stopped;
+            if (stopped && !d->any_stopped) d->any_stopped = stopped;
             pthread_mutex_unlock(&d->lock);
             ++done;
         } else if (st.MPI_TAG == TAG_FAIL) {
@@ -464,7 +467,8 @@ int cli_dist_end(cli_dist *d, int stopped, sd_checkpoint **ck, size_t *stored, v
     if (!cli_dist_active(d)) return stopped != 0;
     d->ended = 1;
     if (d->rank > 0) {
-        int s = stopped != 0;
+        /* the signal that stopped this rank, or 1 (stopped by its hooks) */
+        int s = stopped ? (cli_stop_signal() ? cli_stop_signal() : 1) : 0;
         pthread_mutex_lock(&d->lock);
         MPI_Send(&s, 1, MPI_INT, 0, TAG_DONE, d->comm);
         pthread_mutex_unlock(&d->lock);
@@ -494,6 +498,11 @@ int cli_dist_end(cli_dist *d, int stopped, sd_checkpoint **ck, size_t *stored, v
     *stored = d->stored;
     if (d->io_failed && err && errlen) snprintf(err, errlen, "%s", d->io_err);
     return stopped || d->any_stopped || d->io_failed || cli_stop_signal();
+}
+
+int cli_dist_stop_signal(const cli_dist *d)
+{
+    return cli_dist_active(d) && d->rank == 0 && d->any_stopped > 1 ? d->any_stopped : 0;
 }
 
 void cli_dist_describe(const cli_dist *d, const char *unit, char *buf, size_t n)

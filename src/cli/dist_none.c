@@ -75,3 +75,9 @@ void cli_dist_describe(const cli_dist *d, const char *unit, char *buf, size_t n)
     (void)unit;
     if (n) buf[0] = '\0';
 }
+
+int cli_dist_stop_signal(const cli_dist *d)
+{
+    (void)d;
+    return 0;
+}

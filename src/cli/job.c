@@ -40,6 +40,7 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
          * result is taken from it exactly as a serial --resume would take
          * it (dist.h); only a failing item is computed again. */
         j->hooks.written = stored;
+        j->hooks.signal = cli_dist_stop_signal(d);
         if (derr[0]) {
             j->hooks.failed = 1;
             snprintf(j->hooks.err, sizeof j->hooks.err, "%s", derr);

@@ -122,7 +122,7 @@ int cli_checkpoint_stopped(const char *cmd, const char *dir, cli_checkpoint_hook
                            const char *unit)
 {
     char err[1024];
-    int sig = cli_stop_signal();
+    int sig = cli_stop_signal() ? cli_stop_signal() : h->signal;
     int crc = sd_checkpoint_close(h->ck, err, sizeof err);
     h->ck = NULL;
     if (h->failed) {
