@@ -58,6 +58,7 @@ open(d + "/long_value.ini", "w").write("[model]\nload = 0.1\nomega = " + "1" * 1
 open(d + "/long_no_newline.ini", "w").write("x" * 1000000)
 open(d + "/line_4096.ini", "w").write("[model]\n#" + "x" * 4095 + "\nomega = 1.2\n")  # 4096 bytes
 open(d + "/binary_table.csv", "wb").write(b"0,1e9\n\x01\x02\r\x7f\x1b[2J\n1,1e9\n")
+open(d + "/empty.csv", "w").close()                                                # 0 bytes
 EOF
 ln -s loop.ini "$F/loop.ini"
 FILE=$F/a-regular-file

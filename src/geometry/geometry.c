@@ -124,6 +124,11 @@ int sd_geometry_init(sd_geometry *g, const sd_pair_design *d, char *err, size_t 
     double tip_p = sqrt(out.r_tip[0] * out.r_tip[0] - out.r_base[0] * out.r_base[0]);
     double tip_g = sqrt(out.r_tip[1] * out.r_tip[1] - out.r_base[1] * out.r_base[1]);
     out.contact_ratio = (tip_p + tip_g - n12) / pb;
+    /* Dimensions so large (or small) that the arithmetic overflows give no
+     * contact ratio at all: say that rather than print "nan". */
+    if (!isfinite(out.contact_ratio))
+        return fail(err, errlen, "the dimensions overflow double precision (module %g m, teeth %d and %d): "
+                    "no finite contact ratio", m, p->teeth, w->teeth);
     if (!(out.contact_ratio > 1.0 && out.contact_ratio < 2.0))
         return fail(err, errlen, "contact ratio %.4f outside (1, 2): the five-state model needs 1 < eps < 2",
                     out.contact_ratio);

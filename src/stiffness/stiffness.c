@@ -225,7 +225,13 @@ static int build_table(sd_stiffness *k, const char *path, char *err, size_t errl
         goto done;
     }
     if (n < 2) {
-        set_err(err, errlen, "%s:%zu: need at least two data rows, found %zu", path, lineno, n);
+        /* An empty file has no line to point at: name the file alone. */
+        if (lineno)
+            set_err(err, errlen, "%s:%zu: need at least two data rows, found %zu (allowed: rows 's,k' with s from 0 to 1)",
+                    path, lineno, n);
+        else
+            set_err(err, errlen, "%s: empty file: need at least two data rows (allowed: rows 's,k' with s from 0 to 1)",
+                    path);
         goto done;
     }
     if (ts[0] != 0.0) {
@@ -365,7 +371,7 @@ sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometr
             k->sph[j] = sin(spec->phase[j]);
         }
         if (!(sum < 1.0)) {
-            set_err(err, errlen, "Fourier stiffness: sum |k_j| = %g must be < 1 so that k stays positive", sum);
+            set_err(err, errlen, "Fourier stiffness: sum |k_j| = %g must be < 1 so that k stays positive (allowed: sum of |amplitudes| < 1)", sum);
             goto fail;
         }
         k->nh = spec->nharmonics;
