@@ -11,6 +11,7 @@
 
 #include "check.h"
 #include "spurdyn/config.h"
+#include "spurdyn/output.h"
 
 #include <float.h>
 #include <locale.h>
@@ -130,6 +131,44 @@ static void test_good_file(void)
     CHECK_STR(origin(c, "solver.adaptive"), "tests/data/config/good.ini:12", "origin adaptive");
     CHECK_STR(origin(c, "model.offset"), "default", "untouched key keeps default origin");
     sd_config_free(c);
+}
+
+/* sd_config_copy: same values and origins (FILE:LINE, --set, default),
+ * independent of the original afterwards; and sd_config_load_text (the
+ * configuration an MPI worker receives) reads what sd_config_text wrote. */
+static void test_copy_and_text(void)
+{
+    sd_config *c = sd_config_alloc(schema, NKEYS);
+    CHECK(sd_config_load_file(c, "tests/data/config/good.ini", err, sizeof err) == 0, "good.ini loads");
+    CHECK(sd_config_set(c, "output.label=copied", err, sizeof err) == 0, "--set a string");
+    sd_config *d = sd_config_copy(c);
+    CHECK(d != NULL, "copy made");
+    if (!d) {
+        sd_config_free(c);
+        return;
+    }
+    CHECK(sd_config_get_double(d, "model.omega") == 250.5 && sd_config_get_int(d, "solver.steps") == 42 &&
+              sd_config_get_enum(d, "solver.method") == 1 && !sd_config_get_bool(d, "solver.adaptive"),
+          "copy: the same values");
+    CHECK_STR(origin(d, "model.omega"), "tests/data/config/good.ini:5", "copy keeps a FILE:LINE origin");
+    CHECK_STR(origin(d, "model.offset"), "default", "copy keeps a default origin");
+    CHECK(strstr(origin(d, "output.label"), "--set") != NULL, "copy keeps a --set origin");
+    CHECK_STR(sd_config_get_string(d, "output.label"), "copied", "copy: the string value");
+    CHECK(sd_config_set(d, "model.omega=3", err, sizeof err) == 0 && sd_config_get_double(c, "model.omega") == 250.5,
+          "setting the copy leaves the original alone");
+    sd_config_free(c); /* the copy owns its strings and file names */
+    CHECK_STR(sd_config_get_string(d, "output.label"), "copied", "the copy outlives the original");
+    char *text = sd_config_text(d, 0);
+    sd_config *e = sd_config_alloc(schema, NKEYS);
+    CHECK(text && sd_config_load_text(e, "<text>", text, err, sizeof err) == 0, "load_text reads sd_config_text");
+    char *again = e ? sd_config_text(e, 0) : NULL;
+    CHECK(text && again && !strcmp(text, again), "load_text(config_text(c)) has the same text");
+    CHECK(sd_config_load_text(e, "<bad>", "[model]\nomega = x\n", err, sizeof err) != 0 && strstr(err, "<bad>:2"),
+          "load_text errors name the text and the line");
+    free(text);
+    free(again);
+    sd_config_free(e);
+    sd_config_free(d);
 }
 
 static void test_unknown_section_fixture(void)
@@ -706,6 +745,7 @@ int main(void)
 {
     test_defaults();
     test_good_file();
+    test_copy_and_text();
     test_unknown_section_fixture();
     test_missing_file();
     test_paths_from_file();

@@ -155,6 +155,10 @@ int sd_config_schema_check(const sd_config_key *schema, size_t n,
  * schema fails sd_config_schema_check or memory runs out. */
 sd_config *sd_config_alloc(const sd_config_key *schema, size_t n);
 void sd_config_free(sd_config *c);
+/* An independent copy of c: every value with its origin (default, FILE:LINE
+ * or --set), so messages about the copy name the same places. NULL when
+ * memory runs out. */
+sd_config *sd_config_copy(const sd_config *c);
 
 /* Reads an INI file and applies its values (see the syntax above). Stops at
  * the first error, leaving c unchanged. An empty file is fine. */

@@ -4,8 +4,7 @@
  * dynamic scheduling; per point the detected period, optionally the top
  * Lyapunov exponent, the extremes of x, the disengaged time fraction and
  * whether back contact occurred. Also the two pieces the map shares with
- * spurdyn/basins.h and spurdyn/response.h: the parallel loop and the
- * configuration copy.
+ * spurdyn/basins.h and spurdyn/response.h: the parallel loop.
  *
  *   sd_map_options o = sd_map_options_default();
  *   o.x = (sd_map_axis){"model.omega", 0.5, 2.0, 31};
@@ -113,10 +112,6 @@ size_t sd_map_parallel_from(const sd_work_source *src, size_t n, int threads, sd
  * item (for a finer progress bar; optional). */
 void sd_map_partial(sd_map_pool *pool, int worker, double fraction);
 
-/* A private copy of c (every key whose origin is not "default" is set
- * again through sd_config_set, so default origins stay default). NULL with
- * a message in err on failure. */
-sd_config *sd_map_config_copy(const sd_config *c, char *err, size_t errlen);
 
 /* ----- the map ----------------------------------------------------------- */
 

@@ -1,8 +1,8 @@
 /* map.c — two-parameter maps (spurdyn/map.h): one independent simulation
- * per grid point; and the pieces shared with basins.c and response.c: the
- * dynamically scheduled thread pool (an atomic index counter, results by
- * index, the first failing index kept deterministic) and the configuration
- * copy.
+ * per grid point; and the piece shared with basins.c, sweep.c and
+ * response.c: the dynamically scheduled thread pool (an atomic index
+ * counter or a work source, results by index, the first failing index kept
+ * deterministic).
  */
 #include "spurdyn/map.h"
 
@@ -249,60 +249,6 @@ static const sd_config_key *find_key(const char *name)
     return NULL;
 }
 
-/* The i-th '|'-separated choice of an enum key into buf. */
-static void enum_choice(const char *choices, int i, char *buf, size_t n)
-{
-    const char *p = choices;
-    for (; i > 0 && p; --i) {
-        p = strchr(p, '|');
-        if (p) ++p;
-    }
-    if (!p) p = "";
-    size_t len = strcspn(p, "|");
-    if (len >= n) len = n - 1;
-    memcpy(buf, p, len);
-    buf[len] = '\0';
-}
-
-sd_config *sd_map_config_copy(const sd_config *c, char *err, size_t errlen)
-{
-    size_t n;
-    const sd_config_key *s = sd_schema(&n);
-    sd_config *d = sd_config_alloc(s, n);
-    if (!d) {
-        snprintf(err, errlen, "out of memory");
-        return NULL;
-    }
-    for (size_t i = 0; i < n; ++i) {
-        char name[2 * SD_CONFIG_NAME_MAX + 2], origin[512], val[64];
-        snprintf(name, sizeof name, "%s.%s", s[i].section, s[i].key);
-        if (!strcmp(sd_config_origin(c, name, origin, sizeof origin), "default")) continue;
-        const char *text = val;
-        switch (s[i].type) {
-        case SD_CFG_DOUBLE: snprintf(val, sizeof val, "%.17g", sd_config_get_double(c, name)); break;
-        case SD_CFG_INT: snprintf(val, sizeof val, "%ld", sd_config_get_int(c, name)); break;
-        case SD_CFG_BOOL: text = sd_config_get_bool(c, name) ? "true" : "false"; break;
-        case SD_CFG_ENUM: enum_choice(s[i].choices, sd_config_get_enum(c, name), val, sizeof val); break;
-        default: text = sd_config_get_string(c, name); break;
-        }
-        size_t len = strlen(name) + strlen(text) + 2;
-        char *a = malloc(len);
-        if (!a) {
-            snprintf(err, errlen, "out of memory");
-            sd_config_free(d);
-            return NULL;
-        }
-        snprintf(a, len, "%s=%s", name, text);
-        int rc = sd_config_set(d, a, err, errlen);
-        free(a);
-        if (rc) {
-            sd_config_free(d);
-            return NULL;
-        }
-    }
-    return d;
-}
-
 static int set_value(sd_config *c, const char *key, double v, char *err, size_t errlen)
 {
     char a[160];
@@ -352,8 +298,8 @@ int sd_map_check(const sd_config *c, const sd_map_options *o, char *err, size_t 
     if (o->threads < 0) ARG_FAIL("--threads %d: negative (allowed: integer >= 1, 0 for all cores)", o->threads);
 
     char why[1024];
-    sd_config *d = sd_map_config_copy(c, why, sizeof why);
-    if (!d) ARG_FAIL("%s", why);
+    sd_config *d = sd_config_copy(c);
+    if (!d) ARG_FAIL("out of memory");
     if (o->impact >= 0 &&
         sd_config_set(d, o->impact ? "impact.enabled=true" : "impact.enabled=false", why, sizeof why)) {
         sd_config_free(d);
@@ -584,7 +530,7 @@ int sd_map_run(const sd_config *c, const sd_map_options *o, sd_map_result **out,
     }
     rc = SD_MAP_OK;
     for (int w = 0; w < nw && rc == SD_MAP_OK; ++w) {
-        mc.cfg[w] = sd_map_config_copy(c, err, errlen);
+        mc.cfg[w] = sd_config_copy(c);
         if (!mc.cfg[w]) rc = SD_MAP_ERR_NOMEM;
         else if (o->impact >= 0 && sd_config_set(mc.cfg[w], o->impact ? "impact.enabled=true" : "impact.enabled=false",
                                                  err, errlen))

@@ -218,7 +218,7 @@ int sd_response_run(const sd_config *c, const sd_response_options *o, sd_respons
         s->direction = dirs[i % (size_t)nd];
         s->rows = calloc((size_t)o->points, sizeof *s->rows);
         if (!s->rows) goto nomem;
-        if (!(s->cfg = sd_map_config_copy(c, err, errlen))) {
+        if (!(s->cfg = sd_config_copy(c))) {
             free_segments(seg, nseg);
             return SD_RESPONSE_ERR_NOMEM;
         }

@@ -71,7 +71,6 @@ static const sd_config_key *find_key(const char *name)
     return NULL;
 }
 
-/* Configuration copies come from sd_map_config_copy (spurdyn/map.h). */
 static int set_value(sd_config *c, const char *param, double v, char *err, size_t errlen)
 {
     char a[160];
@@ -116,8 +115,8 @@ int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, siz
     if (o->threads < 0) ARG_FAIL("--threads %d: negative (allowed: integer >= 1, 0 for all cores)", o->threads);
 
     char why[1024];
-    sd_config *d = sd_map_config_copy(c, why, sizeof why);
-    if (!d) ARG_FAIL("%s", why);
+    sd_config *d = sd_config_copy(c);
+    if (!d) ARG_FAIL("out of memory");
     int settings[2], ns = impact_settings(o->impact, settings);
     int rc = 0;
     for (int e = 0; e < 2 && !rc; ++e) {
@@ -468,7 +467,7 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
         s->pl = &pl;
         s->rows = calloc((size_t)o->points, sizeof *s->rows);
         if (!s->rows) goto nomem;
-        if (!(s->cfg = sd_map_config_copy(c, err, errlen))) {
+        if (!(s->cfg = sd_config_copy(c))) {
             rc = SD_SWEEP_ERR_NOMEM;
             goto fail;
         }

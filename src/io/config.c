@@ -779,6 +779,42 @@ sd_config *sd_config_alloc(const sd_config_key *schema, size_t n)
     return c;
 }
 
+static char *dup_or_null(const char *s, int *nomem)
+{
+    if (!s) return NULL;
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (!d) *nomem = 1;
+    else memcpy(d, s, n);
+    return d;
+}
+
+sd_config *sd_config_copy(const sd_config *c)
+{
+    sd_config *d = calloc(1, sizeof *d);
+    if (!d) return NULL;
+    d->schema = c->schema;
+    d->n = c->n;
+    d->c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0);
+    d->slots = calloc(c->n ? c->n : 1, sizeof *d->slots);
+    d->files = c->nfiles ? calloc(c->nfiles, sizeof *d->files) : NULL;
+    int nomem = !d->c_locale || !d->slots || (c->nfiles && !d->files);
+    for (size_t i = 0; i < c->n && !nomem; ++i) {
+        d->slots[i] = c->slots[i];
+        d->slots[i].s = dup_or_null(c->slots[i].s, &nomem);
+        d->slots[i].set_text = dup_or_null(c->slots[i].set_text, &nomem);
+    }
+    for (size_t i = 0; i < c->nfiles && !nomem; ++i) {
+        d->files[i] = dup_or_null(c->files[i], &nomem);
+        d->nfiles = i + 1;
+    }
+    if (nomem) {
+        sd_config_free(d);
+        return NULL;
+    }
+    return d;
+}
+
 void sd_config_free(sd_config *c)
 {
     if (!c)
