@@ -67,12 +67,45 @@ int cmd_sweep(int argc, char **argv, cli_dist *d);
 int cmd_map(int argc, char **argv, cli_dist *d);
 int cmd_basins(int argc, char **argv, cli_dist *d);
 int cmd_response(int argc, char **argv);
-/* "A:B:N" (real A, B; integer N) and a whole-string integer (cmd_map.c). */
+/* ----- command options (options.c) ----- */
+/* "A:B:N" (real A, B; integer N) and a whole-string integer. */
 int cli_parse_range(const char *text, double *a, double *b, long *n);
 int cli_parse_long(const char *s, long *v);
+/* An option "--name VALUE" of one command: *value gets VALUE (the last one
+ * given wins); allowed is said when the value is missing. */
+typedef struct {
+    const char *name, *allowed;
+    const char **value;
+} cli_value_option;
+/* Takes the options of opts (ended by a NULL name) out of argv, in place;
+ * the rest keeps its order for cli_parse. 0 or EXIT_USAGE after one line. */
+int cli_take_values(int *argc, char **argv, const char *cmd, const cli_value_option *opts);
+/* --threads: NULL (not given) gives 0; else an integer in [1, 1024]. 0 or
+ * EXIT_USAGE after one line. */
+int cli_parse_threads(const char *cmd, const char *text, int *threads);
+/* The one-parameter range of sweep and response, as typed and as read. */
+typedef struct {
+    const char *param, *from, *to, *points, *direction, *impact, *threads;
+} cli_param_range_text;
+typedef struct {
+    const char *param;
+    double from, to;
+    long points;
+    int directions, impact, threads; /* SD_SWEEP_UP/DOWN bits; SD_SWEEP_IMPACT_* bits or 0; 0: all cores */
+} cli_param_range;
+#define CLI_PARAM_RANGE_OPTIONS(t)                                                                                 \
+    {"--param", "a real-valued section.key", &(t).param}, {"--from", "real", &(t).from}, {"--to", "real", &(t).to},  \
+        {"--points", "integer >= 2", &(t).points}, {"--direction", "up|down|both", &(t).direction},                 \
+        {"--impact", "on|off|both", &(t).impact}, {"--threads", "integer in [1, 1024]", &(t).threads}
+/* Checks the text (required options, numbers, choices). 0 or EXIT_USAGE
+ * after one line. */
+int cli_parse_param_range(const char *cmd, const cli_param_range_text *t, cli_param_range *r);
+/* "--param K --from A --to B --points N --direction D --impact I" for the
+ * provenance and the checkpoint identity (not --threads). */
+void cli_param_range_args(const cli_param_range_text *t, const cli_param_range *r, char *buf, size_t n);
 int cmd_plot(int argc, char **argv);
 int cmd_report(int argc, char **argv);
-/* Removes every argv[i] equal to flag (e.g. "--plot"); 1 if there was one (cmd_plot.c). */
+/* Removes every argv[i] equal to flag (e.g. "--plot"); 1 if there was one (options.c). */
 int cli_take_flag(int *argc, char **argv, const char *flag);
 int cmd_paper(int argc, char **argv);
 
@@ -117,11 +150,14 @@ int cli_checkpoint_finish(const char *cmd, const char *dir, cli_checkpoint_hooks
  * *done: a mask of the finished items for the distributed hand-out, or
  * NULL) and returns 0 or an exit status after one line; run() runs the
  * analysis with items from src (NULL: all here) and threads (0: as the
- * command set them) and returns 1 if it was stopped; discard() frees what
- * run and load made, before the distributed result is assembled. */
+ * command set them) and returns CLI_RUN_DONE (a result, complete or not),
+ * CLI_RUN_STOPPED, or an exit status when there is no result at all
+ * (after writing the reason to err, errlen bytes); discard() frees what
+ * run and load made. */
+enum { CLI_RUN_DONE = 0, CLI_RUN_STOPPED = -2 };
 typedef struct {
     int (*load)(void *ctx, const sd_checkpoint *ck, size_t *resumed, const unsigned char **done);
-    int (*run)(void *ctx, const sd_work_source *src, int threads);
+    int (*run)(void *ctx, const sd_work_source *src, int threads, char *err, size_t errlen);
     void (*discard)(void *ctx);
 } cli_job_ops;
 typedef struct {
@@ -138,7 +174,8 @@ typedef struct {
 #define CLI_JOB_WORKER (-1)
 /* 0: the result is ready, write the files and call cli_job_finish;
  * CLI_JOB_WORKER: a worker rank, whose part is done (return EXIT_OK);
- * otherwise the exit status (an interrupted run has been reported). */
+ * otherwise the exit status (an interrupted run or an analysis without a
+ * result has been reported in one line). */
 int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx);
 /* After the files (committed: all written): removes the checkpoint. 0 or
  * the exit status after one line. */

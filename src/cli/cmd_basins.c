@@ -91,13 +91,15 @@ static int basins_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, 
     return 0;
 }
 
-static int basins_job_run(void *ctx, const sd_work_source *src, int threads)
+static int basins_job_run(void *ctx, const sd_work_source *src, int threads, char *err, size_t errlen)
 {
     basins_job *b = ctx;
     b->o->source = src;
     if (threads) b->o->threads = threads;
-    b->rc = sd_basins_run(b->c, b->o, &b->r, b->err, sizeof b->err);
-    return b->rc == SD_BASINS_STOPPED;
+    b->rc = sd_basins_run(b->c, b->o, &b->r, err, errlen);
+    if (b->rc == SD_BASINS_STOPPED) return CLI_RUN_STOPPED;
+    if (!b->r) return b->rc == SD_BASINS_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
+    return CLI_RUN_DONE;
 }
 
 static const cli_job_ops basins_job_ops = {basins_job_load, basins_job_run, basins_job_discard};
@@ -106,29 +108,15 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
     int resume = cli_take_flag(&argc, argv, "--resume");
-    char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
-    if (!rest) return cli_error("basins: out of memory"), EXIT_FAILURE_IO;
-    int nrest = 0;
     sd_basins_options bo = sd_basins_options_default();
     const char *xs = NULL, *vs = NULL, *threads = NULL;
-    for (int i = 0; i < argc; ++i) {
-        const char *a = argv[i];
-        const char **slot = !strcmp(a, "--x0") ? &xs : !strcmp(a, "--v0") ? &vs : !strcmp(a, "--threads") ? &threads : NULL;
-        if (slot) {
-            if (i + 1 >= argc) {
-                cli_error("basins: %s needs a value (allowed: %s)", a, slot == &threads ? "integer in [1, 1024]" : "A:B:N");
-                free(rest);
-                return EXIT_USAGE;
-            }
-            *slot = argv[++i];
-        } else {
-            rest[nrest++] = argv[i];
-        }
-    }
+    const cli_value_option opts[] = {{"--x0", "A:B:N", &xs},
+                                     {"--v0", "A:B:N", &vs},
+                                     {"--threads", "integer in [1, 1024]", &threads},
+                                     {NULL, NULL, NULL}};
+    if (cli_take_values(&argc, argv, "basins", opts)) return EXIT_USAGE;
     cli_options o;
-    int prc = cli_parse(nrest, rest, "basins", "o", &o);
-    free(rest);
-    if (prc) return EXIT_USAGE;
+    if (cli_parse(argc, argv, "basins", "o", &o)) return EXIT_USAGE;
     o.dist = d;
     if (o.help) {
         fputs(help, stdout);
@@ -141,10 +129,9 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
         USAGE("basins: --x0 '%s': invalid (allowed: A:B:N with real A, B and integer N >= 1)", xs);
     if (!cli_parse_range(vs, &bo.v0_from, &bo.v0_to, &bo.v0_points))
         USAGE("basins: --v0 '%s': invalid (allowed: A:B:N with real A, B and integer N >= 1)", vs);
-    long nt = 0;
-    if (threads && (!cli_parse_long(threads, &nt) || nt < 1 || nt > 1024))
-        USAGE("basins: --threads '%s': invalid (allowed: integer in [1, 1024])", threads);
-    bo.threads = cli_dist_threads(d, (int)nt);
+    int nt = 0;
+    if (cli_parse_threads("basins", threads, &nt)) return EXIT_USAGE;
+    bo.threads = cli_dist_threads(d, nt);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
@@ -186,13 +173,6 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
         free(cfg);
         sd_config_free(c);
         return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    }
-    if (!r) {
-        cli_error("basins: %s", bj.err);
-        cli_job_finish(&job, 0);
-        free(cfg);
-        sd_config_free(c);
-        return brc == SD_BASINS_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
     }
     int rc = EXIT_OK;
     if (brc == SD_BASINS_ERR_FAULT) {

@@ -57,34 +57,6 @@ static const char *help =
     "it in row-major order are kept, map.csv ends with '# INCOMPLETE: ...'), 1 output error,\n"
     "130/143 interrupted.\n";
 
-static int parse_double(const char *s, double *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtod(s, &end);
-    return end != s && *end == '\0' && errno == 0 && isfinite(*v);
-}
-
-int cli_parse_long(const char *s, long *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtol(s, &end, 10);
-    return end != s && *end == '\0' && errno == 0;
-}
-
-int cli_parse_range(const char *text, double *a, double *b, long *n)
-{
-    char buf[256];
-    if (strlen(text) >= sizeof buf) return 0;
-    snprintf(buf, sizeof buf, "%s", text);
-    char *p1 = strchr(buf, ':');
-    char *p2 = p1 ? strchr(p1 + 1, ':') : NULL;
-    if (!p2 || strchr(p2 + 1, ':')) return 0;
-    *p1 = *p2 = '\0';
-    return parse_double(buf, a) && parse_double(p1 + 1, b) && cli_parse_long(p2 + 1, n);
-}
-
 /* "KEY:A:B:N" into the axis (key copied to keybuf). */
 static int parse_axis(const char *text, sd_map_axis *ax, char *keybuf, size_t n)
 {
@@ -137,13 +109,15 @@ static int map_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, con
     return 0;
 }
 
-static int map_job_run(void *ctx, const sd_work_source *src, int threads)
+static int map_job_run(void *ctx, const sd_work_source *src, int threads, char *err, size_t errlen)
 {
     map_job *m = ctx;
     m->o->source = src;
     if (threads) m->o->threads = threads;
-    m->rc = sd_map_run(m->c, m->o, &m->r, m->err, sizeof m->err);
-    return m->rc == SD_MAP_STOPPED;
+    m->rc = sd_map_run(m->c, m->o, &m->r, err, errlen);
+    if (m->rc == SD_MAP_STOPPED) return CLI_RUN_STOPPED;
+    if (!m->r) return m->rc == SD_MAP_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
+    return CLI_RUN_DONE;
 }
 
 static const cli_job_ops map_job_ops = {map_job_load, map_job_run, map_job_discard};
@@ -168,35 +142,17 @@ int cmd_map(int argc, char **argv, cli_dist *d)
 {
     int resume = cli_take_flag(&argc, argv, "--resume");
     int plot = cli_take_flag(&argc, argv, "--plot");
-    char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
-    if (!rest) return cli_error("map: out of memory"), EXIT_FAILURE_IO;
-    int nrest = 0;
     sd_map_options mo = sd_map_options_default();
+    mo.tle = cli_take_flag(&argc, argv, "--tle");
     const char *xs = NULL, *ys = NULL, *impact = NULL, *threads = NULL;
-    for (int i = 0; i < argc; ++i) {
-        const char *a = argv[i];
-        const char **slot = !strcmp(a, "--x")        ? &xs
-                            : !strcmp(a, "--y")      ? &ys
-                            : !strcmp(a, "--impact") ? &impact
-                            : !strcmp(a, "--threads") ? &threads : NULL;
-        if (slot) {
-            if (i + 1 >= argc) {
-                const char *allowed = slot == &impact ? "on|off" : slot == &threads ? "integer in [1, 1024]" : "KEY:A:B:N";
-                cli_error("map: %s needs a value (allowed: %s)", a, allowed);
-                free(rest);
-                return EXIT_USAGE;
-            }
-            *slot = argv[++i];
-        } else if (!strcmp(a, "--tle")) {
-            mo.tle = 1;
-        } else {
-            rest[nrest++] = argv[i];
-        }
-    }
+    const cli_value_option opts[] = {{"--x", "KEY:A:B:N", &xs},
+                                     {"--y", "KEY:A:B:N", &ys},
+                                     {"--impact", "on|off", &impact},
+                                     {"--threads", "integer in [1, 1024]", &threads},
+                                     {NULL, NULL, NULL}};
+    if (cli_take_values(&argc, argv, "map", opts)) return EXIT_USAGE;
     cli_options o;
-    int prc = cli_parse(nrest, rest, "map", "o", &o);
-    free(rest);
-    if (prc) return EXIT_USAGE;
+    if (cli_parse(argc, argv, "map", "o", &o)) return EXIT_USAGE;
     o.dist = d;
     if (o.help) {
         fputs(help, stdout);
@@ -214,10 +170,9 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     else if (!strcmp(impact, "on")) mo.impact = 1;
     else if (!strcmp(impact, "off")) mo.impact = 0;
     else USAGE("map: --impact '%s': invalid (allowed: on|off)", impact);
-    long nt = 0;
-    if (threads && (!cli_parse_long(threads, &nt) || nt < 1 || nt > 1024))
-        USAGE("map: --threads '%s': invalid (allowed: integer in [1, 1024])", threads);
-    mo.threads = cli_dist_threads(d, (int)nt);
+    int nt = 0;
+    if (cli_parse_threads("map", threads, &nt)) return EXIT_USAGE;
+    mo.threads = cli_dist_threads(d, nt);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
@@ -261,13 +216,6 @@ int cmd_map(int argc, char **argv, cli_dist *d)
         free(cfg);
         sd_config_free(c);
         return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    }
-    if (!r) {
-        cli_error("map: %s", mj.err);
-        cli_job_finish(&job, 0);
-        free(cfg);
-        sd_config_free(c);
-        return mrc == SD_MAP_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
     }
     int rc = EXIT_OK;
     if (mrc == SD_MAP_ERR_FAULT) {

@@ -49,17 +49,6 @@ static const char *help =
     "Exit status: 0 ok, 2 bad input (unknown kind or option, missing or malformed\n"
     "input file), 1 the figure could not be written.\n";
 
-int cli_take_flag(int *argc, char **argv, const char *flag)
-{
-    int found = 0, n = 0;
-    for (int i = 0; i < *argc; ++i) {
-        if (!strcmp(argv[i], flag)) found = 1;
-        else argv[n++] = argv[i];
-    }
-    *argc = n;
-    return found;
-}
-
 static const char *ext_of(const char *path)
 {
     const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');

@@ -41,14 +41,6 @@ static const char *help =
     "Exit status: 0 ok, 2 bad input, 3 numerical fault at a value (the rows before\n"
     "it are kept, response.csv ends with '# INCOMPLETE: ...'), 1 output error.\n";
 
-static int parse_double(const char *s, double *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtod(s, &end);
-    return end != s && *end == '\0' && errno == 0 && isfinite(*v);
-}
-
 static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
 
 static void number(FILE *f, double v)
@@ -80,68 +72,25 @@ static void write_rows(FILE *f, const sd_response_result *r)
 int cmd_response(int argc, char **argv)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
-    char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
-    if (!rest) return cli_error("response: out of memory"), EXIT_FAILURE_IO;
-    int nrest = 0;
     sd_response_options ro = sd_response_options_default();
-    const char *param = NULL, *from = NULL, *to = NULL, *points = NULL, *direction = "up", *impact = NULL,
-               *threads = NULL;
-    for (int i = 0; i < argc; ++i) {
-        const char *a = argv[i];
-        const char **slot = !strcmp(a, "--param")       ? &param
-                            : !strcmp(a, "--from")      ? &from
-                            : !strcmp(a, "--to")        ? &to
-                            : !strcmp(a, "--points")    ? &points
-                            : !strcmp(a, "--direction") ? &direction
-                            : !strcmp(a, "--impact")    ? &impact
-                            : !strcmp(a, "--threads")   ? &threads : NULL;
-        if (slot) {
-            if (i + 1 >= argc) {
-                const char *allowed = slot == &param       ? "a real-valued section.key"
-                                      : slot == &points    ? "integer >= 2"
-                                      : slot == &direction ? "up|down|both"
-                                      : slot == &impact    ? "on|off|both"
-                                      : slot == &threads   ? "integer in [1, 1024]" : "real";
-                cli_error("response: %s needs a value (allowed: %s)", a, allowed);
-                free(rest);
-                return EXIT_USAGE;
-            }
-            *slot = argv[++i];
-        } else {
-            rest[nrest++] = argv[i];
-        }
-    }
+    cli_param_range_text rt = {0};
+    const cli_value_option opts[] = {CLI_PARAM_RANGE_OPTIONS(rt), {NULL, NULL, NULL}};
+    if (cli_take_values(&argc, argv, "response", opts)) return EXIT_USAGE;
     cli_options o;
-    int prc = cli_parse(nrest, rest, "response", "o", &o);
-    free(rest);
-    if (prc) return EXIT_USAGE;
+    if (cli_parse(argc, argv, "response", "o", &o)) return EXIT_USAGE;
     if (o.help) {
         fputs(help, stdout);
         return EXIT_OK;
     }
-#define USAGE(...) do { cli_error(__VA_ARGS__); return EXIT_USAGE; } while (0)
-    if (!param) USAGE("response: --param is required (allowed: a real-valued section.key, e.g. model.omega)");
-    if (!from) USAGE("response: --from is required (allowed: real)");
-    if (!to) USAGE("response: --to is required (allowed: real)");
-    if (!points) USAGE("response: --points is required (allowed: integer >= 2)");
-    if (!parse_double(from, &ro.from)) USAGE("response: --from '%s': not a number (allowed: finite real)", from);
-    if (!parse_double(to, &ro.to)) USAGE("response: --to '%s': not a number (allowed: finite real)", to);
-    if (!cli_parse_long(points, &ro.points) || ro.points < 2)
-        USAGE("response: --points '%s': invalid (allowed: integer >= 2)", points);
-    if (!strcmp(direction, "up")) ro.directions = SD_SWEEP_UP;
-    else if (!strcmp(direction, "down")) ro.directions = SD_SWEEP_DOWN;
-    else if (!strcmp(direction, "both")) ro.directions = SD_SWEEP_UP | SD_SWEEP_DOWN;
-    else USAGE("response: --direction '%s': invalid (allowed: up|down|both)", direction);
-    if (!impact) ro.impact = 0;
-    else if (!strcmp(impact, "on")) ro.impact = SD_SWEEP_IMPACT_ON;
-    else if (!strcmp(impact, "off")) ro.impact = SD_SWEEP_IMPACT_OFF;
-    else if (!strcmp(impact, "both")) ro.impact = SD_SWEEP_IMPACT_ON | SD_SWEEP_IMPACT_OFF;
-    else USAGE("response: --impact '%s': invalid (allowed: on|off|both)", impact);
-    long nt = 0;
-    if (threads && (!cli_parse_long(threads, &nt) || nt < 1 || nt > 1024))
-        USAGE("response: --threads '%s': invalid (allowed: integer in [1, 1024])", threads);
-    ro.threads = (int)nt;
-    ro.param = param;
+    cli_param_range pr;
+    if (cli_parse_param_range("response", &rt, &pr)) return EXIT_USAGE;
+    ro.param = pr.param;
+    ro.from = pr.from;
+    ro.to = pr.to;
+    ro.points = pr.points;
+    ro.directions = pr.directions;
+    ro.impact = pr.impact;
+    ro.threads = pr.threads;
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
@@ -157,10 +106,8 @@ int cmd_response(int argc, char **argv)
         sd_config_free(c);
         return EXIT_USAGE;
     }
-    char args[512], fb[40], tb[40];
-    snprintf(args, sizeof args, "--param %s --from %s --to %s --points %ld --direction %s --impact %s", param,
-             sd_sweep_format(ro.from, fb, sizeof fb), sd_sweep_format(ro.to, tb, sizeof tb), ro.points, direction,
-             impact ? impact : "as-configured");
+    char args[512];
+    cli_param_range_args(&rt, &pr, args, sizeof args);
     char *cfg = sd_config_text(c, 0);
 
     cli_progress bar;

@@ -62,22 +62,6 @@ static const char *help =
     "before it are kept, the CSVs end with '# INCOMPLETE: ...'), 1 output error,\n"
     "130/143 interrupted.\n";
 
-static int parse_double(const char *s, double *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtod(s, &end);
-    return end != s && *end == '\0' && errno == 0 && isfinite(*v);
-}
-
-static int parse_long(const char *s, long *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtol(s, &end, 10);
-    return end != s && *end == '\0' && errno == 0;
-}
-
 /* The sweep's side of the run skeleton (cli.h: cli_job_ops). */
 typedef struct {
     const sd_config *c;
@@ -111,13 +95,15 @@ static int sweep_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, c
     return 0;
 }
 
-static int sweep_job_run(void *ctx, const sd_work_source *src, int threads)
+static int sweep_job_run(void *ctx, const sd_work_source *src, int threads, char *err, size_t errlen)
 {
     sweep_job *w = ctx;
     w->o->source = src;
     if (threads) w->o->threads = threads;
-    w->rc = sd_sweep_run(w->c, w->o, &w->r, w->err, sizeof w->err);
-    return w->rc == SD_SWEEP_STOPPED;
+    w->rc = sd_sweep_run(w->c, w->o, &w->r, err, errlen);
+    if (w->rc == SD_SWEEP_STOPPED) return CLI_RUN_STOPPED;
+    if (!w->r) return w->rc == SD_SWEEP_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
+    return CLI_RUN_DONE;
 }
 
 static const cli_job_ops sweep_job_ops = {sweep_job_load, sweep_job_run, sweep_job_discard};
@@ -162,71 +148,27 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     int want_plot = cli_take_flag(&argc, argv, "--plot");
     int resume = cli_take_flag(&argc, argv, "--resume");
     /* Sweep options first; the rest goes to the common parser. */
-    char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
-    if (!rest) return cli_error("sweep: out of memory"), EXIT_FAILURE_IO;
-    int nrest = 0;
     sd_sweep_options so = sd_sweep_options_default();
-    const char *param = NULL, *from = NULL, *to = NULL, *points = NULL, *direction = "up", *impact = NULL,
-               *threads = NULL;
-    for (int i = 0; i < argc; ++i) {
-        const char *a = argv[i];
-        const char **slot = !strcmp(a, "--param") ? &param
-                          : !strcmp(a, "--from") ? &from
-                          : !strcmp(a, "--to") ? &to
-                          : !strcmp(a, "--points") ? &points
-                          : !strcmp(a, "--direction") ? &direction
-                          : !strcmp(a, "--impact") ? &impact
-                          : !strcmp(a, "--threads") ? &threads : NULL;
-        if (slot) {
-            if (i + 1 >= argc) {
-                const char *allowed = slot == &param       ? "a real-valued section.key"
-                                      : slot == &points    ? "integer >= 2"
-                                      : slot == &direction ? "up|down|both"
-                                      : slot == &impact    ? "on|off|both"
-                                      : slot == &threads   ? "integer in [1, 1024]" : "real";
-                cli_error("sweep: %s needs a value (allowed: %s)", a, allowed);
-                free(rest);
-                return EXIT_USAGE;
-            }
-            *slot = argv[++i];
-        } else if (!strcmp(a, "--tle")) {
-            so.tle = 1;
-        } else {
-            rest[nrest++] = argv[i];
-        }
-    }
+    so.tle = cli_take_flag(&argc, argv, "--tle");
+    cli_param_range_text rt = {0};
+    const cli_value_option opts[] = {CLI_PARAM_RANGE_OPTIONS(rt), {NULL, NULL, NULL}};
+    if (cli_take_values(&argc, argv, "sweep", opts)) return EXIT_USAGE;
     cli_options o;
-    int prc = cli_parse(nrest, rest, "sweep", "o", &o);
-    free(rest);
-    if (prc) return EXIT_USAGE;
+    if (cli_parse(argc, argv, "sweep", "o", &o)) return EXIT_USAGE;
     o.dist = d;
     if (o.help) {
         fputs(help, stdout);
         return EXIT_OK;
     }
-#define USAGE(...) do { cli_error(__VA_ARGS__); return EXIT_USAGE; } while (0)
-    if (!param) USAGE("sweep: --param is required (allowed: a real-valued section.key, e.g. model.omega)");
-    if (!from) USAGE("sweep: --from is required (allowed: real)");
-    if (!to) USAGE("sweep: --to is required (allowed: real)");
-    if (!points) USAGE("sweep: --points is required (allowed: integer >= 2)");
-    if (!parse_double(from, &so.from)) USAGE("sweep: --from '%s': not a number (allowed: finite real)", from);
-    if (!parse_double(to, &so.to)) USAGE("sweep: --to '%s': not a number (allowed: finite real)", to);
-    if (!parse_long(points, &so.points) || so.points < 2)
-        USAGE("sweep: --points '%s': invalid (allowed: integer >= 2)", points);
-    if (!strcmp(direction, "up")) so.directions = SD_SWEEP_UP;
-    else if (!strcmp(direction, "down")) so.directions = SD_SWEEP_DOWN;
-    else if (!strcmp(direction, "both")) so.directions = SD_SWEEP_UP | SD_SWEEP_DOWN;
-    else USAGE("sweep: --direction '%s': invalid (allowed: up|down|both)", direction);
-    if (!impact) so.impact = 0;
-    else if (!strcmp(impact, "on")) so.impact = SD_SWEEP_IMPACT_ON;
-    else if (!strcmp(impact, "off")) so.impact = SD_SWEEP_IMPACT_OFF;
-    else if (!strcmp(impact, "both")) so.impact = SD_SWEEP_IMPACT_ON | SD_SWEEP_IMPACT_OFF;
-    else USAGE("sweep: --impact '%s': invalid (allowed: on|off|both)", impact);
-    long nt = 0;
-    if (threads && (!parse_long(threads, &nt) || nt < 1 || nt > 1024))
-        USAGE("sweep: --threads '%s': invalid (allowed: integer in [1, 1024])", threads);
-    so.threads = cli_dist_threads(d, (int)nt);
-    so.param = param;
+    cli_param_range pr;
+    if (cli_parse_param_range("sweep", &rt, &pr)) return EXIT_USAGE;
+    so.param = pr.param;
+    so.from = pr.from;
+    so.to = pr.to;
+    so.points = pr.points;
+    so.directions = pr.directions;
+    so.impact = pr.impact;
+    so.threads = cli_dist_threads(d, pr.threads);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
@@ -246,10 +188,9 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     /* The sweep arguments for the provenance header: everything that
      * shapes the output, but not --threads (the output does not depend on
      * it, and must stay byte-identical across thread counts). */
-    char args[512], fb[40], tb[40];
-    snprintf(args, sizeof args, "--param %s --from %s --to %s --points %ld --direction %s --impact %s%s", param,
-             sd_sweep_format(so.from, fb, sizeof fb), sd_sweep_format(so.to, tb, sizeof tb), so.points, direction,
-             impact ? impact : "as-configured", so.tle ? " --tle" : "");
+    char args[512];
+    cli_param_range_args(&rt, &pr, args, sizeof args - 8);
+    if (so.tle) strcat(args, " --tle");
     char *cfg = sd_config_text(c, 0);
 
     /* Checkpoint, --resume and MPI: the shared skeleton (job.c). In a
@@ -275,13 +216,6 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
         free(cfg);
         sd_config_free(c);
         return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    }
-    if (!r) {
-        cli_error("sweep: %s", sj.err);
-        cli_job_finish(&job, 0);
-        free(cfg);
-        sd_config_free(c);
-        return src == SD_SWEEP_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
     }
     int rc = EXIT_OK;
     if (src == SD_SWEEP_ERR_FAULT) {
@@ -313,7 +247,7 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
         werr = sd_outfile_commit(f, err, sizeof err);
     }
     /* HDF5 copy of the tables and the figures (spurdyn/h5out.h, plot.h) */
-    if (!werr && sd_h5_write_sweep(dir, r, param, NULL, args, cfg, err, sizeof err)) werr = 1;
+    if (!werr && sd_h5_write_sweep(dir, r, so.param, NULL, args, cfg, err, sizeof err)) werr = 1;
     if (!werr && want_plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
     int frc = cli_job_finish(&job, !werr);
     if (werr) {

@@ -30,7 +30,9 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
     cli_stop_signals_install();
     j->progress = (cli_run_progress){.d = d, .resumed = j->resumed, .total = j->total};
     cli_progress_init(&j->progress.bar, j->cmd, j->quiet);
-    int stopped = ops->run(ctx, src, 0);
+    char rerr[1024] = "";
+    int rrc = ops->run(ctx, src, 0, rerr, sizeof rerr);
+    int stopped = rrc == CLI_RUN_STOPPED;
     size_t stored = 0;
     char derr[512];
     int dstop = cli_dist_end(d, stopped || cli_stop_signal(), &j->hooks.ck, &stored, cli_run_progress_tick,
@@ -56,7 +58,8 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
                 j->hooks.ck = NULL;
                 return rc;
             }
-            stopped = ops->run(ctx, NULL, 1);
+            rrc = ops->run(ctx, NULL, 1, rerr, sizeof rerr);
+            stopped = rrc == CLI_RUN_STOPPED;
         }
     }
     cli_progress_done(&j->progress.bar);
@@ -71,6 +74,13 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
          * checkpoint keeps every finished item. */
         cli_stop_signals_restore();
         return cli_checkpoint_stopped(j->cmd, j->dir, &j->hooks, j->resumed + j->hooks.written, j->total, j->unit);
+    }
+    if (rrc != CLI_RUN_DONE) {
+        /* no result at all (bad options found late, out of memory): the
+         * checkpoint stays for a --resume */
+        cli_error("%s: %s", j->cmd, rerr);
+        cli_job_finish(j, 0);
+        return rrc;
     }
     return 0;
 }
