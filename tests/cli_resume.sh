@@ -227,6 +227,27 @@ for kind in sweep map; do
   check "$kind: --resume without a checkpoint starts afresh: identical" '[ $rc -eq 0 ] && [ -z "$msg" ]' "rc=$rc $msg"
 done
 
+# ----- a chunked sweep: kill -9 with chunks partly done, then --resume -------------------
+CHUNK=(sweep --param model.omega --from 1 --to 1.6 --points 18 --chunks 3 --overlap 2 --set solver.transient=400
+       --set solver.periods=60 --threads 2)
+"$B" "${CHUNK[@]}" -o "$T/chunk-ref" >/dev/null 2>"$T/err"; rc=$?
+check "chunked sweep: reference run exits 0" '[ $rc -eq 0 ]' "rc=$rc $(head -1 "$T/err")"
+dir="$T/chunk-k"
+kill9 at7 "$dir" "${CHUNK[@]}"
+at=$(records "$dir")
+"$B" "${CHUNK[@]}" --threads 1 -o "$dir" --resume >"$T/out" 2>"$T/err"; rc=$?
+msg=$(same_files "$T/chunk-ref" "$dir" "$SWEEP_FILES")
+check "chunked sweep: --resume after kill -9 ($at values checkpointed across chunks): identical" \
+  '[ $rc -eq 0 ] && [ -z "$msg" ] && grep -q "($at values from the checkpoint)" "$T/out"' "rc=$rc $msg $(cat "$T/out")"
+"$B" "sweep" --param model.omega --from 1 --to 1.6 --points 18 --chunks 2 --overlap 2 --set solver.transient=400 \
+  --set solver.periods=60 -o "$T/chunk-k2" >/dev/null 2>&1 &
+pid=$!
+for i in $(seq 1 1000); do [ "$(records "$T/chunk-k2")" != no ] && [ "$(records "$T/chunk-k2")" -ge 2 ] && break; sleep 0.005; done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+"$B" "${CHUNK[@]}" -o "$T/chunk-k2" --resume >/dev/null 2>"$T/err"; rc=$?
+check "chunked sweep: --resume with another --chunks is refused (exit 2, one line)" \
+  '[ $rc -eq 2 ] && [ "$(wc -l <"$T/err")" -eq 1 ] && grep -q -- "--chunks" "$T/err"' "rc=$rc $(cat "$T/err")"
+
 # ----- basins: kill -9 and SIGTERM, then --resume ------------------------------------
 BASINS=(basins --x0 -1.5:1.5:6 --v0 -1:1:4 --set solver.transient=2500 --set solver.periods=60 --threads 2)
 BASINS_FILES="basins.csv attractors.csv config.ini basins.h5"

@@ -71,6 +71,13 @@ check "sweep: 2 ranks give byte-identical sweep.csv, bifurcation.csv, config.ini
   "same sweep1 sweep2 $SWEEP_FILES" "$(cat sweep2.err)"
 check "sweep: both ranks computed values" "shared sweep2.out" "$(cat sweep2.out)"
 
+CHUNKED=(sweep --param model.omega --from 0.9 --to 1.5 --points 12 --chunks 3 --overlap 2 "${FAST[@]}")
+"$B" "${CHUNKED[@]}" --threads 1 -q -o chunk1
+"${MPI[@]}" "$B" "${CHUNKED[@]}" -o chunk2 >chunk2.out 2>chunk2.err
+check "sweep --chunks 3: 2 ranks give byte-identical files (3 chunks shared out)" "same chunk1 chunk2 $SWEEP_FILES" \
+  "$(cat chunk2.err)"
+check "sweep --chunks 3: both ranks computed values" "shared chunk2.out" "$(cat chunk2.out)"
+
 "$B" "${BASINS[@]}" --threads 1 -q -o basins1
 "${MPI[@]}" "$B" "${BASINS[@]}" -o basins2 >basins2.out 2>basins2.err
 check "basins: 2 ranks give byte-identical basins.csv, attractors.csv, config.ini, basins.h5" \

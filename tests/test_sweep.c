@@ -387,9 +387,85 @@ static void test_tle(void)
     sd_config_free(c);
 }
 
+/* Chunks (spurdyn/sweep.h): where the attractor is unique the chunked
+ * sweep finds the same steady states as the unchained one (to the
+ * transient's decay); its layout is the unchunked one; it is bit-identical
+ * for any thread count; a chunk's first value continues from its warm-up,
+ * checked against an independent chain of sd_simulate runs. */
+static void test_chunks(void)
+{
+    static const char *const sets[] = {"solver.transient=120", "solver.periods=20", "model.load=0.5", NULL};
+    sd_config *c = config(sets);
+    sd_sweep_options o = sd_sweep_options_default();
+    o.param = "model.omega";
+    o.from = 0.8;
+    o.to = 1.6;
+    o.points = 9;
+    o.directions = SD_SWEEP_UP | SD_SWEEP_DOWN;
+    o.impact = SD_SWEEP_IMPACT_OFF;
+    o.threads = 1;
+    sd_sweep_result *one = NULL, *ch1 = NULL, *ch2 = NULL;
+    char err[512];
+    CHECK(sd_sweep_run(c, &o, &one, err, sizeof err) == SD_SWEEP_OK, "unchunked sweep runs");
+    o.chunks = 3;
+    o.overlap = 2;
+    CHECK(sd_sweep_run(c, &o, &ch1, err, sizeof err) == SD_SWEEP_OK, "3 chunks, overlap 2, 1 thread");
+    o.threads = 2;
+    CHECK(sd_sweep_run(c, &o, &ch2, err, sizeof err) == SD_SWEEP_OK, "3 chunks, overlap 2, 2 threads");
+    if (one && ch1 && ch2) {
+        CHECK(same_result(ch1, ch2), "chunked: 1 and 2 threads bit-identical");
+        CHECK(ch1->nrows == one->nrows && ch1->segments == 2 && ch1->values_total == 18 && ch1->npoincare == one->npoincare,
+              "chunked: the unchunked layout (2 segments of 9 values)");
+        double worst = 0.0;
+        int same_values = 1;
+        for (size_t i = 0; i < one->nrows && i < ch1->nrows; ++i) {
+            const sd_sweep_row *a = &one->rows[i], *b = &ch1->rows[i];
+            same_values &= a->value == b->value && a->direction == b->direction && a->period == b->period;
+            double e = fabs(a->x_min - b->x_min) + fabs(a->x_max - b->x_max) + fabs(a->x_rms - b->x_rms);
+            if (e > worst) worst = e;
+        }
+        CHECK(same_values, "chunked: the same values, directions and periods in the same order");
+        CHECK_CLOSE(worst, 0.0, 1e-7, "chunked: the same steady states where the motion is unique");
+        /* The second chunk of "up" records positions 3..5; its warm-up is
+         * positions 1 and 2 from initial.x/v. */
+        const sd_sweep_row *first = &ch1->rows[3];
+        double x = sd_config_get_double(c, "initial.x"), v = sd_config_get_double(c, "initial.v");
+        sd_config *e = config(sets);
+        for (long k = 1; k <= 3; ++k) {
+            char a[80];
+            snprintf(a, sizeof a, "model.omega=%.17g", sd_sweep_value(0.8, 1.6, 9, k));
+            sd_config_set(e, a, err, sizeof err);
+            sd_config_set(e, "impact.enabled=false", err, sizeof err);
+            sd_pair *p = sd_pair_from_config(e, err, sizeof err);
+            sd_sim_options so = sd_sim_options_from_config(e, sd_pair_get_model(p));
+            so.x0 = x;
+            so.v0 = v;
+            so.samples_per_period = 64;
+            sd_sim_summary sum;
+            sd_simulate(sd_pair_get_model(p), &so, NULL, &sum);
+            x = sum.y_end[0];
+            v = sum.y_end[1];
+            sd_pair_free(p);
+        }
+        sd_config_free(e);
+        CHECK(first->x_end == x && first->v_end == v, "chunk 2 starts after its 2 warm-up values (bit-exact chain)");
+    }
+    sd_sweep_result_free(one);
+    sd_sweep_result_free(ch1);
+    sd_sweep_result_free(ch2);
+    o.chunks = 10;
+    CHECK(sd_sweep_check(c, &o, err, sizeof err) == SD_SWEEP_ERR_ARG && strstr(err, "--chunks") && strstr(err, "allowed"),
+          "more chunks than points refused");
+    o.chunks = 3;
+    o.overlap = 9;
+    CHECK(sd_sweep_check(c, &o, err, sizeof err) == SD_SWEEP_ERR_ARG && strstr(err, "--overlap"), "overlap >= points refused");
+    sd_config_free(c);
+}
+
 int main(void)
 {
     test_values();
+    test_chunks();
     test_arguments();
     test_threads();
     test_continuation();

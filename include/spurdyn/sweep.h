@@ -59,6 +59,24 @@
  * depends on nothing but the configuration and the previous value of the
  * same segment, so the results are bit-identical for any thread count.
  *
+ * Chunks, for more parallelism than segments (chunks = K > 1): the
+ * visiting positions 0 .. points-1 of each segment are cut into K
+ * consecutive chunks [c points / K, (c+1) points / K), and each chunk runs
+ * as its own unit of work: the first from (initial.x, initial.v), every
+ * later one from (initial.x, initial.v) carried through the `overlap`
+ * values before it (run, not recorded: the warm-up lets the state settle
+ * on a branch before the chunk's first recorded value). So up to segments
+ * x K units run in parallel (threads or MPI ranks). The price: a chunk
+ * follows the branch its warm-up reached, which is the one of the
+ * unchunked sweep wherever the attractor is unique, but may be another
+ * where attractors coexist (the start of every chunk is then a jump
+ * point); with K = 1 nothing changes. The results depend on K and overlap
+ * (they are part of a run's identity) but not on the thread count. The
+ * rows of a segment are its chunks' rows in order; a fault ends the
+ * segment's rows there (the later chunks' rows are dropped, as with
+ * K = 1); checkpoint records name the unit (segment x K + chunk) and the
+ * position within the chunk.
+ *
  * Faults: if a value fails (the pair cannot be built with that value, or
  * the simulation or the TLE ends with an error), its segment stops there —
  * continuation past a failed state would be meaningless — and its rows end
@@ -96,6 +114,11 @@ typedef struct {
     int impact;          /* SD_SWEEP_IMPACT_ON | SD_SWEEP_IMPACT_OFF, or 0 */
     int tle;             /* compute the top Lyapunov exponent per value */
     int threads;         /* worker threads; 0: number of online cores */
+    /* Chunks (see "Parallelism" above): 0 or 1: none, each segment one
+     * chain; K > 1: each segment's values in K consecutive chunks run
+     * independently, each after `overlap` warm-up values (0 <= overlap <
+     * points). */
+    long chunks, overlap;
     /* Progress over all values of all segments, in [0, 1]; called on the
      * caller's thread only (never concurrently), at most about once per
      * percent. NULL: none. */
@@ -109,8 +132,9 @@ typedef struct {
      * the segment continues from the last one's (x_end, v_end), so the
      * result is bit-identical to an uninterrupted run. Only read.
      * on_value: called after each computed value (not for resumed ones)
-     * with the segment index (fixed order, see sd_sweep_result), the
-     * value's position k in the segment's visiting order, its row and its
+     * with the unit index (the segment in the fixed order of
+     * sd_sweep_result, times chunks, plus the chunk), the value's position
+     * k within the unit's recorded values, its row and its
      * row->poincare_count Poincaré points; from worker threads but never
      * concurrently. Nonzero stops the sweep (as should_stop).
      * should_stop: polled before each value; once it returns nonzero, no
@@ -128,8 +152,8 @@ typedef struct {
     const struct sd_work_source_ *source;
 } sd_sweep_options;
 
-/* points 0, directions UP, impact 0, tle 0, threads 0, no progress, no
- * resume or hooks. */
+/* points 0, directions UP, impact 0, tle 0, threads 0, no chunks, no
+ * progress, no resume or hooks. */
 sd_sweep_options sd_sweep_options_default(void);
 
 typedef struct sd_sweep_row_ {

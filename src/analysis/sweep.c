@@ -113,6 +113,10 @@ int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, siz
     if (o->directions < 1 || o->directions > 3) ARG_FAIL("--direction: invalid (allowed: up|down|both)");
     if (o->impact < 0 || o->impact > 3) ARG_FAIL("--impact: invalid (allowed: on|off|both)");
     if (o->threads < 0) ARG_FAIL("--threads %d: negative (allowed: integer >= 1, 0 for all cores)", o->threads);
+    if (o->chunks < 0 || o->chunks > o->points)
+        ARG_FAIL("--chunks %ld: invalid (allowed: integer in [1, --points = %ld], 0 or 1 for none)", o->chunks, o->points);
+    if (o->overlap < 0 || o->overlap >= o->points)
+        ARG_FAIL("--overlap %ld: invalid (allowed: integer in [0, --points - 1 = %ld])", o->overlap, o->points - 1);
 
     char why[1024];
     sd_config *d = sd_config_copy(c);
@@ -165,7 +169,9 @@ typedef struct {
     double progress;        /* values done, fractional; guarded by pool.lock */
     int finished;           /* guarded by pool.lock */
     int stopped;            /* should_stop or on_value stopped it */
-    size_t index;           /* in the fixed segment order */
+    size_t index;           /* in the fixed order of the run's units (segments x chunks) */
+    size_t base;            /* its (direction, impact) segment */
+    long k0, k1;            /* the visiting positions it records: [k0, k1) */
     pool *pl;
 } segment;
 
@@ -239,108 +245,139 @@ static void fault(segment *s, double v, int status, const char *fmt, const char 
     if (n >= 0 && (size_t)n < sizeof s->fault) snprintf(s->fault + n, sizeof s->fault - (size_t)n, fmt, what);
 }
 
-static void run_segment(segment *s)
+/* The value at visiting position k of s's direction. */
+static double value_at(const segment *s, long k)
+{
+    const sd_sweep_options *o = s->pl->o;
+    long i = s->direction == SD_SWEEP_UP ? k : o->points - 1 - k;
+    return sd_sweep_value(o->from, o->to, o->points, i);
+}
+
+/* One value at visiting position k from (*x, *v); *x, *v become its final
+ * state. record == 0 (a chunk's warm-up): only the continuation state, no
+ * row. 0, or -1 after fault(). */
+static int run_value(segment *s, long k, int record, double *x, double *v)
 {
     const sd_sweep_options *o = s->pl->o;
     char why[1024];
-    double x = sd_config_get_double(s->cfg, "initial.x"), v = sd_config_get_double(s->cfg, "initial.v");
-    if (s->nrows) {
-        /* resumed: continue from the last finished value's final state */
-        x = s->rows[s->nrows - 1].x_end;
-        v = s->rows[s->nrows - 1].v_end;
+    double val = value_at(s, k);
+    if (set_value(s->cfg, o->param, val, why, sizeof why)) {
+        fault(s, val, SD_ERR_BADARG, "%s", why);
+        return -1;
     }
-    for (long k = (long)s->nrows; k < o->points; ++k) {
-        if (o->should_stop || o->on_value) {
-            pthread_mutex_lock(&s->pl->hook_lock);
-            if (!s->pl->stop && o->should_stop && o->should_stop(o->hook_ctx)) s->pl->stop = 1;
-            int stop = s->pl->stop;
-            pthread_mutex_unlock(&s->pl->hook_lock);
-            if (stop) {
-                s->stopped = 1;
-                return;
-            }
-        }
-        long i = s->direction == SD_SWEEP_UP ? k : o->points - 1 - k;
-        double val = sd_sweep_value(o->from, o->to, o->points, i);
-        if (set_value(s->cfg, o->param, val, why, sizeof why)) {
-            fault(s, val, SD_ERR_BADARG, "%s", why);
-            return;
-        }
-        sd_pair *p = sd_pair_from_config(s->cfg, why, sizeof why);
-        if (!p) {
-            fault(s, val, SD_ERR_BADARG, "%s", why);
-            return;
-        }
-        const sd_gear_model *m = sd_pair_get_model(p);
-        sd_sim_options so = sd_sim_options_from_config(s->cfg, m);
-        so.x0 = x;
-        so.v0 = v;
-        if (so.samples_per_period <= 0) so.samples_per_period = 64;
-        value_ctx vc = {s, (double)k, o->tle ? 0.5 : 1.0};
-        sd_sim_sink sink = {.on_poincare = collect_point, .on_progress = value_progress, .ctx = &vc};
-        size_t first = s->npts;
-        sd_sim_summary sum;
-        int rc = sd_simulate(m, &so, &sink, &sum);
-        if (rc != SD_OK) {
-            s->npts = first;
-            if (s->nomem) fault(s, val, SD_ERR_NOMEM, "%s", "out of memory");
-            else {
-                char msg[300];
-                snprintf(msg, sizeof msg, "%s at tau = %.10g (x = %.10g, v = %.10g)", sd_status_string(rc),
-                         sum.tau_end, sum.y_end[0], sum.y_end[1]);
-                fault(s, val, rc, "%s", msg);
-            }
-            sd_pair_free(p);
-            return;
-        }
-        double tle = NAN, tle_error = NAN;
-        if (o->tle) {
-            sd_lyap_options lo = sd_lyap_options_default();
-            lo.transient_periods = 0;
-            lo.periods = so.record_periods;
-            lo.nexp = 1;
-            lo.solver = so.solver;
-            sd_lyap_result lr;
-            int lrc = sd_gear_lyapunov(m, sum.y_end, &lo, &lr);
-            if (lrc != SD_OK || lr.n < 1) {
-                s->npts = first;
-                fault(s, val, lrc != SD_OK ? lrc : SD_ERR_BADARG, "TLE: %s",
-                      lrc != SD_OK ? sd_status_string(lrc) : "no exponent");
-                sd_pair_free(p);
-                return;
-            }
-            tle = lr.exponent[0];
-            tle_error = lr.top_error;
+    sd_pair *p = sd_pair_from_config(s->cfg, why, sizeof why);
+    if (!p) {
+        fault(s, val, SD_ERR_BADARG, "%s", why);
+        return -1;
+    }
+    const sd_gear_model *m = sd_pair_get_model(p);
+    sd_sim_options so = sd_sim_options_from_config(s->cfg, m);
+    so.x0 = *x;
+    so.v0 = *v;
+    if (so.samples_per_period <= 0) so.samples_per_period = 64;
+    long done = (long)s->nrows;
+    value_ctx vc = {s, (double)done, record ? (o->tle ? 0.5 : 1.0) : 0.0};
+    sd_sim_sink sink = {.on_poincare = record ? collect_point : NULL, .on_progress = value_progress, .ctx = &vc};
+    size_t first = s->npts;
+    sd_sim_summary sum;
+    int rc = sd_simulate(m, &so, &sink, &sum);
+    if (rc != SD_OK) {
+        s->npts = first;
+        if (s->nomem) fault(s, val, SD_ERR_NOMEM, "%s", "out of memory");
+        else {
+            char msg[300];
+            snprintf(msg, sizeof msg, "%s at tau = %.10g (x = %.10g, v = %.10g)", sd_status_string(rc), sum.tau_end,
+                     sum.y_end[0], sum.y_end[1]);
+            fault(s, val, rc, "%s", msg);
         }
         sd_pair_free(p);
-        sd_classify_options co = sd_classify_options_default();
-        sd_classify_result cr;
-        sd_classify(sum.period, tle, tle_error, s->pts + 2 * first, s->npts - first, 2, &co, &cr);
-        sd_sweep_row *r = &s->rows[s->nrows++];
-        r->value = val;
-        r->direction = s->direction;
-        r->impact = sd_config_get_bool(s->cfg, "impact.enabled");
-        r->period = sum.period;
-        r->tle = tle;
-        r->tle_error = tle_error;
-        r->motion = (int)cr.motion;
-        r->x_min = sum.x_min;
-        r->x_max = sum.x_max;
-        r->x_rms = sum.x_rms;
-        r->F_max = sum.F_max;
-        r->disengaged_fraction = sum.time_fraction[SD_STATE_DISENGAGED];
-        r->back_contact = sum.reaches_back != 0;
-        r->x_end = x = sum.y_end[0];
-        r->v_end = v = sum.y_end[1];
-        r->poincare_first = first;
-        r->poincare_count = s->npts - first;
-        set_progress(s, (double)(k + 1));
-        if (o->on_value) {
-            pthread_mutex_lock(&s->pl->hook_lock);
-            if (o->on_value(o->hook_ctx, s->index, (size_t)k, r, s->pts + 2 * first)) s->pl->stop = 1;
-            pthread_mutex_unlock(&s->pl->hook_lock);
-        }
+        return -1;
     }
+    *x = sum.y_end[0];
+    *v = sum.y_end[1];
+    if (!record) {
+        sd_pair_free(p);
+        return 0;
+    }
+    double tle = NAN, tle_error = NAN;
+    if (o->tle) {
+        sd_lyap_options lo = sd_lyap_options_default();
+        lo.transient_periods = 0;
+        lo.periods = so.record_periods;
+        lo.nexp = 1;
+        lo.solver = so.solver;
+        sd_lyap_result lr;
+        int lrc = sd_gear_lyapunov(m, sum.y_end, &lo, &lr);
+        if (lrc != SD_OK || lr.n < 1) {
+            s->npts = first;
+            fault(s, val, lrc != SD_OK ? lrc : SD_ERR_BADARG, "TLE: %s",
+                  lrc != SD_OK ? sd_status_string(lrc) : "no exponent");
+            sd_pair_free(p);
+            return -1;
+        }
+        tle = lr.exponent[0];
+        tle_error = lr.top_error;
+    }
+    sd_pair_free(p);
+    sd_classify_options co = sd_classify_options_default();
+    sd_classify_result cr;
+    sd_classify(sum.period, tle, tle_error, s->pts + 2 * first, s->npts - first, 2, &co, &cr);
+    sd_sweep_row *r = &s->rows[s->nrows++];
+    r->value = val;
+    r->direction = s->direction;
+    r->impact = sd_config_get_bool(s->cfg, "impact.enabled");
+    r->period = sum.period;
+    r->tle = tle;
+    r->tle_error = tle_error;
+    r->motion = (int)cr.motion;
+    r->x_min = sum.x_min;
+    r->x_max = sum.x_max;
+    r->x_rms = sum.x_rms;
+    r->F_max = sum.F_max;
+    r->disengaged_fraction = sum.time_fraction[SD_STATE_DISENGAGED];
+    r->back_contact = sum.reaches_back != 0;
+    r->x_end = sum.y_end[0];
+    r->v_end = sum.y_end[1];
+    r->poincare_first = first;
+    r->poincare_count = s->npts - first;
+    set_progress(s, (double)s->nrows);
+    if (o->on_value) {
+        pthread_mutex_lock(&s->pl->hook_lock);
+        if (o->on_value(o->hook_ctx, s->index, s->nrows - 1, r, s->pts + 2 * first)) s->pl->stop = 1;
+        pthread_mutex_unlock(&s->pl->hook_lock);
+    }
+    return 0;
+}
+
+static int stop_now(segment *s)
+{
+    const sd_sweep_options *o = s->pl->o;
+    if (!o->should_stop && !o->on_value) return 0;
+    pthread_mutex_lock(&s->pl->hook_lock);
+    if (!s->pl->stop && o->should_stop && o->should_stop(o->hook_ctx)) s->pl->stop = 1;
+    int stop = s->pl->stop;
+    pthread_mutex_unlock(&s->pl->hook_lock);
+    if (stop) s->stopped = 1;
+    return stop;
+}
+
+/* Runs the positions [k0, k1) of s's direction. The start state: the last
+ * resumed row's final state; else, for a chunk after the first, the
+ * configured initial state carried through the `overlap` values before k0
+ * (the warm-up, not recorded); else the configured initial state. */
+static void run_segment(segment *s)
+{
+    const sd_sweep_options *o = s->pl->o;
+    double x = sd_config_get_double(s->cfg, "initial.x"), v = sd_config_get_double(s->cfg, "initial.v");
+    if (s->nrows) {
+        x = s->rows[s->nrows - 1].x_end;
+        v = s->rows[s->nrows - 1].v_end;
+    } else {
+        for (long k = s->k0 > o->overlap ? s->k0 - o->overlap : 0; k < s->k0; ++k)
+            if (stop_now(s) || run_value(s, k, 0, &x, &v)) return;
+    }
+    for (long k = s->k0 + (long)s->nrows; k < s->k1; ++k)
+        if (stop_now(s) || run_value(s, k, 1, &x, &v)) return;
 }
 
 /* The resumed rows of segment s (spurdyn/sweep.h: resume): its leading
@@ -352,10 +389,12 @@ static int take_resumed(segment *s, const sd_sweep_result *res, char *err, size_
     for (size_t j = 0; j < res->nrows; ++j) {
         const sd_sweep_row *w = &res->rows[j];
         if (w->direction != s->direction || (s->impact >= 0 && w->impact != s->impact)) continue;
-        long k = (long)s->nrows;
-        long i = s->direction == SD_SWEEP_UP ? k : o->points - 1 - k;
-        double val = sd_sweep_value(o->from, o->to, o->points, i);
-        if (k >= o->points || w->value != val || w->poincare_first + w->poincare_count > res->npoincare ||
+        /* rows of the other chunks of this direction lie outside the
+         * chunk's values (the grid is monotonic) */
+        double lo = fmin(value_at(s, s->k0), value_at(s, s->k1 - 1)), hi = fmax(value_at(s, s->k0), value_at(s, s->k1 - 1));
+        if (!(w->value >= lo && w->value <= hi)) continue;
+        long k = s->k0 + (long)s->nrows;
+        if (k >= s->k1 || w->value != value_at(s, k) || w->poincare_first + w->poincare_count > res->npoincare ||
             w->poincare_first + w->poincare_count < w->poincare_first) {
             char vb[40];
             snprintf(err, errlen, "resume: the row %s = %s (direction %s) is not value %ld of this sweep", o->param,
@@ -432,9 +471,13 @@ static void free_segments(segment *seg, size_t n)
 
 static double total_progress(const pool *pl)
 {
-    double done = 0.0;
-    for (size_t i = 0; i < pl->nseg; ++i) done += pl->seg[i].finished ? (double)pl->o->points : pl->seg[i].progress;
-    return done / ((double)pl->o->points * (double)pl->nseg);
+    double done = 0.0, all = 0.0;
+    for (size_t i = 0; i < pl->nseg; ++i) {
+        double n = (double)(pl->seg[i].k1 - pl->seg[i].k0);
+        done += pl->seg[i].finished ? n : pl->seg[i].progress;
+        all += n;
+    }
+    return all > 0.0 ? done / all : 1.0;
 }
 
 int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result **out, char *err, size_t errlen)
@@ -446,7 +489,7 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
     int dirs[2], nd = 0;
     if (o->directions & SD_SWEEP_UP) dirs[nd++] = SD_SWEEP_UP;
     if (o->directions & SD_SWEEP_DOWN) dirs[nd++] = SD_SWEEP_DOWN;
-    size_t nseg = (size_t)(ns * nd);
+    size_t nbase = (size_t)(ns * nd), nchunk = o->chunks > 1 ? (size_t)o->chunks : 1, nseg = nbase * nchunk;
     segment *seg = calloc(nseg, sizeof *seg);
     pool pl;
     memset(&pl, 0, sizeof pl);
@@ -461,11 +504,15 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
     }
     for (size_t i = 0; i < nseg; ++i) {
         segment *s = &seg[i];
-        s->impact = settings[i / (size_t)nd];
-        s->direction = dirs[i % (size_t)nd];
+        size_t b = i / nchunk, ch = i % nchunk;
+        s->base = b;
+        s->impact = settings[b / (size_t)nd];
+        s->direction = dirs[b % (size_t)nd];
         s->index = i;
+        s->k0 = (long)(ch * (size_t)o->points / nchunk);
+        s->k1 = (long)((ch + 1) * (size_t)o->points / nchunk);
         s->pl = &pl;
-        s->rows = calloc((size_t)o->points, sizeof *s->rows);
+        s->rows = calloc((size_t)(s->k1 - s->k0), sizeof *s->rows);
         if (!s->rows) goto nomem;
         if (!(s->cfg = sd_config_copy(c))) {
             rc = SD_SWEEP_ERR_NOMEM;
@@ -545,12 +592,14 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
         sd_sweep_result_free(r);
         goto nomem;
     }
-    r->segments = nseg;
-    r->values_total = nseg * (size_t)o->points;
+    r->segments = nbase;
+    r->values_total = nbase * (size_t)o->points;
     r->status = SD_OK;
     rc = SD_SWEEP_OK;
+    size_t faulted_base = nbase; /* a segment's rows end at its first fault, whichever chunk it is in */
     for (size_t i = 0; i < nseg; ++i) {
         segment *s = &seg[i];
+        if (s->base == faulted_base) continue;
         for (size_t j = 0; j < s->nrows; ++j) {
             sd_sweep_row row = s->rows[j];
             row.poincare_first += r->npoincare;
@@ -558,10 +607,13 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
         }
         if (s->npts) memcpy(r->poincare + 2 * r->npoincare, s->pts, 2 * s->npts * sizeof *s->pts);
         r->npoincare += s->npts;
-        if (s->status != SD_OK && rc == SD_SWEEP_OK) {
-            r->status = s->status;
-            snprintf(r->fault, sizeof r->fault, "%s", s->fault);
-            rc = SD_SWEEP_ERR_FAULT;
+        if (s->status != SD_OK) {
+            faulted_base = s->base;
+            if (rc == SD_SWEEP_OK) {
+                r->status = s->status;
+                snprintf(r->fault, sizeof r->fault, "%s", s->fault);
+                rc = SD_SWEEP_ERR_FAULT;
+            }
         }
     }
     free_segments(seg, nseg);

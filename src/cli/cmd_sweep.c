@@ -20,7 +20,8 @@
 
 static const char *help =
     "usage: spurdyn sweep --param KEY --from A --to B --points N [--direction up|down|both]\n"
-    "                     [--impact on|off|both] [--tle] [--threads N] [-c FILE]\n"
+    "                     [--impact on|off|both] [--tle] [--threads N] [--chunks K [--overlap W]]\n"
+    "                     [-c FILE]\n"
     "                     [--set section.key=value ...] [-o DIR] [--plot] [--resume] [-q]\n"
     "Steps the real-valued configuration key KEY over N values from A to B\n"
     "(linear, A != B, N >= 2) with state continuation: every value runs\n"
@@ -31,8 +32,14 @@ static const char *help =
     "  --tle        top Lyapunov exponent per value (solver.periods periods from the final state)\n"
     "  --threads N  worker threads (default: number of cores; 1 per rank under mpirun);\n"
     "               the (direction, impact) segments run in parallel, so at most 4\n"
-    "               threads (or MPI ranks, docs/CLUSTER.md) are used; the output does\n"
-    "               not depend on N\n"
+    "               threads (or MPI ranks, docs/CLUSTER.md) are used unless --chunks;\n"
+    "               the output does not depend on N\n"
+    "  --chunks K   cut each segment into K chunks of consecutive values that run in\n"
+    "               parallel (K x segments units of work); a chunk after the first starts\n"
+    "               from initial.x/v and runs --overlap W values before its first one\n"
+    "               (default 5) to settle; where attractors coexist a chunk may follow\n"
+    "               another branch than the unchunked sweep (docs/MODEL.md). The output\n"
+    "               depends on K and W (both in the provenance), not on N\n"
     "Writes to DIR (default out/):\n"
     "  sweep.csv         value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,\n"
     "                    disengaged_fraction,back_contact,tle_error,motion (tle and its\n"
@@ -151,7 +158,11 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     sd_sweep_options so = sd_sweep_options_default();
     so.tle = cli_take_flag(&argc, argv, "--tle");
     cli_param_range_text rt = {0};
-    const cli_value_option opts[] = {CLI_PARAM_RANGE_OPTIONS(rt), {NULL, NULL, NULL}};
+    const char *chunks = NULL, *overlap = NULL;
+    const cli_value_option opts[] = {CLI_PARAM_RANGE_OPTIONS(rt),
+                                     {"--chunks", "integer >= 1", &chunks},
+                                     {"--overlap", "integer >= 0", &overlap},
+                                     {NULL, NULL, NULL}};
     if (cli_take_values(&argc, argv, "sweep", opts)) return EXIT_USAGE;
     cli_options o;
     if (cli_parse(argc, argv, "sweep", "o", &o)) return EXIT_USAGE;
@@ -169,6 +180,21 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     so.directions = pr.directions;
     so.impact = pr.impact;
     so.threads = cli_dist_threads(d, pr.threads);
+    so.chunks = 1;
+    so.overlap = 5;
+    if (chunks && (!cli_parse_long(chunks, &so.chunks) || so.chunks < 1)) {
+        cli_error("sweep: --chunks '%s': invalid (allowed: integer >= 1)", chunks);
+        return EXIT_USAGE;
+    }
+    if (overlap && (!cli_parse_long(overlap, &so.overlap) || so.overlap < 0)) {
+        cli_error("sweep: --overlap '%s': invalid (allowed: integer >= 0)", overlap);
+        return EXIT_USAGE;
+    }
+    if (overlap && so.chunks == 1) {
+        cli_error("sweep: --overlap %s without --chunks (allowed: --overlap with --chunks K > 1)", overlap);
+        return EXIT_USAGE;
+    }
+    if (so.chunks == 1) so.overlap = 0;
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
@@ -189,17 +215,20 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
      * shapes the output, but not --threads (the output does not depend on
      * it, and must stay byte-identical across thread counts). */
     char args[512];
-    cli_param_range_args(&rt, &pr, args, sizeof args - 8);
+    cli_param_range_args(&rt, &pr, args, sizeof args - 80);
     if (so.tle) strcat(args, " --tle");
+    if (so.chunks > 1) /* part of the result's identity (spurdyn/sweep.h) */
+        snprintf(args + strlen(args), 80, " --chunks %ld --overlap %ld", so.chunks, so.overlap);
     char *cfg = sd_config_text(c, 0);
 
     /* Checkpoint, --resume and MPI: the shared skeleton (job.c). In a
      * distributed run the segments are the items handed out. */
     size_t nseg = (size_t)((so.directions & 1) + (so.directions >> 1)) *
                   (size_t)(so.impact ? (so.impact & 1) + (so.impact >> 1) : 1);
+    size_t nunits = nseg * (size_t)so.chunks;
     sweep_job sj = {.c = c, .o = &so};
     cli_job job = {.cmd = "sweep", .unit = "values", .dir = dir, .args = args, .cfg = cfg, .resume = resume,
-                   .quiet = o.quiet, .share_records = 1, .items = nseg, .total = nseg * (size_t)so.points,
+                   .quiet = o.quiet, .share_records = 1, .items = nunits, .total = nseg * (size_t)so.points,
                    .dist = d};
     so.on_value = cli_checkpoint_sweep_value;
     so.should_stop = cli_checkpoint_should_stop;

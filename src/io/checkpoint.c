@@ -252,7 +252,10 @@ static int parse_record(sd_checkpoint *ck, const char *line, size_t len, long **
 }
 
 /* The n-th line of text (0-based; "" past the end) into buf, shortened. */
-static void nth_line(const char *text, size_t n, char *buf, size_t len)
+/* Line n of text into buf, from about 20 characters before column col
+ * (where two identities first differ) and at most 60 characters long,
+ * with "..." where it is cut. */
+static void nth_line(const char *text, size_t n, size_t col, char *buf, size_t len)
 {
     const char *p = text;
     for (; n > 0 && p; --n) {
@@ -260,12 +263,10 @@ static void nth_line(const char *text, size_t n, char *buf, size_t len)
         if (p) ++p;
     }
     if (!p) p = "";
-    size_t l = strcspn(p, "\n");
-    if (l > 60) {
-        snprintf(buf, len, "%.57s...", p);
-        return;
-    }
-    snprintf(buf, len, "%.*s", (int)l, p);
+    size_t l = strcspn(p, "\n"), from = col > 20 ? col - 20 : 0;
+    if (from > l) from = l;
+    size_t show = l - from > 60 ? 57 : l - from;
+    snprintf(buf, len, "%s%.*s%s", from ? "..." : "", (int)show, p + from, from + show < l ? "..." : "");
 }
 
 /* Compares the stored header (text of hlen bytes) with the expected kind
@@ -304,13 +305,16 @@ static int check_header(const char *path, const char *stored, size_t hlen, const
         p = nl + 1;
     }
     const char *old = b.s ? b.s : "";
-    size_t line = 0;
+    size_t line = 0, col = 0;
     const char *a = old, *c = identity;
-    for (; *a && *a == *c; ++a, ++c)
-        if (*a == '\n') ++line;
+    for (; *a && *a == *c; ++a, ++c, ++col)
+        if (*a == '\n') {
+            ++line;
+            col = (size_t)-1;
+        }
     char l1[80], l2[80];
-    nth_line(old, line, l1, sizeof l1);
-    nth_line(identity, line, l2, sizeof l2);
+    nth_line(old, line, col, l1, sizeof l1);
+    nth_line(identity, line, col, l2, sizeof l2);
     if (!*a && !*c)
         snprintf(err, errlen, "%s: damaged header", path);
     else
