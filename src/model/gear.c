@@ -39,6 +39,19 @@ typedef struct {
     double k_end;                /* stiffness at the interval's end (left limit) */
 } impact_interval;
 
+/* The last value of one cycle function at (segment, in-segment phase): a
+ * pure-function memo, so a hit returns exactly what the call would. Within
+ * one DOPRI5 step the last two stages share their time, and the tangent
+ * system of the TLE evaluates the Jacobian at the (t, y) of every
+ * right-hand-side call, so about a third of the table lookups repeat. */
+typedef struct {
+    size_t seg;
+    double s;                    /* NaN: empty */
+    double v;
+} cycle_memo;
+
+enum { MEMO_STIFFNESS, MEMO_FRICTION_DRIVE, MEMO_FRICTION_BACK, MEMO_COUNT };
+
 struct sd_gear_sim {
     const sd_gear_model *m;
     sd_system sys;
@@ -51,6 +64,10 @@ struct sd_gear_sim {
     unsigned long counts[SD_EV_KIND_COUNT];
     unsigned long impacts_started, impacts_truncated;
     double reset_jac[4];         /* Jacobian of the last reset map (row-major) */
+    /* Memos of the hot path (gear_rhs, gear_jacobian): per trajectory, so
+     * no state is shared between threads. exc_t is NaN when empty. */
+    cycle_memo memo[MEMO_COUNT];
+    double exc_t, exc_v;         /* tau and sin(omega tau + phase) */
 };
 
 /* ----- names --------------------------------------------------------------- */
@@ -220,6 +237,21 @@ static double eval_seg(const sd_gear_model *m, double (*f)(double, void *), size
     return f(s, m->cycle.ctx);
 }
 
+/* eval_seg through the trajectory's memo (which = MEMO_*). */
+static double eval_seg_memo(sd_gear_sim *g, int which, size_t seg, double s)
+{
+    cycle_memo *c = &g->memo[which];
+    if (c->s == s && c->seg == seg) return c->v;
+    const sd_gear_model *m = g->m;
+    double (*f)(double, void *) = which == MEMO_STIFFNESS        ? m->cycle.stiffness
+                                  : which == MEMO_FRICTION_DRIVE ? m->cycle.friction_drive
+                                                                 : m->cycle.friction_back;
+    c->seg = seg;
+    c->s = s;
+    c->v = eval_seg(m, f, seg, s);
+    return c->v;
+}
+
 int sd_gear_model_double_zone(const sd_gear_model *m, double tau)
 {
     double ph = phase_of(m, tau);
@@ -285,18 +317,29 @@ static double force_at(const sd_gear_sim *g, double t, const double *y, size_t s
 
 static int gear_rhs(double t, const double *y, double *f, void *params)
 {
-    const sd_gear_sim *g = params;
+    sd_gear_sim *g = params;
     const sd_gear_model *m = g->m;
     /* Far outside the backlash the model means nothing: a diverging run
      * (an unstable fixed step, say) stops here with a clear status. */
     if (!(fabs(y[0]) < 1e6 * (1.0 + m->p.backlash)) || !(fabs(y[1]) < 1e12)) return SD_RHS_DIVERGED;
     f[0] = y[1];
-    double a = m->p.load + m->ste_amp * sin(m->p.omega * t + m->p.ste_phase);
+    if (!(g->exc_t == t)) {
+        g->exc_t = t;
+        g->exc_v = sin(m->p.omega * t + m->p.ste_phase);
+    }
+    double a = m->p.load + m->ste_amp * g->exc_v;
     if (g->contact != SD_CONTACT_NONE) {
         double s;
         size_t seg = segment_at(g, t, &s);
-        double h = eval_seg(m, g->contact == SD_CONTACT_DRIVE ? m->cycle.friction_drive : m->cycle.friction_back, seg, s);
-        a -= h * force_at(g, t, y, seg, s);
+        double h = eval_seg_memo(g, g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK, seg, s);
+        double F;
+        if (impact_on(g, t)) {
+            F = g->imp.sign * impact_force(g, t, y);
+        } else {
+            double k = eval_seg_memo(g, MEMO_STIFFNESS, seg, s);
+            F = k * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
+        }
+        a -= h * F;
     }
     f[1] = a;
     return 0;
@@ -565,6 +608,8 @@ sd_gear_sim *sd_gear_sim_alloc(const sd_gear_model *m, int rk4_paper)
     if (!g) return NULL;
     g->m = m;
     g->paper = rk4_paper;
+    for (int i = 0; i < MEMO_COUNT; ++i) g->memo[i] = (cycle_memo){0, NAN, 0.0};
+    g->exc_t = NAN;
     sd_system sys = {2, gear_rhs, 2, gear_guards, gear_next_time, gear_event,
                      rk4_paper ? gear_sync : NULL, g};
     g->sys = sys;
@@ -644,7 +689,7 @@ void sd_gear_sim_clear_counts(sd_gear_sim *g)
 
 static int gear_jacobian(double t, const double *y, double *J, void *params)
 {
-    const sd_gear_sim *g = params;
+    sd_gear_sim *g = params;
     const sd_gear_model *m = g->m;
     J[0] = 0.0;
     J[1] = 1.0;
@@ -652,9 +697,9 @@ static int gear_jacobian(double t, const double *y, double *J, void *params)
     if (g->contact == SD_CONTACT_NONE) return 0;
     double s;
     size_t seg = segment_at(g, t, &s);
-    double h = eval_seg(m, g->contact == SD_CONTACT_DRIVE ? m->cycle.friction_drive : m->cycle.friction_back, seg, s);
+    double h = eval_seg_memo(g, g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK, seg, s);
     if (!impact_on(g, t)) {
-        J[2] = -h * eval_seg(m, m->cycle.stiffness, seg, s);
+        J[2] = -h * eval_seg_memo(g, MEMO_STIFFNESS, seg, s);
         J[3] = -h * m->p.damping;
         return 0;
     }
