@@ -5,12 +5,14 @@
  * draws the paper's figures from them into DIR/figures/ (sd_plot_paper). */
 #include <errno.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include "spurdyn/friction.h"
+#include "spurdyn/map.h"
 #include "spurdyn/output.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/paper.h"
@@ -41,27 +43,11 @@ static const char *help =
     "               with Poincare points + mesh force), fig13 (the cascade) and\n"
     "               fig13_sweep, as PNG\n"
     "  --points N   values per sweep (default 1000)\n"
-    "  --threads N  worker threads of the sweeps (default: number of cores)\n"
+    "  --threads N  worker threads of the job (default: number of cores); the sweep\n"
+    "               segments and the cases run concurrently, results do not depend on N\n"
     "  -c FILE      read before each case's own settings; --set applies after them\n"
     "Exit status: 0 ok, 2 bad input, 3 numerical fault in a case (the other\n"
     "cases still run; its files are marked incomplete), 1 output error.\n";
-
-typedef struct {
-    cli_progress bar;
-    double done, total, stage;
-} job;
-
-static void stage_progress(void *ctx, double f)
-{
-    job *j = ctx;
-    cli_progress_update(&j->bar, j->total > 0 ? (j->done + f * j->stage) / j->total : 0.0);
-}
-
-static void stage_end(job *j)
-{
-    j->done += j->stage;
-    stage_progress(j, 0.0);
-}
 
 /* Defaults, then -c FILE, then the case's assignments, then each --set. */
 static sd_config *case_config(const cli_options *o, const char *const *sets, char *err, size_t errlen)
@@ -242,6 +228,180 @@ static void write_claims(FILE *f, const sd_paper_claim *cl, size_t n, long point
                 sd_paper_match_name(cl[i].match));
 }
 
+/* ----- scheduling ------------------------------------------------------------------ */
+
+/* The job is a set of independent runs: every case (Fig. 8 twice, impact on
+ * and off) and every segment of every sweep (a sweep's segments only share
+ * their configuration; sd_sweep_run with one impact setting computes
+ * exactly the rows of that segment of the two-segment sweep). They all go
+ * through one sd_map_parallel pool so that both cores stay busy until the
+ * last run ends, instead of one sweep after the other with an idle core
+ * whenever a sweep has a single segment. Each run writes only its own
+ * slot, so the outputs are bit-identical for any --threads. */
+typedef enum { RUN_CASE, RUN_SEGMENT } run_kind;
+
+typedef struct {
+    run_kind kind;
+    size_t index;            /* case or sweep index */
+    int imp;                 /* case: 0 impact on, 1 off; segment: SD_SWEEP_IMPACT_ON or _OFF */
+    double weight;           /* mesh periods (progress) */
+    double cost;             /* estimated cost (scheduling order only) */
+    sd_config *cfg;          /* private configuration */
+    int ran;
+    int rc;                  /* EXIT_* of the run (EXIT_NUMERICAL: files written, incomplete) */
+    int src;                 /* sd_simulate_to_dir or sd_sweep_run status */
+    sd_sweep_result *res;    /* segment result */
+    char err[1024];
+} paper_run;
+
+typedef struct {
+    paper_run *runs;
+    size_t nruns;
+    size_t *order;           /* pool index -> run index, most expensive first */
+    const sd_paper_case *cases;
+    const sd_paper_sweep *sweeps;
+    long points;
+    const char *dir;
+    sd_sim_summary (*sums)[2];
+    _Atomic double *frac;    /* per run: fraction done (written by its worker) */
+    double total;            /* sum of the weights */
+    cli_progress bar;
+} paper_job;
+
+typedef struct {
+    sd_map_pool *pool;
+    int worker;
+    _Atomic double *slot;
+} run_progress;
+
+static void run_progress_update(void *ctx, double f)
+{
+    run_progress *rp = ctx;
+    atomic_store(rp->slot, f);
+    sd_map_partial(rp->pool, rp->worker, f);
+}
+
+/* The pool's progress (a count of runs) weighted by the runs' mesh periods. */
+static void job_progress(void *ctx, double f)
+{
+    paper_job *pj = ctx;
+    (void)f;
+    double d = 0.0;
+    for (size_t i = 0; i < pj->nruns; ++i) d += pj->runs[i].weight * atomic_load(&pj->frac[i]);
+    cli_progress_update(&pj->bar, pj->total > 0.0 ? d / pj->total : 0.0);
+}
+
+static void case_name(const sd_paper_case *c, int imp, char *sub, size_t n)
+{
+    if (c->both_impact) snprintf(sub, n, "%s_%s", c->name, imp ? "free" : "impact");
+    else snprintf(sub, n, "%s", c->name);
+}
+
+/* Pool item: one case or one sweep segment. Bad input and output errors
+ * return nonzero so that the pool starts no later run (the job ends with
+ * that error); a numerical fault only marks the run's files incomplete. */
+static int run_item(void *ctx, sd_map_pool *pool, size_t i, int worker, char *err, size_t errlen)
+{
+    paper_job *pj = ctx;
+    size_t ri = pj->order[i];
+    paper_run *r = &pj->runs[ri];
+    run_progress rp = {pool, worker, &pj->frac[ri]};
+    r->ran = 1;
+    r->rc = EXIT_OK;
+    if (r->kind == RUN_CASE) {
+        const sd_paper_case *c = &pj->cases[r->index];
+        char sub[64], path[1200], label[128];
+        case_name(c, r->imp, sub, sizeof sub);
+        snprintf(path, sizeof path, "%s/%s", pj->dir, sub);
+        snprintf(label, sizeof label, "paper %s (%s, impact %s)", sub, c->figure, r->imp ? "off" : "on");
+        sd_pair *p = sd_pair_from_config(r->cfg, r->err, sizeof r->err);
+        if (!p) {
+            r->rc = EXIT_USAGE;
+        } else {
+            sd_simout_options so = {.command = label, .on_progress = run_progress_update, .ctx = &rp};
+            r->src = sd_simulate_to_dir(r->cfg, p, path, &so, &pj->sums[r->index][r->imp], r->err, sizeof r->err);
+            sd_pair_free(p);
+            if (r->src == SD_SIMOUT_ERR_IO) r->rc = EXIT_FAILURE_IO;
+            else if (r->src == SD_SIMOUT_ERR_NUMERICAL) r->rc = EXIT_NUMERICAL;
+        }
+    } else {
+        const sd_paper_sweep *w = &pj->sweeps[r->index];
+        sd_sweep_options so = sd_sweep_options_default();
+        so.param = w->param;
+        so.from = w->from;
+        so.to = w->to;
+        so.points = pj->points;
+        so.directions = SD_SWEEP_UP;
+        so.impact = r->imp;
+        so.tle = w->tle;
+        so.threads = 1; /* the pool already runs one segment per worker */
+        so.on_progress = run_progress_update;
+        so.ctx = &rp;
+        r->src = sd_sweep_run(r->cfg, &so, &r->res, r->err, sizeof r->err);
+        if (!r->res) r->rc = EXIT_FAILURE_IO;
+        else if (r->src == SD_SWEEP_ERR_FAULT) r->rc = EXIT_NUMERICAL;
+    }
+    atomic_store(&pj->frac[ri], 1.0);
+    if (r->rc == EXIT_USAGE || r->rc == EXIT_FAILURE_IO) {
+        snprintf(err, errlen, "%s", r->err);
+        return r->rc;
+    }
+    return 0;
+}
+
+/* The rows of the segments a (impact on) and b (impact off) as one result,
+ * in sd_sweep_run's order: exactly what one two-segment sweep returns. */
+static sd_sweep_result *merge_segments(const sd_sweep_result *a, const sd_sweep_result *b)
+{
+    sd_sweep_result *r = calloc(1, sizeof *r);
+    size_t nrows = a->nrows + b->nrows, npts = a->npoincare + b->npoincare;
+    if (!r) return NULL;
+    r->rows = malloc((nrows ? nrows : 1) * sizeof *r->rows);
+    r->poincare = malloc(2 * (npts ? npts : 1) * sizeof *r->poincare);
+    if (!r->rows || !r->poincare) {
+        sd_sweep_result_free(r);
+        return NULL;
+    }
+    const sd_sweep_result *part[2] = {a, b};
+    r->status = SD_OK;
+    for (int k = 0; k < 2; ++k) {
+        const sd_sweep_result *q = part[k];
+        for (size_t j = 0; j < q->nrows; ++j) {
+            sd_sweep_row row = q->rows[j];
+            row.poincare_first += r->npoincare;
+            r->rows[r->nrows++] = row;
+        }
+        if (q->npoincare) memcpy(r->poincare + 2 * r->npoincare, q->poincare, 2 * q->npoincare * sizeof *q->poincare);
+        r->npoincare += q->npoincare;
+        r->segments += q->segments;
+        r->values_total += q->values_total;
+        if (q->status != SD_OK && r->status == SD_OK) {
+            r->status = q->status;
+            snprintf(r->fault, sizeof r->fault, "%s", q->fault);
+        }
+    }
+    return r;
+}
+
+static int cmp_cost(const void *a, const void *b, const paper_run *runs)
+{
+    const paper_run *x = &runs[*(const size_t *)a], *y = &runs[*(const size_t *)b];
+    if (x->cost != y->cost) return x->cost > y->cost ? -1 : 1;
+    return *(const size_t *)a < *(const size_t *)b ? -1 : 1;
+}
+
+/* Most expensive first (stable): insertion sort, there are a few dozen runs. */
+static void schedule(paper_job *pj)
+{
+    for (size_t i = 0; i < pj->nruns; ++i) pj->order[i] = i;
+    for (size_t i = 1; i < pj->nruns; ++i)
+        for (size_t k = i; k > 0 && cmp_cost(&pj->order[k], &pj->order[k - 1], pj->runs) < 0; --k) {
+            size_t t = pj->order[k];
+            pj->order[k] = pj->order[k - 1];
+            pj->order[k - 1] = t;
+        }
+}
+
 int cmd_paper(int argc, char **argv)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
@@ -289,111 +449,137 @@ int cmd_paper(int argc, char **argv)
     unsigned char *have = calloc(ncases, 1);
     sd_sweep_result *res[3] = {NULL, NULL, NULL};
     sd_pair *pair11 = NULL;
+    size_t maxruns = 2 * ncases + 2 * nsweeps;
+    paper_job pj = {.runs = calloc(maxruns, sizeof(paper_run)), .order = calloc(maxruns, sizeof(size_t)),
+                    .frac = calloc(maxruns, sizeof(_Atomic double)), .cases = cases, .sweeps = sweeps,
+                    .points = points, .dir = dir, .sums = sums};
     int rc = EXIT_OK;
-    if (!cc || !sums || !have) {
+    if (!cc || !sums || !have || !pj.runs || !pj.order || !pj.frac) {
         cli_error("paper: out of memory");
         rc = EXIT_FAILURE_IO;
         goto done;
     }
-    job j = {.done = 0.0, .total = 0.0, .stage = 0.0};
     for (size_t i = 0; i < ncases + nsweeps; ++i) {
         const char *const *sets = i < ncases ? cases[i].sets : sweeps[i - ncases].sets;
+        const char *name = i < ncases ? cases[i].name : sweeps[i - ncases].name;
         if (!(cc[i] = case_config(&o, sets, err, sizeof err))) {
-            cli_error("paper: %s: %s", i < ncases ? cases[i].name : sweeps[i - ncases].name, err);
+            cli_error("paper: %s: %s", name, err);
             rc = EXIT_USAGE;
             goto done;
         }
-        if (i < ncases) {
-            j.total += case_weight(cc[i]) * (cases[i].both_impact ? 2 : 1);
-        } else {
+        int nsub = i < ncases ? (cases[i].both_impact ? 2 : 1) : 2;
+        for (int k = 0; k < nsub; ++k) {
+            paper_run *r = &pj.runs[pj.nruns];
+            if (i < ncases) {
+                *r = (paper_run){.kind = RUN_CASE, .index = i, .imp = k};
+                r->weight = case_weight(cc[i]);
+            } else {
+                const sd_paper_sweep *w = &sweeps[i - ncases];
+                int imp = k == 0 ? SD_SWEEP_IMPACT_ON : SD_SWEEP_IMPACT_OFF;
+                if (!(w->impact & imp)) continue;
+                *r = (paper_run){.kind = RUN_SEGMENT, .index = i - ncases, .imp = imp};
+                r->weight = (double)points *
+                            (case_weight(cc[i]) + (w->tle ? (double)sd_config_get_int(cc[i], "solver.periods") : 0.0));
+            }
+            /* Impacting runs cost more per mesh period than impact-free ones
+             * (more events, shorter steps); the estimate only orders the
+             * runs, longest first, so that the last one to start is short. */
+            int impact_on = r->kind == RUN_CASE ? r->imp == 0 : r->imp == SD_SWEEP_IMPACT_ON;
+            r->cost = r->weight * (impact_on ? 1.25 : 1.0);
+            if (!(r->cfg = case_config(&o, sets, err, sizeof err)) ||
+                sd_config_set(r->cfg, impact_on ? "impact.enabled=true" : "impact.enabled=false", err, sizeof err)) {
+                cli_error("paper: %s: %s", name, err);
+                rc = EXIT_USAGE;
+                goto done;
+            }
+            atomic_init(&pj.frac[pj.nruns], 0.0);
+            pj.total += r->weight;
+            pj.nruns++;
+        }
+        if (i >= ncases) {
             const sd_paper_sweep *w = &sweeps[i - ncases];
-            int segs = (w->impact & SD_SWEEP_IMPACT_ON ? 1 : 0) + (w->impact & SD_SWEEP_IMPACT_OFF ? 1 : 0);
-            double per = case_weight(cc[i]) + (w->tle ? (double)sd_config_get_int(cc[i], "solver.periods") : 0.0);
-            j.total += (double)points * segs * per;
+            sd_sweep_options so = sd_sweep_options_default();
+            so.param = w->param;
+            so.from = w->from;
+            so.to = w->to;
+            so.points = points;
+            so.directions = SD_SWEEP_UP;
+            so.impact = w->impact;
+            so.tle = w->tle;
+            so.threads = (int)threads;
+            if (sd_sweep_check(cc[i], &so, err, sizeof err)) {
+                cli_error("paper: %s: %s", w->name, err);
+                rc = EXIT_USAGE;
+                goto done;
+            }
         }
     }
-    cli_progress_init(&j.bar, "paper", o.quiet);
 
     int r4 = write_cycle_tables(&o, dir, err, sizeof err);
     if (r4) {
-        cli_progress_done(&j.bar);
         cli_error("paper: fig4/fig6: %s", err);
         rc = r4;
         goto done;
     }
 
-    for (size_t i = 0; i < ncases; ++i) {
-        for (int imp = 0; imp < (cases[i].both_impact ? 2 : 1); ++imp) {
-            if (sd_config_set(cc[i], imp ? "impact.enabled=false" : "impact.enabled=true", err, sizeof err)) {
-                rc = EXIT_USAGE;
-                goto done;
-            }
-            char sub[64], path[1200], label[128];
-            if (cases[i].both_impact) snprintf(sub, sizeof sub, "%s_%s", cases[i].name, imp ? "free" : "impact");
-            else snprintf(sub, sizeof sub, "%s", cases[i].name);
-            snprintf(path, sizeof path, "%s/%s", dir, sub);
-            snprintf(label, sizeof label, "paper %s (%s, impact %s)", sub, cases[i].figure, imp ? "off" : "on");
-            sd_pair *p = sd_pair_from_config(cc[i], err, sizeof err);
-            if (!p) {
-                cli_progress_done(&j.bar);
-                cli_error("paper: %s: %s", sub, err);
-                rc = EXIT_USAGE;
-                goto done;
-            }
-            j.stage = case_weight(cc[i]);
-            sd_simout_options so = {.command = label, .on_progress = stage_progress, .ctx = &j};
-            int src = sd_simulate_to_dir(cc[i], p, path, &so, &sums[i][imp], err, sizeof err);
-            sd_pair_free(p);
-            stage_end(&j);
-            if (src == SD_SIMOUT_ERR_IO) {
-                cli_progress_done(&j.bar);
-                cli_error("paper: %s: %s", sub, err);
-                rc = EXIT_FAILURE_IO;
-                goto done;
-            }
-            if (src == SD_SIMOUT_ERR_NUMERICAL) {
-                cli_progress_done(&j.bar);
-                cli_error("paper: %s: %s", sub, err);
-                rc = EXIT_NUMERICAL;
-            }
-            if (imp == 0 && src == SD_SIMOUT_OK) have[i] = 1;
-        }
-        sd_config_set(cc[i], "impact.enabled=true", err, sizeof err);
-    }
+    cli_progress_init(&pj.bar, "paper", o.quiet);
+    schedule(&pj);
+    sd_map_parallel(pj.nruns, (int)threads, run_item, &pj, job_progress, &pj, NULL, NULL, 0);
+    cli_progress_done(&pj.bar);
 
+    /* Results in the order of the tables, as a sequential job reports them.
+     * A run that did not start follows a bad-input or output error, which
+     * is reported when the loop reaches it. */
+    for (size_t n = 0; n < pj.nruns; ++n) {
+        paper_run *r = &pj.runs[n];
+        if (!r->ran || r->kind != RUN_CASE) continue;
+        char sub[64];
+        case_name(&cases[r->index], r->imp, sub, sizeof sub);
+        if (r->rc != EXIT_OK) cli_error("paper: %s: %s", sub, r->err);
+        if (r->rc == EXIT_USAGE || r->rc == EXIT_FAILURE_IO) {
+            rc = r->rc;
+            goto done;
+        }
+        if (r->rc == EXIT_NUMERICAL) rc = EXIT_NUMERICAL;
+        if (r->imp == 0 && r->rc == EXIT_OK) have[r->index] = 1;
+    }
     for (size_t k = 0; k < nsweeps; ++k) {
         const sd_paper_sweep *w = &sweeps[k];
         sd_config *c = cc[ncases + k];
-        sd_sweep_options so = sd_sweep_options_default();
-        so.param = w->param;
-        so.from = w->from;
-        so.to = w->to;
-        so.points = points;
-        so.directions = SD_SWEEP_UP;
-        so.impact = w->impact;
-        so.tle = w->tle;
-        so.threads = (int)threads;
-        so.on_progress = stage_progress;
-        so.ctx = &j;
-        int segs = (w->impact & SD_SWEEP_IMPACT_ON ? 1 : 0) + (w->impact & SD_SWEEP_IMPACT_OFF ? 1 : 0);
-        j.stage = (double)points * segs *
-                  (case_weight(c) + (w->tle ? (double)sd_config_get_int(c, "solver.periods") : 0.0));
-        if (sd_sweep_check(c, &so, err, sizeof err)) {
-            cli_progress_done(&j.bar);
-            cli_error("paper: %s: %s", w->name, err);
-            rc = EXIT_USAGE;
-            goto done;
+        sd_sweep_result *seg[2] = {NULL, NULL};
+        size_t nseg = 0;
+        int ran = 1;
+        for (size_t n = 0; n < pj.nruns; ++n) {
+            paper_run *r = &pj.runs[n];
+            if (r->kind != RUN_SEGMENT || r->index != k) continue;
+            if (!r->ran) {
+                ran = 0;
+                continue;
+            }
+            if (!r->res) {
+                cli_error("paper: %s: %s", w->name, r->err);
+                rc = EXIT_FAILURE_IO;
+                goto done;
+            }
+            seg[nseg++] = r->res;
         }
-        int src = sd_sweep_run(c, &so, &res[k], err, sizeof err);
-        stage_end(&j);
-        if (!res[k]) {
-            cli_progress_done(&j.bar);
-            cli_error("paper: %s: %s", w->name, err);
-            rc = EXIT_FAILURE_IO;
-            goto done;
+        if (!ran) continue;
+        if (nseg == 2) {
+            res[k] = merge_segments(seg[0], seg[1]);
+            if (!res[k]) {
+                cli_error("paper: %s: out of memory", w->name);
+                rc = EXIT_FAILURE_IO;
+                goto done;
+            }
+        } else {
+            /* One segment: its result is the sweep's (taken from the run). */
+            for (size_t n = 0; n < pj.nruns; ++n)
+                if (pj.runs[n].kind == RUN_SEGMENT && pj.runs[n].index == k) {
+                    res[k] = pj.runs[n].res;
+                    pj.runs[n].res = NULL;
+                }
         }
-        if (src == SD_SWEEP_ERR_FAULT) {
-            cli_progress_done(&j.bar);
+        if (res[k]->status != SD_OK) {
             cli_error("paper: %s: numerical fault at %s", w->name, res[k]->fault);
             rc = EXIT_NUMERICAL;
         }
@@ -405,7 +591,6 @@ int cmd_paper(int argc, char **argv)
         sd_pair *p = sd_pair_from_config(c, err, sizeof err);
         if (!p || write_sweep(path, w, c, p, res[k], args, err, sizeof err)) {
             sd_pair_free(p);
-            cli_progress_done(&j.bar);
             cli_error("paper: %s: %s", w->name, err);
             rc = EXIT_FAILURE_IO;
             goto done;
@@ -413,7 +598,13 @@ int cmd_paper(int argc, char **argv)
         if (!strcmp(w->name, "fig11")) pair11 = p;
         else sd_pair_free(p);
     }
-    cli_progress_done(&j.bar);
+    /* Every run either ran or was skipped after an error reported above. */
+    for (size_t n = 0; n < pj.nruns; ++n)
+        if (!pj.runs[n].ran) {
+            cli_error("paper: internal error: a run did not start");
+            rc = EXIT_FAILURE_IO;
+            goto done;
+        }
 
     {
         sd_paper_data d = {.sweep = {res[0], res[1], res[2]},
@@ -464,6 +655,13 @@ int cmd_paper(int argc, char **argv)
     }
 done:
     for (size_t k = 0; k < 3; ++k) sd_sweep_result_free(res[k]);
+    for (size_t n = 0; pj.runs && n < pj.nruns; ++n) {
+        sd_sweep_result_free(pj.runs[n].res);
+        sd_config_free(pj.runs[n].cfg);
+    }
+    free(pj.runs);
+    free(pj.order);
+    free(pj.frac);
     sd_pair_free(pair11);
     if (cc)
         for (size_t i = 0; i < ncases + nsweeps; ++i) sd_config_free(cc[i]);
