@@ -35,7 +35,7 @@ echo "Model: no impact, rectangular stiffness (ratio 1.6), no friction, 200 peri
 echo
 if /usr/bin/python3 -c 'import scipy' 2>/dev/null; then /usr/bin/python3 bench/scipy_compare.py "$BIN"; else echo "(python3-scipy not installed: skipped)"; fi
 echo
-echo "## 3. Sweep throughput and thread scaling"
+echo "## 3. Sweep throughput"
 echo
 SW="$BIN sweep -q --param model.omega --from 0.5 --to 1.5 --points 100 --impact both --direction both --set model.load=0.08 --set model.ste=0.14 --set solver.transient=500 --set solver.periods=500 --set output.samples_per_period=0"
 for th in 1 2; do
@@ -44,13 +44,43 @@ for th in 1 2; do
     w=$(echo "$e - $s" | bc -l)
     periods=$((4 * 100 * 1000))
     printf -- "- threads %s %-5s: %.2f s wall, %.0f mesh periods/s (%d periods: 4 segments x 100 values x 1000)\n" "$th" "${tle:-}" "$w" "$(echo "$periods / $w" | bc -l)" "$periods"
-    eval "wall_${th}_${tle#--}=$w"
   done
 done
 echo
 echo "Command: \`$SW [--tle] --threads N -o DIR\`."
-echo "Parallel efficiency on 2 cores (4 independent segments): no TLE $(echo "$wall_1_ / (2 * $wall_2_)" | bc -l | cut -c1-5), with TLE $(echo "$wall_1_tle / (2 * $wall_2_tle)" | bc -l | cut -c1-5)."
 cmp -s "$TMP/sw1/sweep.csv" "$TMP/sw2/sweep.csv" && echo "Output with 1 and 2 threads: bit-identical (cmp)." || echo "Output with 1 and 2 threads: DIFFERENT"
+echo
+echo "## 3b. Thread scaling (parallel efficiency on 2 cores)"
+echo
+# Efficiency = median wall(1 thread) / (2 x median wall(2 threads)), REPS
+# runs each, alternating 1 and 2 threads so that a change of the machine's
+# load hits both alike. The CPU ratio (user+sys with 2 threads over 1)
+# shows the cost of running in parallel itself; the load average before
+# and after says how quiet the machine was (it is shared).
+REPS=${BENCH_REPS:-5}
+median() { sort -g | awk '{a[NR]=$1} END{print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+scaling() { # label, command (without --threads/-o)
+  local label=$1; shift
+  local load0; load0=$(cut -d' ' -f1-3 /proc/loadavg)
+  : > "$TMP/w1"; : > "$TMP/w2"; : > "$TMP/c1"; : > "$TMP/c2"
+  for r in $(seq "$REPS"); do
+    for th in 1 2; do
+      /usr/bin/time -f "%e %U %S" -o "$TMP/t" "$@" --threads $th -o "$TMP/sc$th" >/dev/null
+      read -r e u sy < "$TMP/t"
+      echo "$e" >> "$TMP/w$th"; echo "$u + $sy" | bc -l >> "$TMP/c$th"
+    done
+  done
+  local w1 w2 c1 c2
+  w1=$(median < "$TMP/w1"); w2=$(median < "$TMP/w2"); c1=$(median < "$TMP/c1"); c2=$(median < "$TMP/c2")
+  printf -- "- %s: wall %.2f s (1 thread) / %.2f s (2 threads), efficiency %.3f; CPU %.2f / %.2f s (ratio %.3f); load average %s before, %s after; medians of %d\n" \
+    "$label" "$w1" "$w2" "$(echo "$w1 / (2 * $w2)" | bc -l)" "$c1" "$c2" "$(echo "$c2 / $c1" | bc -l)" "$load0" "$(cut -d' ' -f1-3 /proc/loadavg)" "$REPS"
+  echo "  Command: \`$* --threads N -o DIR\`"
+  for f in map.csv sweep.csv; do
+    if [ -f "$TMP/sc1/$f" ]; then cmp -s "$TMP/sc1/$f" "$TMP/sc2/$f" && echo "  $f with 1 and 2 threads: bit-identical (cmp)" || echo "  $f with 1 and 2 threads: DIFFERENT"; fi
+  done
+}
+scaling "map, 48 points (dynamic scheduling)" $BIN map -q --x model.omega:0.5:1.5:12 --y model.load:0.05:0.2:4 --set model.ste=0.14 --set solver.transient=200 --set solver.periods=200
+scaling "sweep, 2 segments (up and down, impact off)" $BIN sweep -q --param model.omega --from 0.5 --to 1.5 --points 40 --direction both --impact off --set model.load=0.08 --set model.ste=0.14 --set solver.transient=300 --set solver.periods=300
 echo
 echo "## 4. Peak memory of a 10^6-period simulation"
 echo
@@ -64,6 +94,20 @@ if [ -x /usr/bin/time ]; then
   echo "- poincare.csv: $(wc -l < "$TMP/long/poincare.csv") lines, events.csv $(du -h "$TMP/long/events.csv" | cut -f1) (streamed)"
 else
   echo "(GNU time not installed: skipped)"
+fi
+echo
+echo "## 5. The whole \`spurdyn paper\` job"
+echo
+if [ "${BENCH_PAPER:-1}" = 1 ] && [ -x /usr/bin/time ]; then
+  P="$BIN paper -q -o $TMP/paper --threads $(nproc)"
+  load0=$(cut -d' ' -f1-3 /proc/loadavg)
+  /usr/bin/time -f "%e %U %S" -o "$TMP/pt" $P
+  read -r e u sy < "$TMP/pt"
+  echo "Command: \`/usr/bin/time $P\` (all figures, 1000 values per sweep, TLE on)"
+  echo
+  printf -- "- wall %.1f s, CPU %.1f s user + %.1f s system; load average %s before, %s after\n" "$e" "$u" "$sy" "$load0" "$(cut -d' ' -f1-3 /proc/loadavg)"
+else
+  echo "(skipped: BENCH_PAPER=0 or GNU time missing)"
 fi
 } > "$OUT.tmp"
 mv "$OUT.tmp" "$OUT"
