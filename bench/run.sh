@@ -62,7 +62,7 @@ median() { sort -g | awk '{a[NR]=$1} END{print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[
 scaling() { # label, command (without --threads/-o)
   local label=$1; shift
   local load0; load0=$(cut -d' ' -f1-3 /proc/loadavg)
-  : > "$TMP/w1"; : > "$TMP/w2"; : > "$TMP/c1"; : > "$TMP/c2"
+  : > "$TMP/w1"; : > "$TMP/w2"; : > "$TMP/c1"; : > "$TMP/c2"; rm -rf "$TMP/sc1" "$TMP/sc2"
   for r in $(seq "$REPS"); do
     for th in 1 2; do
       /usr/bin/time -f "%e %U %S" -o "$TMP/t" "$@" --threads $th -o "$TMP/sc$th" >/dev/null
@@ -79,8 +79,12 @@ scaling() { # label, command (without --threads/-o)
     if [ -f "$TMP/sc1/$f" ]; then cmp -s "$TMP/sc1/$f" "$TMP/sc2/$f" && echo "  $f with 1 and 2 threads: bit-identical (cmp)" || echo "  $f with 1 and 2 threads: DIFFERENT"; fi
   done
 }
-scaling "map, 48 points (dynamic scheduling)" $BIN map -q --x model.omega:0.5:1.5:12 --y model.load:0.05:0.2:4 --set model.ste=0.14 --set solver.transient=200 --set solver.periods=200
-scaling "sweep, 2 segments (up and down, impact off)" $BIN sweep -q --param model.omega --from 0.5 --to 1.5 --points 40 --direction both --impact off --set model.load=0.08 --set model.ste=0.14 --set solver.transient=300 --set solver.periods=300
+scaling "map, 192 points (dynamic scheduling)" $BIN map -q --x model.omega:0.5:1.5:24 --y model.load:0.05:0.2:8 --set model.ste=0.14 --set solver.transient=500 --set solver.periods=500
+# Two balanced segments: with a small excitation the teeth stay in mesh, so
+# the up and the down segment (impact off) follow the same branch at the
+# same cost (a sweep's efficiency is bounded by its slowest segment;
+# unbalanced segments would measure their imbalance, not the pool).
+scaling "sweep, 2 balanced segments (up and down, impact off, teeth in mesh)" $BIN sweep -q --param model.omega --from 0.5 --to 1.5 --points 60 --direction both --impact off --set model.load=0.1 --set model.ste=0.02 --set solver.transient=500 --set solver.periods=500
 echo
 echo "## 4. Peak memory of a 10^6-period simulation"
 echo
@@ -109,6 +113,21 @@ if [ "${BENCH_PAPER:-1}" = 1 ] && [ -x /usr/bin/time ]; then
 else
   echo "(skipped: BENCH_PAPER=0 or GNU time missing)"
 fi
+echo
+echo "## 6. Hot path: instruction count (callgrind)"
+echo
+CG="$BIN sweep -q -c examples/paper/fig13.ini --param model.load --from 0.1292 --to 0.1296 --points 3 --impact on --tle --threads 1 -o $TMP/cg"
+if command -v valgrind >/dev/null; then
+  valgrind --tool=callgrind --callgrind-out-file="$TMP/cg.out" $CG 2> "$TMP/cg.txt"
+  echo "Command: \`valgrind --tool=callgrind $CG\`"
+  echo
+  echo "- instructions: $(awk '/refs:/{print $NF}' "$TMP/cg.txt") (deterministic; independent of the load)"
+  echo "- top functions (self):"
+  callgrind_annotate "$TMP/cg.out" 2>/dev/null | grep -E '^ *[0-9,]+ \(' | sed -n 2,9p | sed 's/^ */  - /; s/ \[.*//'
+else
+  echo "(valgrind not installed: skipped)"
+fi
+[ -f bench/analysis.md ] && { echo; cat bench/analysis.md; }
 } > "$OUT.tmp"
 mv "$OUT.tmp" "$OUT"
 cat "$OUT"
