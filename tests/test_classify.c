@@ -52,7 +52,7 @@ static int jac(double t, const double *y, double *J, void *p)
 static sd_classify_result run(osc *o, const double *y0, long transient, double *pts, sd_lyap_result *lr)
 {
     sd_system sys = {2, rhs, 0, NULL, NULL, NULL, NULL, o};
-    sd_tangent_system tan = {jac, NULL, NULL};
+    sd_tangent_system tan = {.jacobian = jac};
     sd_solver_options so = sd_solver_options_default();
     long n = 0;
     double T = 2.0 * M_PI;

@@ -95,7 +95,7 @@ int main(void)
      *    exactly -(sigma + 1 + beta) = -13.6667. */
     {
         sd_system sys = {3, lorenz, 0, NULL, NULL, NULL, NULL, NULL};
-        sd_tangent_system tan = {lorenz_jac, NULL, NULL};
+        sd_tangent_system tan = {.jacobian = lorenz_jac};
         sd_lyap_options o = sd_lyap_options_default();
         o.nexp = 3;
         o.transient_periods = 50;
@@ -118,7 +118,7 @@ int main(void)
     for (int salt = 1; salt >= 0; --salt) {
         osc o = {0.1, 0.8, 1.3, 0.3, 0.7, 0};
         sd_system sys = {2, osc_rhs, 1, osc_guard, NULL, osc_event, NULL, &o};
-        sd_tangent_system tan = {osc_jac, osc_reset_jac, NULL};
+        sd_tangent_system tan = {.jacobian = osc_jac, .reset_jacobian = osc_reset_jac};
         sd_lyap_options lo = sd_lyap_options_default();
         lo.nexp = 2;
         lo.transient_periods = 0;

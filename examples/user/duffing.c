@@ -37,7 +37,7 @@ int main(void)
 {
     duffing q = {0.05, 0.0, 1.0, 7.5, 1.0};
     sd_system sys = {2, rhs, 0, NULL, NULL, NULL, NULL, &q};
-    sd_tangent_system tan = {jacobian, NULL, NULL};
+    sd_tangent_system tan = {.jacobian = jacobian};
     sd_solver_options so = sd_solver_options_default();
     double T = 2.0 * M_PI / q.w, y0[2] = {3.0, 4.0}, pts[2 * 128];
     long n;

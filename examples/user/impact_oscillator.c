@@ -49,7 +49,7 @@ int main(void)
 {
     oscillator o = {0.1, 0.8, 1.3, 0.3, 0.7};
     sd_system sys = {2, rhs, 1, guard, NULL, impact, NULL, &o};
-    sd_tangent_system tan = {jacobian, reset_jacobian, NULL};
+    sd_tangent_system tan = {.jacobian = jacobian, .reset_jacobian = reset_jacobian};
     sd_solver_options so = sd_solver_options_default();
     double T = 2.0 * M_PI / o.w, y0[2] = {0.0, 0.0}, pts[2 * 128];
     long n;

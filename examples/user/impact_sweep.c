@@ -47,7 +47,7 @@ static int make(void *ctx, const double *p, const double *y0, void *storage, sd_
     osc *o = storage;
     *o = (osc){p[0], 0.1, 0.8, 0.3, 0.7};
     in->sys = (sd_system){2, rhs, 1, guard, NULL, impact, NULL, o};
-    in->tan = (sd_tangent_system){jacobian, reset_jacobian, NULL};
+    in->tan = (sd_tangent_system){.jacobian = jacobian, .reset_jacobian = reset_jacobian};
     in->period = 2.0 * M_PI / o->w;
     return 0;
 }

@@ -133,12 +133,19 @@ void sd_gear_sim_counts(const sd_gear_sim *g, unsigned long *counts, unsigned lo
                         unsigned long *truncated);
 void sd_gear_sim_clear_counts(sd_gear_sim *g);
 /* Tangent data of a trajectory (Jacobian, reset Jacobians, guard
- * gradients) for the variational Lyapunov estimate. During a switching
- * impact interval the force profile's dependence on the state at the
- * interval's start is not propagated (docs/MODEL.md). */
+ * gradients) for the variational Lyapunov estimate. The parameter tangent
+ * (nparam = 2) is the tangent of the state (x, v) at the start of the
+ * active switching-impact interval: the interval's force and its stage and
+ * end times depend on that state, and the event Jacobian maps tangents
+ * across its start, peak and end exactly (docs/MODEL.md §9.6). */
 sd_tangent_system sd_gear_sim_tangent(void);
 /* Copy the discrete state (contact, segment, impact interval) of src. */
 void sd_gear_sim_copy_state(sd_gear_sim *dst, const sd_gear_sim *src);
+/* Two-trajectory renormalisation: dst takes ref's discrete state, and if
+ * both are in the same impact interval, dst's interval parameters become
+ * ref's + scale (dst's - ref's), as its state is pulled back to ref's +
+ * scale (dst's - ref's). */
+void sd_gear_sim_pull_back(sd_gear_sim *dst, const sd_gear_sim *ref, double scale);
 /* Is the phase at tau in the double-pair zone? */
 int sd_gear_model_double_zone(const sd_gear_model *m, double tau);
 

@@ -6,11 +6,15 @@
  *                mapped by the saltation matrix
  *                    S = R_y + (f+ - R_y f-) grad(g)^T / (grad(g) . f- + dg/dt),
  *                (R_y the reset Jacobian, f-/f+ the vector fields before and
- *                after), at time events by R_y; Benettin/QR renormalisation
- *                once per period gives the spectrum.
+ *                after), at time events by R_y, or by the generalised
+ *                saltation matrix of a time event whose time depends on
+ *                the state (solver.h: parameter tangents); Benettin/QR
+ *                renormalisation once per period gives the spectrum.
  *   two-trajectory  the definition most gear papers use: a neighbour at
  *                distance d0 is followed and pulled back every period
- *                (gear model only: it needs the discrete state copied).
+ *                (gear model only: it needs the discrete state copied,
+ *                and the parameters of an impact interval pulled back with
+ *                the state, sd_gear_sim_pull_back).
  * Exponents are per unit of the system's time (tau for the gear model).
  */
 #ifndef SPURDYN_LYAPUNOV_H
@@ -50,6 +54,14 @@ typedef struct {
  * (its discrete state must agree), renormalising every `period`. */
 int sd_lyapunov_variational(const sd_system *sys, const sd_tangent_system *tan, double t0, const double *y0,
                             double period, const sd_lyap_options *opt, sd_lyap_result *out);
+
+/* The linearised flow map of sys from (t0, y0) to t1: phi (row-major
+ * dim x dim) = dy(t1)/dy(t0) from the tangent equations with the saltation
+ * matrices of every event in between (solver.h), and y(t1) in y1 (may be
+ * NULL). The system's discrete state must agree with y0; the parameters of
+ * a discrete state already active at t0 are held fixed (dp(t0) = 0). */
+int sd_linearised_flow(const sd_system *sys, const sd_tangent_system *tan, const sd_solver_options *opt, double t0,
+                       const double *y0, double t1, double *y1, double *phi);
 
 /* Convenience: both estimates for the gear model from y0 at tau = 0. */
 int sd_gear_lyapunov(const sd_gear_model *m, const double *y0, const sd_lyap_options *opt, sd_lyap_result *out);

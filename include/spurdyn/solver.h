@@ -62,16 +62,49 @@ typedef struct {
 } sd_system;
 
 /* Tangent data of the problem, for variational equations (Lyapunov
- * exponents): optional beside sd_system. */
+ * exponents): optional beside sd_system.
+ *
+ * Discrete states with continuous parameters. A discrete state may carry
+ * parameters p that an event set from the continuous state (the gear
+ * model's switching-impact interval: its force profile and its stage and
+ * end times are functions of the state at the interval's start). The flow
+ * then depends on p, and p on an earlier state, so the tangent of y alone
+ * is not closed. A system declares nparam > 0 and the tangent vectors
+ * become dz = (dy, dp), dim + nparam long:
+ *
+ *     dy' = J dy + Jp dp,   dp' = 0          between events,
+ *     dz+ = S dz-,  S = Rz + (fz+ - Rz fz-) grad(g)^T / (grad(g) . f- + dg/dt)
+ *                                                   at a state event,
+ *                   S = Rz - (fz+ - Rz fz-) dtau^T   at a time event,
+ *
+ * with fz = (f, 0), Rz the Jacobian of the extended reset (y, p) -> (y+, p+)
+ * and dtau the gradient of the time event's time w.r.t. (y, p) (nonzero
+ * when the schedule depends on p). What p means is the system's business:
+ * the solver and the Lyapunov code only carry dp. docs/MODEL.md §9.6. */
 typedef struct {
     /* Jacobian df/dy (row-major dim x dim) for the current discrete state. */
     int (*jacobian)(double t, const double *y, double *J, void *params);
     /* Jacobian of the reset map of the last event that handle_event
-     * applied (row-major dim x dim); NULL means identity. */
+     * applied (row-major dim x dim); NULL means identity. Not used when
+     * event_jacobian is given. */
     void (*reset_jacobian)(double *R, void *params);
     /* Gradient of guard i w.r.t. y and its partial dt at (t, y); NULL:
      * central differences of sd_system.guards. */
     void (*guard_gradient)(double t, const double *y, size_t i, double *grad, double *dgdt, void *params);
+    /* Number of parameter tangent components (0: none; then the two
+     * callbacks below may still be used for state-dependent event times). */
+    size_t nparam;
+    /* df/dp (row-major dim x nparam) for the current discrete state; NULL
+     * means zero. */
+    int (*param_jacobian)(double t, const double *y, double *Jp, void *params);
+    /* For the last event that handle_event applied, at its time t and the
+     * state y after it: Rz, row-major (dim + nparam)^2, the Jacobian of the
+     * extended reset (p rows: how the event sets or keeps p), and dtau,
+     * dim + nparam, the gradient of a time event's time w.r.t. the state
+     * before it (zeros for a fixed schedule; ignored at state events, whose
+     * time the guard gives). NULL: Rz = [[reset_jacobian, 0], [0, I]],
+     * dtau = 0. */
+    void (*event_jacobian)(double t, const double *y, double *Rz, double *dtau, void *params);
 } sd_tangent_system;
 
 /* ----- the method -------------------------------------------------------- */

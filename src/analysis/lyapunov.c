@@ -27,12 +27,18 @@ sd_lyap_options sd_lyap_options_default(void)
     return o;
 }
 
+/* The parameter tangents dp (tan->nparam per vector) are constant between
+ * events, so they are not integrated: they live here, beside the ODE state,
+ * and change only in ext_event and at renormalisation. This also keeps the
+ * ODE (and so the step-size control) exactly that of the plain tangent
+ * equations. */
 typedef struct {
     const sd_system *inner;
     const sd_tangent_system *tan;
-    size_t n, k;
+    size_t n, k, np, nz;         /* state, vectors, parameter tangents, nz = n + np */
     int saltation;
-    double *J, *R, *S, *fm, *fp, *grad, *tmp, *gv;
+    double *J, *Jp, *Rz, *Sz, *dtau, *fm, *fp, *grad, *tmp, *gv;
+    double *P;                   /* k x np: the dp part of each tangent vector */
     int *dir;
     double eps_fd;
 } extended;
@@ -40,15 +46,19 @@ typedef struct {
 static int ext_rhs(double t, const double *y, double *f, void *params)
 {
     extended *e = params;
-    size_t n = e->n;
+    size_t n = e->n, np = e->np;
     if (e->inner->rhs(t, y, f, e->inner->params)) return 1;
     if (e->tan->jacobian(t, y, e->J, e->inner->params)) return 1;
+    int with_p = np && e->tan->param_jacobian;
+    if (with_p && e->tan->param_jacobian(t, y, e->Jp, e->inner->params)) return 1;
     for (size_t c = 0; c < e->k; ++c) {
-        const double *q = y + n * (1 + c);
+        const double *q = y + n * (1 + c), *pc = e->P + np * c;
         double *dq = f + n * (1 + c);
         for (size_t i = 0; i < n; ++i) {
             double s = 0.0;
             for (size_t j = 0; j < n; ++j) s += e->J[i * n + j] * q[j];
+            if (with_p)
+                for (size_t j = 0; j < np; ++j) s += e->Jp[i * np + j] * pc[j];
             dq[i] = s;
         }
     }
@@ -92,66 +102,170 @@ static void guard_gradient(extended *e, double t, const double *y, size_t which,
     *dgdt = (gp - e->gv[which]) / (2.0 * h);
 }
 
-/* At an event: Q <- S Q with S = R + (f+ - R f-) grad^T / (grad . f- + dg/dt)
- * for a state event, S = R for a time event (its time does not move with
- * the state). */
+/* At an event the extended tangent vectors dz = (dy, dp) are mapped by the
+ * saltation matrix (solver.h): with fz = (f, 0),
+ *   state event  S = Rz + (fz+ - Rz fz-) grad^T / (grad . f- + dg/dt),
+ *   time event   S = Rz - (fz+ - Rz fz-) dtau^T,
+ * the latter reducing to Rz when the event's time does not move with the
+ * state (dtau = 0). */
 static int ext_event(double t, double *y, int which, void *params)
 {
     extended *e = params;
-    size_t n = e->n;
+    size_t n = e->n, np = e->np, nz = e->nz;
     double dgdt = 0.0;
-    if (which >= 0) {
-        if (e->inner->rhs(t, y, e->fm, e->inner->params)) return SD_ERR_RHS;
-        guard_gradient(e, t, y, (size_t)which, e->grad, &dgdt);
-    }
+    /* f- must be taken before the handler changes the discrete state; a
+     * time event needs it only if the system may report a moving time. */
+    int need_fm = which >= 0 || e->tan->event_jacobian;
+    if (need_fm && e->inner->rhs(t, y, e->fm, e->inner->params)) return SD_ERR_RHS;
+    if (which >= 0) guard_gradient(e, t, y, (size_t)which, e->grad, &dgdt);
     int kind = e->inner->handle_event ? e->inner->handle_event(t, y, which, e->inner->params) : 0;
     if (kind < 0) return kind;
-    for (size_t i = 0; i < n * n; ++i) e->R[i] = (i % (n + 1)) == 0 ? 1.0 : 0.0;
-    if (e->tan->reset_jacobian) e->tan->reset_jacobian(e->R, e->inner->params);
-    memcpy(e->S, e->R, n * n * sizeof(double));
-    if (which >= 0 && e->saltation) {
+    for (size_t i = 0; i < nz * nz; ++i) e->Rz[i] = (i % (nz + 1)) == 0 ? 1.0 : 0.0;
+    memset(e->dtau, 0, nz * sizeof(double));
+    if (e->tan->event_jacobian) {
+        e->tan->event_jacobian(t, y, e->Rz, e->dtau, e->inner->params);
+    } else if (e->tan->reset_jacobian) {
+        /* The n x n reset Jacobian into the top-left block of Rz. */
+        e->tan->reset_jacobian(e->J, e->inner->params);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t j = 0; j < n; ++j) e->Rz[i * nz + j] = e->J[i * n + j];
+    }
+    memcpy(e->Sz, e->Rz, nz * nz * sizeof(double));
+    int moves = 0;
+    for (size_t j = 0; j < nz && which < 0; ++j) moves |= e->dtau[j] != 0.0;
+    if (e->saltation && (which >= 0 || moves)) {
         if (e->inner->rhs(t, y, e->fp, e->inner->params)) return SD_ERR_RHS;
         double den = dgdt;
         for (size_t j = 0; j < n; ++j) den += e->grad[j] * e->fm[j];
-        if (fabs(den) > 0.0) {
-            for (size_t i = 0; i < n; ++i) {
+        if (which < 0 || fabs(den) > 0.0) {
+            for (size_t i = 0; i < nz; ++i) {
                 double rf = 0.0;
-                for (size_t j = 0; j < n; ++j) rf += e->R[i * n + j] * e->fm[j];
-                double w = (e->fp[i] - rf) / den;
-                for (size_t j = 0; j < n; ++j) e->S[i * n + j] += w * e->grad[j];
+                for (size_t j = 0; j < n; ++j) rf += e->Rz[i * nz + j] * e->fm[j];
+                double jump = (i < n ? e->fp[i] : 0.0) - rf;
+                if (which >= 0) {
+                    double w = jump / den;
+                    for (size_t j = 0; j < n; ++j) e->Sz[i * nz + j] += w * e->grad[j];
+                } else {
+                    for (size_t j = 0; j < nz; ++j) e->Sz[i * nz + j] -= jump * e->dtau[j];
+                }
             }
         }
     }
     for (size_t c = 0; c < e->k; ++c) {
-        double *q = y + n * (1 + c);
-        for (size_t i = 0; i < n; ++i) {
+        double *q = y + n * (1 + c), *pc = e->P + np * c;
+        for (size_t i = 0; i < nz; ++i) {
             double s = 0.0;
-            for (size_t j = 0; j < n; ++j) s += e->S[i * n + j] * q[j];
+            for (size_t j = 0; j < n; ++j) s += e->Sz[i * nz + j] * q[j];
+            for (size_t j = 0; j < np; ++j) s += e->Sz[i * nz + n + j] * pc[j];
             e->tmp[i] = s;
         }
         memcpy(q, e->tmp, n * sizeof(double));
+        if (np) memcpy(pc, e->tmp + n, np * sizeof(double));
     }
     return kind;
 }
 
 /* Modified Gram–Schmidt on the k columns at q (each n long); returns the
- * logs of the diagonal of R in logr. */
-static void orthonormalise(double *q, size_t n, size_t k, double *logr)
+ * logs of the diagonal of R in logr. The parameter tangents p (np per
+ * column) undergo the same column operations, so each extended vector
+ * (q, p) stays the image of a combination of the initial ones; only the
+ * state part is measured, since the exponents are those of the flow of y. */
+static void orthonormalise(double *q, double *p, size_t n, size_t np, size_t k, double *logr)
 {
     for (size_t c = 0; c < k; ++c) {
-        double *v = q + n * c;
+        double *v = q + n * c, *pv = p + np * c;
         for (size_t b = 0; b < c; ++b) {
-            const double *u = q + n * b;
+            const double *u = q + n * b, *pu = p + np * b;
             double d = 0.0;
             for (size_t i = 0; i < n; ++i) d += u[i] * v[i];
             for (size_t i = 0; i < n; ++i) v[i] -= d * u[i];
+            for (size_t i = 0; i < np; ++i) pv[i] -= d * pu[i];
         }
         double norm = 0.0;
         for (size_t i = 0; i < n; ++i) norm += v[i] * v[i];
         norm = sqrt(norm);
         logr[c] = log(norm);
         for (size_t i = 0; i < n; ++i) v[i] /= norm;
+        for (size_t i = 0; i < np; ++i) pv[i] /= norm;
     }
+}
+
+/* The extended system [y, Q] around sys with k tangent vectors; Q = the
+ * first k unit vectors, dp = 0 (parameters of a discrete state active at
+ * t0 are taken as given). Returns the allocated state (n (1 + k) long) or
+ * NULL; ext_free releases both. */
+static double *ext_init(extended *e, sd_system *ext, const sd_system *sys, const sd_tangent_system *tan, size_t k,
+                        int saltation, const double *y0)
+{
+    memset(e, 0, sizeof *e);
+    size_t n = sys->dim, np = tan->nparam, nz = n + np;
+    e->inner = sys;
+    e->tan = tan;
+    e->n = n;
+    e->k = k;
+    e->np = np;
+    e->nz = nz;
+    e->saltation = saltation;
+    e->eps_fd = 1e-7;
+    size_t ng = sys->nguards ? sys->nguards : 1;
+    double *work = calloc(n * n + n * np + 2 * nz * nz + 2 * nz + 3 * n + ng + k * np + 1, sizeof(double));
+    int *dir = calloc(ng, sizeof(int));
+    double *y = calloc(n * (1 + k), sizeof(double));
+    if (!work || !dir || !y) {
+        free(work);
+        free(dir);
+        free(y);
+        return NULL;
+    }
+    e->J = work;
+    e->Jp = e->J + n * n;
+    e->Rz = e->Jp + n * np;
+    e->Sz = e->Rz + nz * nz;
+    e->dtau = e->Sz + nz * nz;
+    e->tmp = e->dtau + nz;
+    e->fm = e->tmp + nz;
+    e->fp = e->fm + n;
+    e->grad = e->fp + n;
+    e->gv = e->grad + n;
+    e->P = e->gv + ng;
+    e->dir = dir;
+    sd_system x = {n * (1 + k), ext_rhs, sys->nguards, sys->guards ? ext_guards : NULL, ext_next, ext_event, NULL, e};
+    *ext = x;
+    memcpy(y, y0, n * sizeof(double));
+    for (size_t c = 0; c < k; ++c) y[n * (1 + c) + c] = 1.0;
+    return y;
+}
+
+static void ext_free(extended *e, double *y)
+{
+    free(e->J);
+    free(e->dir);
+    free(y);
+}
+
+int sd_linearised_flow(const sd_system *sys, const sd_tangent_system *tan, const sd_solver_options *opt, double t0,
+                       const double *y0, double t1, double *y1, double *phi)
+{
+    if (!sys || !tan || !tan->jacobian || !opt || !(t1 >= t0)) return SD_ERR_BADARG;
+    size_t n = sys->dim;
+    extended e;
+    sd_system ext;
+    double *y = ext_init(&e, &ext, sys, tan, n, 1, y0);
+    if (!y) return SD_ERR_NOMEM;
+    sd_solver_options so = *opt;
+    if (so.method == SD_METHOD_RK4_PAPER) so.method = SD_METHOD_RK4;
+    sd_solver *s = sd_solver_alloc(&ext, &so);
+    int rc = s ? sd_solver_reset(s, t0, y) : SD_ERR_NOMEM;
+    if (rc == SD_OK) rc = sd_solver_advance(s, t1, NULL);
+    if (rc == SD_OK) {
+        const double *z = sd_solver_state(s);
+        if (y1) memcpy(y1, z, n * sizeof(double));
+        for (size_t i = 0; i < n; ++i)
+            for (size_t c = 0; c < n; ++c) phi[i * n + c] = z[n * (1 + c) + i];
+    }
+    sd_solver_free(s);
+    ext_free(&e, y);
+    return rc;
 }
 
 static int cmp_desc(const void *a, const void *b)
@@ -168,37 +282,10 @@ int sd_lyapunov_variational(const sd_system *sys, const sd_tangent_system *tan, 
     if (!tan || !tan->jacobian || k < 1 || k > n || k > SD_LYAP_MAX || !(period > 0.0))
         return out->status = SD_ERR_BADARG;
     extended e;
-    memset(&e, 0, sizeof e);
-    e.inner = sys;
-    e.tan = tan;
-    e.n = n;
-    e.k = k;
-    e.saltation = opt->saltation;
-    e.eps_fd = 1e-7;
-    size_t ng = sys->nguards ? sys->nguards : 1;
-    double *work = calloc(3 * n * n + 4 * n + ng, sizeof(double));
-    int *dir = calloc(ng, sizeof(int));
-    size_t N = n * (1 + k);
-    double *y = calloc(N, sizeof(double));
-    if (!work || !dir || !y) {
-        free(work);
-        free(dir);
-        free(y);
-        return out->status = SD_ERR_NOMEM;
-    }
-    e.J = work;
-    e.R = e.J + n * n;
-    e.S = e.R + n * n;
-    e.fm = e.S + n * n;
-    e.fp = e.fm + n;
-    e.grad = e.fp + n;
-    e.tmp = e.grad + n;
-    e.gv = e.tmp + n;
-    e.dir = dir;
-
-    sd_system ext = {N, ext_rhs, sys->nguards, sys->guards ? ext_guards : NULL, ext_next, ext_event, NULL, &e};
-    memcpy(y, y0, n * sizeof(double));
-    for (size_t c = 0; c < k; ++c) y[n * (1 + c) + c] = 1.0;
+    sd_system ext;
+    double *y = ext_init(&e, &ext, sys, tan, k, opt->saltation, y0);
+    if (!y) return out->status = SD_ERR_NOMEM;
+    size_t N = ext.dim;
     sd_solver_options so = opt->solver;
     if (so.method == SD_METHOD_RK4_PAPER) so.method = SD_METHOD_RK4;
     sd_solver *s = sd_solver_alloc(&ext, &so);
@@ -211,7 +298,7 @@ int sd_lyapunov_variational(const sd_system *sys, const sd_tangent_system *tan, 
         if (rc != SD_OK) break;
         if (p > opt->transient_periods) events += sd_solver_get_stats(s).events;
         memcpy(y, sd_solver_state(s), N * sizeof(double));
-        orthonormalise(y + n, n, k, logr);
+        orthonormalise(y + n, e.P, n, e.np, k, logr);
         if (p > opt->transient_periods) {
             for (size_t c = 0; c < k; ++c) sums[c] += logr[c];
             long idx = (p - opt->transient_periods - 1) * 8 / (opt->periods > 0 ? opt->periods : 1);
@@ -240,9 +327,7 @@ int sd_lyapunov_variational(const sd_system *sys, const sd_tangent_system *tan, 
         out->events = events;
     }
     sd_solver_free(s);
-    free(work);
-    free(dir);
-    free(y);
+    ext_free(&e, y);
     return out->status;
 }
 
@@ -337,8 +422,10 @@ int sd_gear_lyapunov_two_trajectory(const sd_gear_model *m, const double *y0, co
         yb[0] = pa[0] + d0 * dx / d;
         yb[1] = pa[1] + d0 * dv / d;
         /* The neighbour continues in the reference's discrete state; at
-         * d0 ~ 1e-8 they differ only within d0 of a boundary. */
-        sd_gear_sim_copy_state(b, a);
+         * d0 ~ 1e-8 they differ only within d0 of a boundary. The
+         * parameters of an impact interval the two share depend on the
+         * state at its start, so they are pulled back with the state. */
+        sd_gear_sim_pull_back(b, a, d0 / d);
         if (sd_gear_sim_contact(b) != contact_of(m, yb[0], sd_gear_sim_contact(b))) sd_gear_sim_start(b, tn, yb);
         rc = sd_solver_reset(sb, tn, yb);
         if (rc == SD_OK) {

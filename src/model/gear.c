@@ -37,7 +37,15 @@ typedef struct {
     double t0, ts, tr, t_peak, t_end;
     double f_start, f_peak;      /* magnitudes */
     double k_end;                /* stiffness at the interval's end (left limit) */
+    /* Gradients of the parameters w.r.t. the state (x, v) at the start, for
+     * the tangent dynamics (MODEL.md §9.6): the interval's force and its
+     * stage and end times move with that state. */
+    double d_fs[2], d_fp[2], d_ts[2], d_tr[2], d_ke[2];
 } impact_interval;
+
+/* What the last event did to the parameter tangents (the tangent of the
+ * state at the interval's start). */
+typedef enum { TANGENT_CLEAR, TANGENT_KEEP, TANGENT_START } tangent_param;
 
 struct sd_gear_sim {
     const sd_gear_model *m;
@@ -51,6 +59,9 @@ struct sd_gear_sim {
     unsigned long counts[SD_EV_KIND_COUNT];
     unsigned long impacts_started, impacts_truncated;
     double reset_jac[4];         /* Jacobian of the last reset map (row-major) */
+    tangent_param ev_param;      /* the last event's effect on the parameter tangents */
+    int ev_started;              /* the last event started an impact interval */
+    double ev_dtau[2];           /* gradient of the last time event's time w.r.t. the interval's start state */
 };
 
 /* ----- names --------------------------------------------------------------- */
@@ -361,6 +372,28 @@ static double stiffness_left(const sd_gear_model *m, double t)
     return eval_seg(m, m->cycle.stiffness, i, frac);
 }
 
+/* dk/dtau at time t as a left limit: a difference quotient inside the
+ * segment that holds the left limit, since the cycle may jump at its ends. */
+static double stiffness_rate_left(const sd_gear_model *m, double t)
+{
+    double ph = phase_of(m, t);
+    double cycle = floor(ph), frac = ph - cycle;
+    size_t i = locate_segment(m, frac);
+    if (frac - m->breaks[i] < 1e-12) {
+        if (i == 0) {
+            i = m->nbreaks - 1;
+            frac += 1.0;
+        } else {
+            --i;
+        }
+    }
+    double lo = m->breaks[i], hi = seg_hi(m, i), hs = 1e-6;
+    double a = fmax(lo, frac - hs), b = fmin(hi, frac + hs);
+    if (!(b > a)) return 0.0;
+    double ka = eval_seg(m, m->cycle.stiffness, i, a), kb = eval_seg(m, m->cycle.stiffness, i, b);
+    return (kb - ka) / (b - a) / m->period;
+}
+
 /* A switching point is passed at time t while in contact: start the Hertz
  * impact interval if the impact force exceeds the meshing force (Eq 17-23). */
 static void start_switching_impact(sd_gear_sim *g, double t, const double *y, double k_before)
@@ -399,6 +432,19 @@ static void start_switching_impact(sd_gear_sim *g, double t, const double *y, do
     im->f_start = f_start > 0.0 ? f_start : 0.0;
     im->f_peak = f_peak;
     im->k_end = k_end;
+    /* Sensitivities to (x, v) at the start. A shortened interval ends at
+     * the next switching point whatever v0: its tau_s and tau_r keep the
+     * ratio 1 : e_r^(-1/5), so they and k_end are then fixed. */
+    double sv = y[1] > 0.0 ? 1.0 : -1.0; /* dv0/dv */
+    im->d_fs[0] = f_start > 0.0 ? sign * k_before : 0.0;
+    im->d_fs[1] = f_start > 0.0 ? sign * p->damping : 0.0;
+    im->d_fp[0] = 0.0;
+    im->d_fp[1] = 1.2 * f_peak / v0 * sv;
+    im->d_ts[0] = im->d_tr[0] = im->d_ke[0] = 0.0;
+    im->d_ts[1] = truncated ? 0.0 : -0.2 * ts / v0 * sv;
+    im->d_tr[1] = truncated ? 0.0 : -0.2 * tr / v0 * sv;
+    im->d_ke[1] = truncated ? 0.0 : stiffness_rate_left(m, t + ts + tr) * (im->d_ts[1] + im->d_tr[1]);
+    g->ev_started = 1;
     g->impacts_started++;
     if (truncated) g->impacts_truncated++;
 }
@@ -453,13 +499,30 @@ static int count(sd_gear_sim *g, int kind)
     return kind;
 }
 
+/* Record for the tangent dynamics what the event just handled did to the
+ * interval's parameters. */
+static int tangent_mark(sd_gear_sim *g, int kind)
+{
+    g->ev_param = !g->imp.active ? TANGENT_CLEAR : (g->ev_started ? TANGENT_START : TANGENT_KEEP);
+    return kind;
+}
+
+static int gear_event_apply(sd_gear_sim *g, double t, double *y, int which);
+
 static int gear_event(double t, double *y, int which, void *params)
 {
     sd_gear_sim *g = params;
-    const sd_gear_model *m = g->m;
     g->reset_jac[0] = 1.0;
     g->reset_jac[1] = g->reset_jac[2] = 0.0;
     g->reset_jac[3] = 1.0;
+    g->ev_started = 0;
+    g->ev_dtau[0] = g->ev_dtau[1] = 0.0;
+    return tangent_mark(g, gear_event_apply(g, t, y, which));
+}
+
+static int gear_event_apply(sd_gear_sim *g, double t, double *y, int which)
+{
+    const sd_gear_model *m = g->m;
     if (which == 0 || which == 1) {
         int side = which == 0 ? +1 : -1;
         if (g->contact == SD_CONTACT_NONE) return count(g, boundary_impact(g, t, y, side));
@@ -471,13 +534,19 @@ static int gear_event(double t, double *y, int which, void *params)
     }
     int kind = SD_EV_NONE;
     if (g->imp.active) {
+        /* The peak and the end are scheduled at t0 + tau_s and
+         * t0 + tau_s + tau_r: their times move with the start state. */
         if (g->imp.stage == STAGE_COMPRESSION && t >= g->imp.t_peak) {
             g->imp.stage = STAGE_RECOVERY;
             kind = SD_EV_IMPACT_PEAK;
+            g->ev_dtau[0] = g->imp.d_ts[0];
+            g->ev_dtau[1] = g->imp.d_ts[1];
         }
         if (g->imp.stage == STAGE_RECOVERY && t >= g->imp.t_end) {
             g->imp.active = 0;
             kind = SD_EV_IMPACT_END;
+            g->ev_dtau[0] = g->imp.d_ts[0] + g->imp.d_tr[0];
+            g->ev_dtau[1] = g->imp.d_ts[1] + g->imp.d_tr[1];
         }
     }
     if (t >= g->t_seg_end) {
@@ -674,6 +743,88 @@ static int gear_jacobian(double t, const double *y, double *J, void *params)
     return 0;
 }
 
+/* Partial derivatives of the profile magnitude F (Eq 21-23, §7.5) w.r.t.
+ * the interval's parameters P = (F_ms, F_max, tau_s, tau_r, k_end) at
+ * (t, y), the same stage decision as impact_force. */
+static void impact_force_params(const sd_gear_sim *g, double t, const double *y, double dF[5])
+{
+    const impact_interval *im = &g->imp;
+    const sd_gear_model *m = g->m;
+    double u = t - im->t0;
+    for (int j = 0; j < 5; ++j) dF[j] = 0.0;
+    if (im->stage == STAGE_COMPRESSION) {
+        /* F = F_max sin(theta), theta = phi + span u/tau_s, phi = asin(F_ms/F_max),
+         * span = pi/2 - phi (peak) or pi - 2 phi (paper). */
+        double phi = asin(im->f_start / im->f_peak);
+        int paper = m->p.profile == SD_PROFILE_PAPER;
+        double span = paper ? M_PI - 2.0 * phi : 0.5 * M_PI - phi;
+        double theta = phi + span * u / im->ts;
+        double dtheta_dphi = 1.0 - (paper ? 2.0 : 1.0) * u / im->ts;
+        double c = cos(theta), cphi = cos(phi);
+        dF[0] = c * dtheta_dphi / cphi;
+        dF[1] = sin(theta) - c * dtheta_dphi * tan(phi);
+        dF[2] = -im->f_peak * c * span * u / (im->ts * im->ts);
+        return;
+    }
+    /* F = F_max cos(A w), A = acos(c), c = F_me/F_max (clamped), w = (u - tau_s)/tau_r. */
+    double f_end = im->sign * (im->k_end * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
+    double c = f_end / im->f_peak;
+    int clamped = c >= 1.0 || c <= -1.0;
+    c = c > 1.0 ? 1.0 : (c < -1.0 ? -1.0 : c);
+    double w = (u - im->ts) / im->tr, A = acos(c), sw = sin(A * w);
+    double dFdc = 0.0;
+    if (!clamped) {
+        double ratio = sin(A) > 1e-12 ? sw / sin(A) : w;
+        dFdc = im->f_peak * ratio * w;
+    }
+    dF[1] = cos(A * w) - dFdc * c / im->f_peak;
+    dF[2] = im->f_peak * sw * A / im->tr;
+    dF[3] = im->f_peak * sw * A * w / im->tr;
+    dF[4] = dFdc * im->sign * backlash_fn(m, g->contact, y[0]) / im->f_peak;
+}
+
+/* df/dp with p = the state (x, v) at the active interval's start: the
+ * chain dF/dP dP/dp through the parameters it set (zero outside one). */
+static int gear_param_jacobian(double t, const double *y, double *Jp, void *params)
+{
+    const sd_gear_sim *g = params;
+    const sd_gear_model *m = g->m;
+    Jp[0] = Jp[1] = Jp[2] = Jp[3] = 0.0;
+    if (g->contact == SD_CONTACT_NONE || !impact_on(g, t)) return 0;
+    const impact_interval *im = &g->imp;
+    double s;
+    size_t seg = segment_at(g, t, &s);
+    double h = eval_seg(m, g->contact == SD_CONTACT_DRIVE ? m->cycle.friction_drive : m->cycle.friction_back, seg, s);
+    double dF[5];
+    impact_force_params(g, t, y, dF);
+    for (int j = 0; j < 2; ++j) {
+        double d = dF[0] * im->d_fs[j] + dF[1] * im->d_fp[j] + dF[2] * im->d_ts[j] + dF[3] * im->d_tr[j] +
+                   dF[4] * im->d_ke[j];
+        Jp[2 + j] = -h * im->sign * d;
+    }
+    return 0;
+}
+
+/* The last event's extended reset on z = (x, v, p): p is set to the state
+ * when an interval starts, kept while it lasts and dropped when it ends
+ * (it no longer acts); its stage and end times move with p. */
+static void gear_event_jacobian(double t, const double *y, double *Rz, double *dtau, void *params)
+{
+    const sd_gear_sim *g = params;
+    (void)t;
+    (void)y;
+    for (int i = 0; i < 16; ++i) Rz[i] = 0.0;
+    for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) {
+            Rz[i * 4 + j] = g->reset_jac[i * 2 + j];
+            if (g->ev_param == TANGENT_START) Rz[(2 + i) * 4 + j] = g->reset_jac[i * 2 + j];
+        }
+    if (g->ev_param == TANGENT_KEEP) Rz[2 * 4 + 2] = Rz[3 * 4 + 3] = 1.0;
+    dtau[0] = dtau[1] = 0.0;
+    dtau[2] = g->ev_dtau[0];
+    dtau[3] = g->ev_dtau[1];
+}
+
 static void gear_reset_jacobian(double *R, void *params)
 {
     memcpy(R, ((const sd_gear_sim *)params)->reset_jac, 4 * sizeof(double));
@@ -692,7 +843,8 @@ static void gear_guard_gradient(double t, const double *y, size_t i, double *gra
 
 sd_tangent_system sd_gear_sim_tangent(void)
 {
-    sd_tangent_system t = {gear_jacobian, gear_reset_jacobian, gear_guard_gradient};
+    sd_tangent_system t = {gear_jacobian, gear_reset_jacobian, gear_guard_gradient, 2, gear_param_jacobian,
+                           gear_event_jacobian};
     return t;
 }
 
@@ -703,4 +855,22 @@ void sd_gear_sim_copy_state(sd_gear_sim *dst, const sd_gear_sim *src)
     dst->seg_cycle = src->seg_cycle;
     dst->t_seg_end = src->t_seg_end;
     dst->imp = src->imp;
+}
+
+void sd_gear_sim_pull_back(sd_gear_sim *dst, const sd_gear_sim *ref, double scale)
+{
+    impact_interval own = dst->imp;
+    sd_gear_sim_copy_state(dst, ref);
+    const impact_interval *r = &ref->imp;
+    if (!(own.active && r->active && own.t0 == r->t0 && own.sign == r->sign)) return;
+    /* The same interval in both: its parameters are functions of the state
+     * at the start, so to first order they move with the state. */
+    impact_interval *im = &dst->imp;
+    im->ts = r->ts + scale * (own.ts - r->ts);
+    im->tr = r->tr + scale * (own.tr - r->tr);
+    im->t_peak = r->t_peak + scale * (own.t_peak - r->t_peak);
+    im->t_end = r->t_end + scale * (own.t_end - r->t_end);
+    im->f_start = r->f_start + scale * (own.f_start - r->f_start);
+    im->f_peak = r->f_peak + scale * (own.f_peak - r->f_peak);
+    im->k_end = r->k_end + scale * (own.k_end - r->k_end);
 }
