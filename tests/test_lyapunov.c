@@ -2,7 +2,8 @@
  * the Lorenz system's published spectrum and its exact sum; the exact
  * exponent-sum invariant of an impact oscillator with restitution, which
  * only the saltation-corrected estimate satisfies; and agreement of the
- * variational and two-trajectory estimates on the gear model. */
+ * variational and two-trajectory estimates on the gear model, with and
+ * without switching-impact intervals. */
 #include "check.h"
 #include "spurdyn/lyapunov.h"
 #include "spurdyn/pair.h"
@@ -166,6 +167,58 @@ int main(void)
                 CHECK_CLOSE(rt.exponent[0], rv.exponent[0], 0.15 * fabs(rv.exponent[0]) + 3 * (rv.top_error + rt.top_error),
                             "variational and two-trajectory agree");
             }
+            sd_pair_free(p);
+        }
+    }
+    /* 4. Impacting gear cases, where switching-impact intervals make the
+     *    tangent dynamics depend on the interval's parameters (docs/MODEL.md
+     *    §9.6): Fig. 8c with impacts (chaotic, a few intervals) and Fig. 8d
+     *    (period 1, an interval in every period). The exact variational
+     *    estimate and the two-trajectory one (interval parameters pulled
+     *    back with the state) agree within their combined errors; the old
+     *    treatment (parameters fixed, S = I at the interval's events) is
+     *    printed beside them. */
+    {
+        const char *c8[] = {"model.omega=1.2", "model.load=0.09", "model.damping=0.15", "model.ste=0.2",
+                            "impact.hertz=paper"};
+        const char *d8[] = {"model.omega=1.2", "model.load=0.14", "model.damping=0.2", "model.ste=0.14",
+                            "impact.hertz=paper"};
+        for (int k = 0; k < 2; ++k) {
+            sd_pair *p = k ? gear_case(d8, 5) : gear_case(c8, 5);
+            if (!p) continue;
+            const sd_gear_model *m = sd_pair_get_model(p);
+            sd_lyap_options lo = sd_lyap_options_default();
+            lo.transient_periods = 300;
+            lo.periods = k ? 3000 : 6000;
+            double y0[2] = {0.0, 0.0};
+            sd_lyap_result rv, rt, ro;
+            CHECK(sd_gear_lyapunov(m, y0, &lo, &rv) == SD_OK, "gear variational (impacts)");
+            CHECK(sd_gear_lyapunov_two_trajectory(m, y0, &lo, &rt) == SD_OK, "gear two-trajectory (impacts)");
+            /* The old treatment, through the generic entry point. */
+            sd_gear_sim *g = sd_gear_sim_alloc(m, 0);
+            sd_gear_sim_start(g, 0.0, y0);
+            sd_tangent_system old = sd_gear_sim_tangent();
+            old.nparam = 0;
+            old.param_jacobian = NULL;
+            old.event_jacobian = NULL;
+            sd_lyap_options oo = lo;
+            oo.solver.max_events = 1000;
+            oo.solver.event_window = sd_gear_model_mesh_period(m);
+            CHECK(sd_lyapunov_variational(sd_gear_sim_system(g), &old, 0.0, y0, sd_gear_model_mesh_period(m), &oo,
+                                          &ro) == SD_OK,
+                  "gear variational, old treatment");
+            unsigned long impacts;
+            sd_gear_sim_counts(g, NULL, &impacts, NULL);
+            sd_gear_sim_free(g);
+            printf("gear %s with impacts (%lu intervals in %ld periods): variational %.5f +- %.5f, two-trajectory "
+                   "%.5f +- %.5f, old variational %.5f\n",
+                   k ? "Fig. 8d" : "Fig. 8c", impacts, lo.transient_periods + lo.periods, rv.exponent[0], rv.top_error,
+                   rt.exponent[0], rt.top_error, ro.exponent[0]);
+            CHECK(impacts > 10, "the run holds switching-impact intervals");
+            CHECK_CLOSE(rt.exponent[0], rv.exponent[0], 3.0 * (rv.top_error + rt.top_error),
+                        "impacting case: variational and two-trajectory agree within their errors");
+            if (k) CHECK(rv.exponent[0] < -0.01, "Fig. 8d is period 1: TLE < 0");
+            else CHECK(rv.exponent[0] > 0.01, "Fig. 8c with impacts is chaotic: TLE > 0");
             sd_pair_free(p);
         }
     }

@@ -79,7 +79,7 @@ static double rel_error(const double *A, const double *B)
 }
 
 typedef struct {
-    double err_new, err_old;
+    double err_new, err_old, fd[4];
     unsigned long intervals, peaks, ends, boundary;
 } fd_result;
 
@@ -126,6 +126,7 @@ static fd_result fd_check(const char *label, const sd_gear_model *m, long transi
         CHECK(flow(m, g, ta, yp, tb, zp) == SD_OK && flow(m, g, ta, ym, tb, zm) == SD_OK, "perturbed flows");
         for (int i = 0; i < 2; ++i) fd[i * 2 + j] = (zp[i] - zm[i]) / (2.0 * h);
     }
+    memcpy(r.fd, fd, sizeof fd);
     r.err_new = rel_error(phi, fd);
     r.err_old = rel_error(phi_old, fd);
     printf("%s: %lu intervals (%lu peaks, %lu ends), %lu boundary impacts over %d periods\n"
@@ -151,6 +152,35 @@ int main(void)
             CHECK(r.intervals >= 2, "the piece holds switching-impact intervals");
             CHECK(r.err_new <= 1e-4, "exact tangent = finite differences to 1e-4 (Fig. 8d)");
             CHECK(r.err_old > 100.0 * r.err_new && r.err_old > 1e-3, "the old treatment misses (Fig. 8d)");
+            /* Fig. 8d is period 1 and the piece starts on the orbit, so every
+             * period's tangent map has the determinant of the finite-
+             * difference map's square root: the sum of both exponents is
+             * exactly ln det / (2T). */
+            const sd_gear_model *m = sd_pair_get_model(p);
+            double T = sd_gear_model_mesh_period(m), det = r.fd[0] * r.fd[3] - r.fd[1] * r.fd[2];
+            double exact = log(det) / (2.0 * T);
+            sd_lyap_options lo = sd_lyap_options_default();
+            lo.nexp = 2;
+            lo.transient_periods = 300;
+            lo.periods = 1000;
+            double y0[2] = {0.0, 0.0};
+            sd_lyap_result lr, lr_old;
+            CHECK(sd_gear_lyapunov(m, y0, &lo, &lr) == SD_OK, "Fig. 8d spectrum");
+            sd_gear_sim *g = sd_gear_sim_alloc(m, 0);
+            sd_gear_sim_start(g, 0.0, y0);
+            sd_tangent_system old = sd_gear_sim_tangent();
+            old.nparam = 0;
+            old.param_jacobian = NULL;
+            old.event_jacobian = NULL;
+            lo.solver.max_events = 1000;
+            lo.solver.event_window = T;
+            CHECK(sd_lyapunov_variational(sd_gear_sim_system(g), &old, 0.0, y0, T, &lo, &lr_old) == SD_OK,
+                  "Fig. 8d spectrum, old treatment");
+            sd_gear_sim_free(g);
+            printf("Fig. 8d exponent sum: exact (ln det of the FD map) %.8f, variational %.8f, old %.8f\n", exact,
+                   lr.exponent_sum, lr_old.exponent_sum);
+            CHECK_CLOSE(lr.exponent_sum, exact, 1e-6, "Fig. 8d: exponent sum = ln det M / T");
+            CHECK(fabs(lr_old.exponent_sum - exact) > 1e-4, "the old treatment misses the exponent sum");
             sd_pair_free(p);
         }
     }
