@@ -14,7 +14,7 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
 
-echo "## MPI scaling and the cost of a map point (bench/mpi_scaling.sh)"
+echo "## 3c. MPI scaling and the cost of a map point (bench/mpi_scaling.sh)"
 echo
 if [ -z "$MPIRUN" ] || ! grep -aq "MPI ranks" "$BIN" 2>/dev/null; then
   echo "(no mpirun, or spurdyn built without MPI: skipped)"

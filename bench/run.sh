@@ -85,6 +85,11 @@ scaling "map, 192 points (dynamic scheduling)" $BIN map -q --x model.omega:0.5:1
 # same cost (a sweep's efficiency is bounded by its slowest segment;
 # unbalanced segments would measure their imbalance, not the pool).
 scaling "sweep, 2 balanced segments (up and down, impact off, teeth in mesh)" $BIN sweep -q --param model.omega --from 0.5 --to 1.5 --points 60 --direction both --impact off --set model.load=0.1 --set model.ste=0.02 --set solver.transient=500 --set solver.periods=500
+# One segment, the Fig. 9 case with impact and TLE, cut into 4 chunks
+# (sweep --chunks: the values of one direction in parallel; spurdyn/sweep.h).
+scaling "sweep, 1 segment in 4 chunks (Fig. 9 with impact, TLE)" $BIN sweep -q -c examples/paper/fig9.ini --param model.omega --from 0.5 --to 1.5 --points 40 --impact on --tle --chunks 4 --overlap 5
+echo
+bash bench/mpi_scaling.sh "$BIN" "$REPS"
 echo
 echo "## 4. Peak memory of a 10^6-period simulation"
 echo
