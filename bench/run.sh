@@ -11,6 +11,8 @@ trap 'rm -rf "$TMP"' EXIT
 cc=${CC:-gcc}
 $cc -O2 -std=c17 -D_XOPEN_SOURCE=700 -Iinclude -Ibuild/include bench/workprec.c build/libspurdyn.a \
   $(pkg-config --libs gsl inih) -lm -lpthread -o "$TMP/workprec"
+$cc -O2 -std=c17 -D_XOPEN_SOURCE=700 -Iinclude -Ibuild/include $(pkg-config --cflags cairo) bench/workprec_plot.c \
+  build/libspurdyn.a $(pkg-config --libs gsl inih cairo hdf5) -lm -lpthread -o "$TMP/workprec_plot"
 
 {
 echo "# spurdyn benchmark results"
@@ -26,7 +28,10 @@ echo
 echo "Command: \`bench/workprec\` (built by bench/run.sh). Poincaré points of periods 21–60 from rest at"
 echo "Fig. 8d's operating point, error against dopri5 at tol 1e-13; CPU time is the median of 5."
 echo
-"$TMP/workprec"
+"$TMP/workprec" | tee "$TMP/workprec.md"
+"$TMP/workprec_plot" bench/workprec.png < "$TMP/workprec.md"
+echo
+echo "Figure: bench/workprec.png (the same rows: error against CPU time per method, both cases; drawn by bench/workprec_plot.c)."
 echo
 echo "## 2. SciPy peer at equal accuracy (bench/scipy_compare.py, bench/peers/scipy_gear.py)"
 echo
