@@ -23,8 +23,8 @@ fi
 
 # The ω–F̄ plane of the paper's Figs. 9 and 11 with TLE, default run length
 # (solver.transient 500, solver.periods 200 mesh periods per point).
-MAP=(map -q --x model.omega:0.5:1.5:24 --y model.load:0.02:0.2:4 --tle)
-npts=96
+MAP=(map -q --x model.omega:0.5:1.5:24 --y model.load:0.02:0.2:8 --tle)
+npts=192
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 secs() { /usr/bin/time -f "%e %U %S" "$@" 2>&1 >/dev/null | tail -1; }
 : >"$TMP/w1"; : >"$TMP/w2"; : >"$TMP/c1"; : >"$TMP/c2"
