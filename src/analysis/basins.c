@@ -186,19 +186,13 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
         return SD_ERR_NOMEM;
     }
     if (d->a.period == 0) {
-        sd_lyap_options lo = sd_lyap_options_default();
-        lo.transient_periods = 0;
-        lo.periods = so.record_periods;
-        lo.nexp = 1;
-        lo.solver = so.solver;
-        sd_lyap_result lr;
-        int lrc = sd_gear_lyapunov(bc->m, sum.y_end, &lo, &lr);
-        if (lrc != SD_OK || lr.n < 1) {
-            snprintf(err, errlen, "%s: TLE: %s", where, lrc != SD_OK ? sd_status_string(lrc) : "no exponent");
+        double tle_error;
+        int lrc = sd_gear_top_exponent(bc->m, sum.y_end, so.record_periods, &so.solver, &d->tle, &tle_error);
+        if (lrc != SD_OK) {
+            snprintf(err, errlen, "%s: TLE: %s", where, lrc == SD_ERR_BADARG ? "no exponent" : sd_status_string(lrc));
             sd_attr_clear(&local.a);
-            return lrc != SD_OK ? lrc : SD_ERR_BADARG;
+            return lrc;
         }
-        d->tle = lr.exponent[0];
         d->a.kind = d->tle > 0.0;
     }
     int rrc = report_cell(bc, i, d);

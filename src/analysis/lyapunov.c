@@ -450,3 +450,20 @@ int sd_gear_lyapunov_two_trajectory(const sd_gear_model *m, const double *y0, co
     sd_gear_sim_free(b);
     return out->status;
 }
+
+int sd_gear_top_exponent(const sd_gear_model *m, const double *y0, long periods, const sd_solver_options *solver,
+                         double *tle, double *tle_error)
+{
+    sd_lyap_options lo = sd_lyap_options_default();
+    lo.transient_periods = 0;
+    lo.periods = periods;
+    lo.nexp = 1;
+    lo.solver = *solver;
+    sd_lyap_result lr;
+    int rc = sd_gear_lyapunov(m, y0, &lo, &lr);
+    if (rc != SD_OK) return rc;
+    if (lr.n < 1) return SD_ERR_BADARG;
+    *tle = lr.exponent[0];
+    *tle_error = lr.top_error;
+    return SD_OK;
+}

@@ -460,21 +460,13 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
     }
     double tle = NAN, tle_error = NAN;
     if (o->tle) {
-        sd_lyap_options lo = sd_lyap_options_default();
-        lo.transient_periods = 0;
-        lo.periods = so.record_periods;
-        lo.nexp = 1;
-        lo.solver = so.solver;
-        sd_lyap_result lr;
-        int lrc = sd_gear_lyapunov(m, sum.y_end, &lo, &lr);
-        if (lrc != SD_OK || lr.n < 1) {
-            snprintf(err, errlen, "%s: TLE: %s", where, lrc != SD_OK ? sd_status_string(lrc) : "no exponent");
+        int lrc = sd_gear_top_exponent(m, sum.y_end, so.record_periods, &so.solver, &tle, &tle_error);
+        if (lrc != SD_OK) {
+            snprintf(err, errlen, "%s: TLE: %s", where, lrc == SD_ERR_BADARG ? "no exponent" : sd_status_string(lrc));
             free(pp.pts);
             sd_pair_free(p);
-            return lrc != SD_OK ? lrc : SD_ERR_BADARG;
+            return lrc;
         }
-        tle = lr.exponent[0];
-        tle_error = lr.top_error;
     }
     sd_classify_options co = sd_classify_options_default();
     sd_classify_result cr;

@@ -301,22 +301,13 @@ static int run_value(segment *s, long k, int record, double *x, double *v)
     }
     double tle = NAN, tle_error = NAN;
     if (o->tle) {
-        sd_lyap_options lo = sd_lyap_options_default();
-        lo.transient_periods = 0;
-        lo.periods = so.record_periods;
-        lo.nexp = 1;
-        lo.solver = so.solver;
-        sd_lyap_result lr;
-        int lrc = sd_gear_lyapunov(m, sum.y_end, &lo, &lr);
-        if (lrc != SD_OK || lr.n < 1) {
+        int lrc = sd_gear_top_exponent(m, sum.y_end, so.record_periods, &so.solver, &tle, &tle_error);
+        if (lrc != SD_OK) {
             s->npts = first;
-            fault(s, val, lrc != SD_OK ? lrc : SD_ERR_BADARG, "TLE: %s",
-                  lrc != SD_OK ? sd_status_string(lrc) : "no exponent");
+            fault(s, val, lrc, "TLE: %s", lrc == SD_ERR_BADARG ? "no exponent" : sd_status_string(lrc));
             sd_pair_free(p);
             return -1;
         }
-        tle = lr.exponent[0];
-        tle_error = lr.top_error;
     }
     sd_pair_free(p);
     sd_classify_options co = sd_classify_options_default();
