@@ -396,21 +396,30 @@ static double next_switch_time(const sd_gear_model *m, size_t seg, double cycle)
     return INFINITY;
 }
 
-/* Stiffness at time t as a left limit (t may be a breakpoint). */
-static double stiffness_left(const sd_gear_model *m, double t)
+/* The segment that holds the left limit at time t, and the in-segment
+ * phase there: at (or rounding-close to) a breakpoint, the previous
+ * segment. */
+static size_t left_segment(const sd_gear_model *m, double t, double *frac)
 {
     double ph = phase_of(m, t);
-    double cycle = floor(ph), frac = ph - cycle;
-    size_t i = locate_segment(m, frac);
-    if (frac - m->breaks[i] < 1e-12) {
-        /* At (or rounding-close to) a breakpoint: use the previous segment. */
+    *frac = ph - floor(ph);
+    size_t i = locate_segment(m, *frac);
+    if (*frac - m->breaks[i] < 1e-12) {
         if (i == 0) {
             i = m->nbreaks - 1;
-            frac += 1.0;
+            *frac += 1.0;
         } else {
             --i;
         }
     }
+    return i;
+}
+
+/* Stiffness at time t as a left limit (t may be a breakpoint). */
+static double stiffness_left(const sd_gear_model *m, double t)
+{
+    double frac;
+    size_t i = left_segment(m, t, &frac);
     return eval_seg(m, m->cycle.stiffness, i, frac);
 }
 
@@ -418,17 +427,8 @@ static double stiffness_left(const sd_gear_model *m, double t)
  * segment that holds the left limit, since the cycle may jump at its ends. */
 static double stiffness_rate_left(const sd_gear_model *m, double t)
 {
-    double ph = phase_of(m, t);
-    double cycle = floor(ph), frac = ph - cycle;
-    size_t i = locate_segment(m, frac);
-    if (frac - m->breaks[i] < 1e-12) {
-        if (i == 0) {
-            i = m->nbreaks - 1;
-            frac += 1.0;
-        } else {
-            --i;
-        }
-    }
+    double frac;
+    size_t i = left_segment(m, t, &frac);
     double lo = m->breaks[i], hi = seg_hi(m, i), hs = 1e-6;
     double a = fmax(lo, frac - hs), b = fmin(hi, frac + hs);
     if (!(b > a)) return 0.0;
