@@ -228,7 +228,7 @@ for kind in sweep map; do
 done
 
 # ----- a chunked sweep: kill -9 with chunks partly done, then --resume -------------------
-CHUNK=(sweep --param model.omega --from 1 --to 1.6 --points 18 --chunks 3 --overlap 2 --set solver.transient=400
+CHUNK=(sweep --param model.omega --from 1 --to 1.6 --points 18 --chunks 3 --overlap 2 --set solver.transient=1500
        --set solver.periods=60 --threads 2)
 "$B" "${CHUNK[@]}" -o "$T/chunk-ref" >/dev/null 2>"$T/err"; rc=$?
 check "chunked sweep: reference run exits 0" '[ $rc -eq 0 ]' "rc=$rc $(head -1 "$T/err")"
@@ -237,6 +237,7 @@ kill9 at7 "$dir" "${CHUNK[@]}"
 at=$(records "$dir")
 "$B" "${CHUNK[@]}" --threads 1 -o "$dir" --resume >"$T/out" 2>"$T/err"; rc=$?
 msg=$(same_files "$T/chunk-ref" "$dir" "$SWEEP_FILES")
+check "chunked sweep: kill -9 after 7 values left a checkpoint ($at records)" '[ "$at" != no ] && [ "$at" -ge 7 ]'
 check "chunked sweep: --resume after kill -9 ($at values checkpointed across chunks): identical" \
   '[ $rc -eq 0 ] && [ -z "$msg" ] && grep -q "($at values from the checkpoint)" "$T/out"' "rc=$rc $msg $(cat "$T/out")"
 "$B" "sweep" --param model.omega --from 1 --to 1.6 --points 18 --chunks 2 --overlap 2 --set solver.transient=400 \

@@ -43,8 +43,10 @@ static const char *help =
     "  --resume        continue an interrupted run from DIR/.checkpoint (every finished\n"
     "                  cell; removed once the files are written), as for spurdyn map\n"
     "Under mpirun -np N the cells are shared out over the ranks (docs/CLUSTER.md).\n"
+    "Ctrl-C/SIGTERM: the cells in progress finish, no final file is written, the\n"
+    "checkpoint is kept, exit 130 (SIGINT) or 143 (SIGTERM).\n"
     "Exit status: 0 ok, 2 bad input, 3 numerical fault at a cell (the rows before it\n"
-    "are kept, the CSVs end with '# INCOMPLETE: ...'), 1 output error.\n";
+    "are kept, the CSVs end with '# INCOMPLETE: ...'), 1 output error, 130/143 interrupted.\n";
 
 /* The basins' side of the run skeleton (cli.h: cli_job_ops). */
 typedef struct {

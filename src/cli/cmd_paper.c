@@ -72,14 +72,6 @@ static sd_config *case_config(const cli_options *o, const char *const *sets, cha
     return c;
 }
 
-static int parse_long(const char *s, long *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtol(s, &end, 10);
-    return end != s && *end == '\0' && errno == 0;
-}
-
 /* ----- Fig. 4 and Fig. 6 ----------------------------------------------------- */
 
 /* Phases of the tables: 1000 uniform steps, plus the left limits at the
@@ -405,30 +397,20 @@ static void schedule(paper_job *pj)
 int cmd_paper(int argc, char **argv)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
-    char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
-    if (!rest) return cli_error("paper: out of memory"), EXIT_FAILURE_IO;
-    int nrest = 0;
-    long points = 1000, threads = 0;
-    for (int i = 0; i < argc; ++i) {
-        int is_points = !strcmp(argv[i], "--points"), is_threads = !strcmp(argv[i], "--threads");
-        if (is_points || is_threads) {
-            long v;
-            if (i + 1 >= argc || !parse_long(argv[i + 1], &v) || (is_points ? v < 2 : v < 1 || v > 1024)) {
-                cli_error("paper: %s %s: invalid (allowed: %s)", argv[i], i + 1 < argc ? argv[i + 1] : "(missing)",
-                          is_points ? "integer >= 2" : "integer in [1, 1024]");
-                free(rest);
-                return EXIT_USAGE;
-            }
-            *(is_points ? &points : &threads) = v;
-            ++i;
-        } else {
-            rest[nrest++] = argv[i];
-        }
+    const char *points_text = NULL, *threads_text = NULL;
+    const cli_value_option opts[] = {{"--points", "integer >= 2", &points_text},
+                                     {"--threads", "integer in [1, 1024]", &threads_text},
+                                     {NULL, NULL, NULL}};
+    if (cli_take_values(&argc, argv, "paper", opts)) return EXIT_USAGE;
+    long points = 1000;
+    int threads = 0;
+    if (points_text && (!cli_parse_long(points_text, &points) || points < 2)) {
+        cli_error("paper: --points '%s': invalid (allowed: integer >= 2)", points_text);
+        return EXIT_USAGE;
     }
+    if (cli_parse_threads("paper", threads_text, &threads)) return EXIT_USAGE;
     cli_options o;
-    int prc = cli_parse(nrest, rest, "paper", "o", &o);
-    free(rest);
-    if (prc) return EXIT_USAGE;
+    if (cli_parse(argc, argv, "paper", "o", &o)) return EXIT_USAGE;
     if (o.help) {
         fputs(help, stdout);
         return EXIT_OK;
@@ -506,7 +488,7 @@ int cmd_paper(int argc, char **argv)
             so.directions = SD_SWEEP_UP;
             so.impact = w->impact;
             so.tle = w->tle;
-            so.threads = (int)threads;
+            so.threads = threads;
             if (sd_sweep_check(cc[i], &so, err, sizeof err)) {
                 cli_error("paper: %s: %s", w->name, err);
                 rc = EXIT_USAGE;
@@ -524,7 +506,7 @@ int cmd_paper(int argc, char **argv)
 
     cli_progress_init(&pj.bar, "paper", o.quiet);
     schedule(&pj);
-    sd_map_parallel(pj.nruns, (int)threads, run_item, &pj, job_progress, &pj, NULL, NULL, 0);
+    sd_map_parallel(pj.nruns, threads, run_item, &pj, job_progress, &pj, NULL, NULL, 0);
     cli_progress_done(&pj.bar);
 
     /* Results in the order of the tables, as a sequential job reports them.
