@@ -17,6 +17,7 @@
 #include "spurdyn/simulate.h"
 #include "spurdyn/sweep.h"
 #include "attractor.h"
+#include "points.h"
 
 _Static_assert(SD_ATTR_FREE_POINTS == SD_BASINS_CHAOTIC_POINTS, "the non-periodic point count of spurdyn/basins.h");
 
@@ -111,9 +112,7 @@ static int report_cell(basins_ctx *bc, size_t i, const cell_data *d)
 }
 
 typedef struct {
-    double *pts;
-    size_t n, cap;
-    int nomem;
+    sd_points pts;
     sd_map_pool *pool;
     int worker;
     double weight;
@@ -121,23 +120,9 @@ typedef struct {
 
 static int on_point(void *ctx, long n, double tau, const double *y)
 {
-    collect *c = ctx;
     (void)n;
     (void)tau;
-    if (c->n == c->cap) {
-        size_t cap = c->cap ? 2 * c->cap : 256;
-        double *p = realloc(c->pts, 2 * cap * sizeof *p);
-        if (!p) {
-            c->nomem = 1;
-            return 1;
-        }
-        c->pts = p;
-        c->cap = cap;
-    }
-    c->pts[2 * c->n] = y[0];
-    c->pts[2 * c->n + 1] = y[1];
-    c->n++;
-    return 0;
+    return sd_points_push(&((collect *)ctx)->pts, y);
 }
 
 static void on_progress(void *ctx, double f)
@@ -162,25 +147,25 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
         snprintf(err, errlen, "stopped by the caller");
         return CELL_STOPPED;
     }
-    collect col = {NULL, 0, 0, 0, pool, worker, 1.0};
+    collect col = {{NULL, 0, 0, 0}, pool, worker, 1.0};
     sd_sim_sink sink = {.on_poincare = on_point, .on_progress = on_progress, .ctx = &col};
     sd_sim_summary sum;
     int rc = sd_simulate(bc->m, &so, &sink, &sum);
-    if (rc != SD_OK || col.n == 0) {
-        if (col.nomem) snprintf(err, errlen, "%s: out of memory", where);
+    if (rc != SD_OK || col.pts.n == 0) {
+        if (col.pts.nomem) snprintf(err, errlen, "%s: out of memory", where);
         else
             snprintf(err, errlen, "%s: %s at tau = %.10g (x = %.10g, v = %.10g)", where, sd_status_string(rc),
                      sum.tau_end, sum.y_end[0], sum.y_end[1]);
-        free(col.pts);
-        return col.nomem ? SD_ERR_NOMEM : rc != SD_OK ? rc : SD_ERR_BADARG;
+        free(col.pts.pts);
+        return col.pts.nomem ? SD_ERR_NOMEM : rc != SD_OK ? rc : SD_ERR_BADARG;
     }
     /* With a source the cell is only reported, not kept (spurdyn/basins.h):
      * a distributed run of 10^6 cells must not hold them on every rank. */
     cell_data local = {0};
     cell_data *d = bc->cells ? &bc->cells[i] : &local;
     d->tle = NAN;
-    int arc = sd_attr_describe(col.pts, col.n, 2, sum.period, &d->a);
-    free(col.pts);
+    int arc = sd_attr_describe(col.pts.pts, col.pts.n, 2, sum.period, &d->a);
+    free(col.pts.pts);
     if (arc) {
         snprintf(err, errlen, "%s: out of memory", where);
         return SD_ERR_NOMEM;

@@ -19,6 +19,7 @@
 #include "spurdyn/schema.h"
 #include "spurdyn/simulate.h"
 #include "spurdyn/sweep.h"
+#include "points.h"
 
 /* ----- the pool ------------------------------------------------------------ */
 
@@ -371,9 +372,7 @@ typedef struct {
     sd_map_pool *pool;
     int worker;
     double weight;
-    double *pts;
-    size_t n, cap;
-    int nomem;
+    sd_points pts;
 } point_progress;
 
 static void sim_progress(void *ctx, double f)
@@ -384,23 +383,9 @@ static void sim_progress(void *ctx, double f)
 
 static int sim_poincare(void *ctx, long n, double tau, const double *y)
 {
-    point_progress *pp = ctx;
     (void)n;
     (void)tau;
-    if (pp->n == pp->cap) {
-        size_t cap = pp->cap ? 2 * pp->cap : 256;
-        double *q = realloc(pp->pts, 2 * cap * sizeof *q);
-        if (!q) {
-            pp->nomem = 1;
-            return 1;
-        }
-        pp->pts = q;
-        pp->cap = cap;
-    }
-    pp->pts[2 * pp->n] = y[0];
-    pp->pts[2 * pp->n + 1] = y[1];
-    pp->n++;
-    return 0;
+    return sd_points_push(&((point_progress *)ctx)->pts, y);
 }
 
 static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *err, size_t errlen)
@@ -441,18 +426,18 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
     sd_sim_options so = sd_sim_options_from_config(cfg, m);
     if (so.samples_per_period <= 0) so.samples_per_period = 64;
     so.spectrum_periods = 0;
-    point_progress pp = {pool, worker, o->tle ? 0.5 : 1.0, NULL, 0, 0, 0};
+    point_progress pp = {pool, worker, o->tle ? 0.5 : 1.0, {NULL, 0, 0, 0}};
     sd_sim_sink sink = {.on_poincare = sim_poincare, .on_progress = sim_progress, .ctx = &pp};
     sd_sim_summary sum;
     int rc = sd_simulate(m, &so, &sink, &sum);
-    if (rc != SD_OK && pp.nomem) {
+    if (rc != SD_OK && pp.pts.nomem) {
         snprintf(err, errlen, "%s: out of memory", where);
-        free(pp.pts);
+        free(pp.pts.pts);
         sd_pair_free(p);
         return SD_ERR_NOMEM;
     }
     if (rc != SD_OK) {
-        free(pp.pts);
+        free(pp.pts.pts);
         snprintf(err, errlen, "%s: %s at tau = %.10g (x = %.10g, v = %.10g)", where, sd_status_string(rc),
                  sum.tau_end, sum.y_end[0], sum.y_end[1]);
         sd_pair_free(p);
@@ -463,15 +448,15 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
         int lrc = sd_gear_top_exponent(m, sum.y_end, so.record_periods, &so.solver, &tle, &tle_error);
         if (lrc != SD_OK) {
             snprintf(err, errlen, "%s: TLE: %s", where, lrc == SD_ERR_BADARG ? "no exponent" : sd_status_string(lrc));
-            free(pp.pts);
+            free(pp.pts.pts);
             sd_pair_free(p);
             return lrc;
         }
     }
     sd_classify_options co = sd_classify_options_default();
     sd_classify_result cr;
-    sd_classify(sum.period, tle, tle_error, pp.pts, pp.n, 2, &co, &cr);
-    free(pp.pts);
+    sd_classify(sum.period, tle, tle_error, pp.pts.pts, pp.pts.n, 2, &co, &cr);
+    free(pp.pts.pts);
     /* With a source the point is only reported, not kept (spurdyn/map.h). */
     sd_map_point local;
     sd_map_point *r = mc->points ? &mc->points[i] : &local;

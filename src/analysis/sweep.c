@@ -19,6 +19,7 @@
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
 #include "spurdyn/simulate.h"
+#include "points.h"
 
 sd_sweep_options sd_sweep_options_default(void)
 {
@@ -161,9 +162,7 @@ typedef struct {
     sd_config *cfg;         /* private copy */
     sd_sweep_row *rows;
     size_t nrows;
-    double *pts;            /* x, v interleaved */
-    size_t npts, cap;       /* in points */
-    int nomem;
+    sd_points pts;          /* the rows' Poincaré points */
     int status;
     char fault[512];
     double progress;        /* values done, fractional; guarded by pool.lock */
@@ -195,23 +194,9 @@ typedef struct {
 
 static int collect_point(void *ctx, long n, double tau, const double *y)
 {
-    segment *s = ((value_ctx *)ctx)->s;
     (void)n;
     (void)tau;
-    if (s->npts == s->cap) {
-        size_t cap = s->cap ? 2 * s->cap : 256;
-        double *p = realloc(s->pts, 2 * cap * sizeof *p);
-        if (!p) {
-            s->nomem = 1;
-            return 1;
-        }
-        s->pts = p;
-        s->cap = cap;
-    }
-    s->pts[2 * s->npts] = y[0];
-    s->pts[2 * s->npts + 1] = y[1];
-    s->npts++;
-    return 0;
+    return sd_points_push(&((value_ctx *)ctx)->s->pts, y);
 }
 
 static void set_progress(segment *s, double done)
@@ -278,12 +263,12 @@ static int run_value(segment *s, long k, int record, double *x, double *v)
     long done = (long)s->nrows;
     value_ctx vc = {s, (double)done, record ? (o->tle ? 0.5 : 1.0) : 0.0};
     sd_sim_sink sink = {.on_poincare = record ? collect_point : NULL, .on_progress = value_progress, .ctx = &vc};
-    size_t first = s->npts;
+    size_t first = s->pts.n;
     sd_sim_summary sum;
     int rc = sd_simulate(m, &so, &sink, &sum);
     if (rc != SD_OK) {
-        s->npts = first;
-        if (s->nomem) fault(s, val, SD_ERR_NOMEM, "%s", "out of memory");
+        s->pts.n = first;
+        if (s->pts.nomem) fault(s, val, SD_ERR_NOMEM, "%s", "out of memory");
         else {
             char msg[300];
             snprintf(msg, sizeof msg, "%s at tau = %.10g (x = %.10g, v = %.10g)", sd_status_string(rc), sum.tau_end,
@@ -303,7 +288,7 @@ static int run_value(segment *s, long k, int record, double *x, double *v)
     if (o->tle) {
         int lrc = sd_gear_top_exponent(m, sum.y_end, so.record_periods, &so.solver, &tle, &tle_error);
         if (lrc != SD_OK) {
-            s->npts = first;
+            s->pts.n = first;
             fault(s, val, lrc, "TLE: %s", lrc == SD_ERR_BADARG ? "no exponent" : sd_status_string(lrc));
             sd_pair_free(p);
             return -1;
@@ -312,7 +297,7 @@ static int run_value(segment *s, long k, int record, double *x, double *v)
     sd_pair_free(p);
     sd_classify_options co = sd_classify_options_default();
     sd_classify_result cr;
-    sd_classify(sum.period, tle, tle_error, s->pts + 2 * first, s->npts - first, 2, &co, &cr);
+    sd_classify(sum.period, tle, tle_error, s->pts.pts + 2 * first, s->pts.n - first, 2, &co, &cr);
     sd_sweep_row *r = &s->rows[s->nrows++];
     r->value = val;
     r->direction = s->direction;
@@ -330,11 +315,11 @@ static int run_value(segment *s, long k, int record, double *x, double *v)
     r->x_end = sum.y_end[0];
     r->v_end = sum.y_end[1];
     r->poincare_first = first;
-    r->poincare_count = s->npts - first;
+    r->poincare_count = s->pts.n - first;
     set_progress(s, (double)s->nrows);
     if (o->on_value) {
         pthread_mutex_lock(&s->pl->hook_lock);
-        if (o->on_value(o->hook_ctx, s->index, s->nrows - 1, r, s->pts + 2 * first)) s->pl->stop = 1;
+        if (o->on_value(o->hook_ctx, s->index, s->nrows - 1, r, s->pts.pts + 2 * first)) s->pl->stop = 1;
         pthread_mutex_unlock(&s->pl->hook_lock);
     }
     return 0;
@@ -397,7 +382,7 @@ static int take_resumed(segment *s, const sd_sweep_result *res, char *err, size_
             if (collect_point(&vc, 0, 0.0, res->poincare + 2 * (w->poincare_first + q))) return SD_SWEEP_ERR_NOMEM;
         sd_sweep_row *r = &s->rows[s->nrows++];
         *r = *w;
-        r->poincare_first = s->npts - w->poincare_count;
+        r->poincare_first = s->pts.n - w->poincare_count;
         s->progress = (double)s->nrows;
     }
     return 0;
@@ -455,7 +440,7 @@ static void free_segments(segment *seg, size_t n)
     for (size_t i = 0; i < n; ++i) {
         sd_config_free(seg[i].cfg);
         free(seg[i].rows);
-        free(seg[i].pts);
+        free(seg[i].pts.pts);
     }
     free(seg);
 }
@@ -575,7 +560,7 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
     size_t nrows = 0, npts = 0;
     for (size_t i = 0; i < nseg; ++i) {
         nrows += seg[i].nrows;
-        npts += seg[i].npts;
+        npts += seg[i].pts.n;
     }
     r->rows = malloc((nrows ? nrows : 1) * sizeof *r->rows);
     r->poincare = malloc(2 * (npts ? npts : 1) * sizeof *r->poincare);
@@ -596,8 +581,8 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
             row.poincare_first += r->npoincare;
             r->rows[r->nrows++] = row;
         }
-        if (s->npts) memcpy(r->poincare + 2 * r->npoincare, s->pts, 2 * s->npts * sizeof *s->pts);
-        r->npoincare += s->npts;
+        if (s->pts.n) memcpy(r->poincare + 2 * r->npoincare, s->pts.pts, 2 * s->pts.n * sizeof *s->pts.pts);
+        r->npoincare += s->pts.n;
         if (s->status != SD_OK) {
             faulted_base = s->base;
             if (rc == SD_SWEEP_OK) {
