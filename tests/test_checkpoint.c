@@ -54,7 +54,19 @@ static void test_records(const char *dir)
     CHECK(rc == SD_CKPT_OK, "resume without a file: a new checkpoint");
     if (rc) return;
     CHECK(sd_checkpoint_nrecords(ck) == 0, "a new checkpoint has no records");
-    for (int k = 0; k < 3; ++k) CHECK(!sd_checkpoint_append(ck, ints, 4, special, 9, err, sizeof err), "append");
+    for (int k = 0; k < 2; ++k) CHECK(!sd_checkpoint_append(ck, ints, 4, special, 9, err, sizeof err), "append");
+    CHECK(sd_checkpoint_nrecords(ck) == 0, "appended records go to the file only, by default");
+    sd_checkpoint_keep_appended(ck);
+    CHECK(!sd_checkpoint_append(ck, ints, 4, special, 9, err, sizeof err), "append");
+    CHECK(sd_checkpoint_nrecords(ck) == 1, "after keep_appended an appended record is held too");
+    {
+        const long *iv;
+        const double *dv;
+        size_t ni, nd;
+        sd_checkpoint_record(ck, 0, &iv, &ni, &dv, &nd);
+        CHECK(ni == 4 && nd == 9 && iv[2] == 300000 && !memcmp(dv, special, sizeof special),
+              "the held record is the appended one, bit for bit");
+    }
     CHECK(!sd_checkpoint_close(ck, err, sizeof err), "close");
 
     rc = sd_checkpoint_open(dir, "test", "identity line 1\nline 2\n", 1, 0.0, &ck, err, sizeof err);

@@ -86,11 +86,15 @@ typedef struct sd_checkpoint sd_checkpoint;
 int sd_checkpoint_open(const char *dir, const char *kind, const char *identity, int resume, double sync_interval,
                        sd_checkpoint **out, char *err, size_t errlen);
 
-/* Records held: those loaded on opening (0 for a new checkpoint) and
- * those appended since; and the number of bytes of a torn or damaged tail
- * that was discarded on opening. */
+/* Records held: those loaded on opening (0 for a new checkpoint), and
+ * after sd_checkpoint_keep_appended those appended since; and the number
+ * of bytes of a torn or damaged tail that was discarded on opening. */
 size_t sd_checkpoint_nrecords(const sd_checkpoint *ck);
 size_t sd_checkpoint_discarded(const sd_checkpoint *ck);
+/* From now on hold appended records too (a distributed run's rank 0
+ * assembles its result from them); by default they only go to the file,
+ * so a long serial run does not keep a second copy of its results. */
+void sd_checkpoint_keep_appended(sd_checkpoint *ck);
 
 /* The i-th record held: its integers and doubles (valid until the next
  * append or close). */

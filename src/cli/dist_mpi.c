@@ -287,6 +287,7 @@ int cli_dist_start(cli_dist *d, const char *config_text, sd_checkpoint **ck, int
         free(words);
         d->started = 1;
         d->file = *ck;
+        sd_checkpoint_keep_appended(d->file); /* the assembly reads every record back (job.c) */
     } else {
         if (sd_checkpoint_forward(send_record, d, &fw) || unpack_records(fw, d->start, d->start_words)) {
             sd_checkpoint_close(fw, NULL, 0);

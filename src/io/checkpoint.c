@@ -36,6 +36,7 @@ struct sd_checkpoint {
     size_t discarded;
     char *line;               /* formatting buffer of append */
     size_t linecap;
+    int keep;                 /* appended records are also held (sd_checkpoint_keep_appended) */
     sd_checkpoint_send_fn send; /* forwarding checkpoint: where appends go (no file) */
     void *send_ctx;
     pthread_mutex_t lock;     /* serialises append */
@@ -483,6 +484,7 @@ int sd_checkpoint_open(const char *dir, const char *kind, const char *identity, 
 }
 
 size_t sd_checkpoint_nrecords(const sd_checkpoint *ck) { return ck->nrec; }
+void sd_checkpoint_keep_appended(sd_checkpoint *ck) { ck->keep = 1; }
 size_t sd_checkpoint_discarded(const sd_checkpoint *ck) { return ck->discarded; }
 
 void sd_checkpoint_record(const sd_checkpoint *ck, size_t i, const long **ints, size_t *ni, const double **reals,
@@ -561,7 +563,7 @@ static int append_locked(sd_checkpoint *ck, const long *ints, size_t ni, const d
         return SD_CKPT_ERR_IO;
     }
     ck->dirty = 1;
-    if (push_record(ck, ints, ni, reals, nd)) {
+    if (ck->keep && push_record(ck, ints, ni, reals, nd)) {
         snprintf(err, errlen, "out of memory");
         return SD_CKPT_ERR_NOMEM;
     }
