@@ -6,6 +6,7 @@
  * contact period-1 region at large load without impact (x_min > D, no
  * disengagement, no back contact, negative TLE); faults keep exactly the
  * points before the first failing index; progress on the caller's thread. */
+#include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -13,8 +14,11 @@
 
 #include "check.h"
 #include "spurdyn/classify.h"
+#include "spurdyn/lyapunov.h"
 #include "spurdyn/map.h"
+#include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
+#include "spurdyn/simulate.h"
 #include "spurdyn/solver.h"
 #include "spurdyn/sweep.h"
 
@@ -380,6 +384,31 @@ static void test_chaotic_point(void)
         CHECK(a->period == 0 && a->tle > 3.0 * a->tle_error && a->tle > 0.01 && a->motion == SD_MOTION_CHAOTIC,
               "omega 1.55: no period, TLE > 3 sigma and > 0.01, classified chaotic");
         CHECK(b->period == 2 && b->tle < 0.0 && b->motion == SD_MOTION_PERIODIC, "omega 1.6: period 2, periodic");
+        /* Independently of the variational estimate: the two-trajectory
+         * (definition-based) exponent from the same steady state. */
+        sd_config *e = config(sets);
+        sd_config_set(e, "model.omega=1.55", err, sizeof err);
+        sd_config_set(e, "model.load=0.1", err, sizeof err);
+        sd_pair *p = sd_pair_from_config(e, err, sizeof err);
+        if (p) {
+            const sd_gear_model *m = sd_pair_get_model(p);
+            sd_sim_options so = sd_sim_options_from_config(e, m);
+            sd_sim_summary sum;
+            sd_simulate(m, &so, NULL, &sum);
+            sd_lyap_options lo = sd_lyap_options_default();
+            lo.transient_periods = 0;
+            lo.periods = so.record_periods;
+            lo.nexp = 1;
+            lo.solver = so.solver;
+            sd_lyap_result two;
+            int trc = sd_gear_lyapunov_two_trajectory(m, sum.y_end, &lo, &two);
+            fprintf(stderr, "  omega 1.55: two-trajectory TLE %.4f +- %.4f\n", two.exponent[0], two.top_error);
+            CHECK(trc == SD_OK && two.exponent[0] > 0.01 &&
+                      fabs(two.exponent[0] - a->tle) < 4.0 * (two.top_error + a->tle_error),
+                  "omega 1.55: the two-trajectory estimate is positive too and agrees within 4 (sigma_1 + sigma_2)");
+            sd_pair_free(p);
+        }
+        sd_config_free(e);
     }
     sd_map_result_free(r);
     sd_config_free(c);

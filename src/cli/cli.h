@@ -124,6 +124,9 @@ char *cli_run_identity(const char *command, const char *args, const char *config
  * line (2: --resume with a checkpoint of another run). */
 int cli_checkpoint_open(const char *cmd, const char *dir, const char *args, const char *config_text, int resume,
                         sd_checkpoint **ck);
+/* A checkpoint status (SD_CKPT_*) as the exit status, after one line for a
+ * failure: 2 for a checkpoint of another run, else 1. */
+int cli_checkpoint_error(const char *cmd, int rc, const char *err);
 typedef struct {
     sd_checkpoint *ck;
     size_t written;                   /* records appended by this run */

@@ -81,12 +81,7 @@ static int basins_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, 
     basins_job_discard(b);
     size_t total = (size_t)b->o->x0_points * (size_t)b->o->v0_points;
     int rc = sd_checkpoint_basins_cells(ck, total, &b->done, &b->cells, &b->pts, resumed, b->err, sizeof b->err);
-    if (rc) {
-        cli_error(rc == SD_CKPT_MISMATCH ? "basins: --resume: %s (run without --resume to start afresh)"
-                                         : "basins: %s",
-                  b->err);
-        return rc == SD_CKPT_MISMATCH ? EXIT_USAGE : EXIT_FAILURE_IO;
-    }
+    if (rc) return cli_checkpoint_error("basins", rc, b->err);
     b->o->resume_done = *resumed ? b->done : NULL;
     b->o->resume_cells = b->cells;
     *done = b->done;

@@ -98,11 +98,7 @@ static int map_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, con
     map_job_discard(m);
     size_t total = (size_t)m->o->x.points * (size_t)m->o->y.points;
     int rc = sd_checkpoint_map_points(ck, total, &m->done, &m->done_pts, resumed, m->err, sizeof m->err);
-    if (rc) {
-        cli_error(rc == SD_CKPT_MISMATCH ? "map: --resume: %s (run without --resume to start afresh)" : "map: %s",
-                  m->err);
-        return rc == SD_CKPT_MISMATCH ? EXIT_USAGE : EXIT_FAILURE_IO;
-    }
+    if (rc) return cli_checkpoint_error("map", rc, m->err);
     m->o->resume_done = *resumed ? m->done : NULL;
     m->o->resume_points = m->done_pts;
     *done = m->done;

@@ -92,10 +92,8 @@ static int sweep_job_load(void *ctx, const sd_checkpoint *ck, size_t *resumed, c
 {
     sweep_job *w = ctx;
     sweep_job_discard(w);
-    if (sd_checkpoint_sweep_rows(ck, &w->done, w->err, sizeof w->err)) {
-        cli_error("sweep: --resume: %s (run without --resume to start afresh)", w->err);
-        return EXIT_USAGE;
-    }
+    int rc = sd_checkpoint_sweep_rows(ck, &w->done, w->err, sizeof w->err);
+    if (rc) return cli_checkpoint_error("sweep", rc, w->err);
     w->o->resume = w->done;
     *resumed = w->done ? w->done->nrows : 0;
     *done = NULL; /* a segment is handed out even when resumed: it continues from its last value */

@@ -65,15 +65,18 @@ int cli_checkpoint_open(const char *cmd, const char *dir, const char *args, cons
     }
     int rc = sd_checkpoint_open(dir, cmd, ident, resume, CLI_CHECKPOINT_SYNC_SECONDS, ck, err, sizeof err);
     free(ident);
+    return cli_checkpoint_error(cmd, rc, err);
+}
+
+int cli_checkpoint_error(const char *cmd, int rc, const char *err)
+{
+    if (rc == SD_CKPT_OK) return 0;
     if (rc == SD_CKPT_MISMATCH) {
         cli_error("%s: --resume: %s (run without --resume to start afresh)", cmd, err);
         return EXIT_USAGE;
     }
-    if (rc) {
-        cli_error("%s: checkpoint: %s", cmd, err);
-        return EXIT_FAILURE_IO;
-    }
-    return 0;
+    cli_error("%s: checkpoint: %s", cmd, err);
+    return EXIT_FAILURE_IO;
 }
 
 int cli_checkpoint_sweep_value(void *ctx, size_t segment, size_t k, const sd_sweep_row *row, const double *poincare)
