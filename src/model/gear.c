@@ -25,6 +25,7 @@ struct sd_gear_model {
     double *breaks;
     int *switching;              /* +1: single->double (A), -1: double->single (B), 0: other */
     int *seg_const;              /* stiffness and friction factors constant on the segment */
+    double *seg_val;             /* their values there, 3 a segment in MEMO_* order */
     size_t nbreaks;              /* N nb_cycle */
     size_t nb_cycle;
     size_t ncycles;              /* N: mesh cycles per period of the cycle functions */
@@ -208,6 +209,7 @@ void sd_gear_model_free(sd_gear_model *m)
     free(m->breaks);
     free(m->switching);
     free(m->seg_const);
+    free(m->seg_val);
     free(m);
 }
 
@@ -284,7 +286,8 @@ sd_gear_model *sd_gear_model_alloc(const sd_gear_params *p, const sd_mesh_cycle 
     m->breaks = malloc(m->nbreaks * sizeof *m->breaks);
     m->switching = malloc(m->nbreaks * sizeof *m->switching);
     m->seg_const = malloc(m->nbreaks * sizeof *m->seg_const);
-    if (!m->breaks || !m->switching || !m->seg_const) FAIL("out of memory");
+    m->seg_val = malloc(3 * m->nbreaks * sizeof *m->seg_val);
+    if (!m->breaks || !m->switching || !m->seg_const || !m->seg_val) FAIL("out of memory");
     /* Every mesh cycle has the same switching points (A, B) and pitch
      * crossings; only the stiffness between them differs from cycle to
      * cycle (a faulty tooth). c + b is exact for c = 0. */
@@ -328,6 +331,7 @@ sd_gear_model *sd_gear_model_alloc(const sd_gear_params *p, const sd_mesh_cycle 
             }
         }
         m->seg_const[i] = same;
+        memcpy(m->seg_val + 3 * i, v, sizeof v);
     }
 
     derive(m);
@@ -345,10 +349,12 @@ sd_gear_model *sd_gear_model_with_params(const sd_gear_model *base, const sd_gea
     m->breaks = malloc(nb * sizeof *m->breaks);
     m->switching = malloc(nb * sizeof *m->switching);
     m->seg_const = malloc(nb * sizeof *m->seg_const);
-    if (!m->breaks || !m->switching || !m->seg_const) FAIL("out of memory");
+    m->seg_val = malloc(3 * nb * sizeof *m->seg_val);
+    if (!m->breaks || !m->switching || !m->seg_const || !m->seg_val) FAIL("out of memory");
     memcpy(m->breaks, base->breaks, nb * sizeof *m->breaks);
     memcpy(m->switching, base->switching, nb * sizeof *m->switching);
     memcpy(m->seg_const, base->seg_const, nb * sizeof *m->seg_const);
+    memcpy(m->seg_val, base->seg_val, 3 * nb * sizeof *m->seg_val);
     if (set_params(m, p, err, errlen)) FAIL_QUIET();
     derive(m);
     return m;
@@ -421,12 +427,14 @@ static double eval_seg(const sd_gear_model *m, double (*f)(double, void *), size
     return f(s, m->cycle.ctx);
 }
 
-/* eval_seg through the trajectory's memo (which = MEMO_*). */
-static double eval_seg_memo(sd_gear_sim *g, int which, size_t seg, double s)
+/* eval_seg through the trajectory's memo (which = MEMO_*); a constant
+ * segment (rectangular stiffness, friction none) needs no call at all. */
+static inline double eval_seg_memo(sd_gear_sim *g, int which, size_t seg, double s)
 {
+    const sd_gear_model *m = g->m;
+    if (m->seg_const[seg]) return m->seg_val[3 * seg + (size_t)which];
     cycle_memo *c = &g->memo[which];
     if (c->s == s && c->seg == seg) return c->v;
-    const sd_gear_model *m = g->m;
     double (*f)(double, void *) = which == MEMO_STIFFNESS        ? m->cycle.stiffness
                                   : which == MEMO_FRICTION_DRIVE ? m->cycle.friction_drive
                                                                  : m->cycle.friction_back;
@@ -447,7 +455,7 @@ int sd_gear_model_double_zone(const sd_gear_model *m, double tau)
 /* Mesh segment and in-segment phase at time t. Event-accurate runs use the
  * stored segment (left limits at a breakpoint the step lands on); rk4-paper
  * looks the phase up, as a program evaluating k(t) directly would. */
-static size_t segment_at(const sd_gear_sim *g, double t, double *s)
+static inline size_t segment_at(const sd_gear_sim *g, double t, double *s)
 {
     double ph = phase_of(g->m, t);
     if (!g->paper) {
