@@ -545,16 +545,20 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
     }
     double a = m->p.load + m->ste_amp * g->exc_v;
     if (g->contact != SD_CONTACT_NONE) {
-        double s;
-        size_t seg = segment_at(g, t, &s);
-        double h = eval_seg_memo(g, g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK, seg, s);
+        /* A constant segment of the stored one needs no phase. */
+        double s = 0.0;
+        size_t seg = g->seg;
+        const double *c = !g->paper && m->seg_const[seg] ? m->seg_val + 3 * seg : NULL;
+        if (!c) seg = segment_at(g, t, &s);
+        int w = g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK;
+        double h = c ? c[w] : eval_seg_memo(g, w, seg, s);
         double F;
         if (g->bc.active) {
             F = g->bc.sign * boundary_force(g, y);
         } else if (impact_on(g, t)) {
             F = g->imp.sign * impact_force(g, t, y);
         } else {
-            double k = eval_seg_memo(g, MEMO_STIFFNESS, seg, s);
+            double k = c ? c[MEMO_STIFFNESS] : eval_seg_memo(g, MEMO_STIFFNESS, seg, s);
             F = k * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
         }
         a -= h * F;

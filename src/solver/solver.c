@@ -302,11 +302,19 @@ static int find_crossing(sd_solver *s, double t0, double t1, double *t_cross, in
         /* Values at tb (dense output; at t1 it equals the step's end). */
         sd_stepper_dense(&s->st, tb, s->yev);
         s->sys.guards(tb, s->yev, s->gq, s->dir, s->sys.params);
+        if (detect_only) {
+            /* No location: swap the buffers instead of copying. */
+            for (size_t i = 0; i < ng; ++i)
+                if (crosses(s->dir[i], s->g1[i], s->gq[i])) return (int)i;
+            double *g = s->g1;
+            s->g1 = s->gq;
+            s->gq = g;
+            continue;
+        }
         int best = -1;
         double best_t = tb;
         for (size_t i = 0; i < ng; ++i) {
             if (!crosses(s->dir[i], s->g1[i], s->gq[i])) continue;
-            if (detect_only) return (int)i;
             double gb = s->gq[i];
             double tc = locate(s, i, ta, s->g1[i], tb, gb);
             if (best < 0 || tc < best_t) {

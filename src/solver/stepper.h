@@ -81,6 +81,30 @@ int sd_stepper_rk4(sd_stepper *st, const sd_system *sys, double t, const double 
 /* Make the dense output's end exactly t1 (guards against t0 + h rounding). */
 void sd_stepper_set_end(sd_stepper *st, double t1);
 
-void sd_stepper_dense(const sd_stepper *st, double t, double *y);
+/* Inline: the driver's guard checks read it several times a step. */
+static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_stepper *st, double t, double *y)
+{
+    size_t n = st->n;
+    double th = (t - st->t0) / (st->t1 - st->t0), th1 = 1.0 - th;
+    if (st->kind == SD_DENSE_EXACT) {
+        sd_linprop_eval(&st->lin, t, y);
+    } else if (st->kind == SD_DENSE_DOP853) {
+        /* Without the extra stages r[4..7] are not built: the cubic Hermite part. */
+        int full = st->dense_ready;
+        for (size_t i = 0; i < n; ++i) {
+            double tail = full ? st->r[4][i] + th * (st->r[5][i] + th1 * (st->r[6][i] + th * st->r[7][i])) : 0.0;
+            y[i] = st->r[0][i] + th * (st->r[1][i] + th1 * (st->r[2][i] + th * (st->r[3][i] + th1 * tail)));
+        }
+    } else if (st->kind == SD_DENSE_DOPRI5) {
+        for (size_t i = 0; i < n; ++i)
+            y[i] = st->r[0][i] +
+                   th * (st->r[1][i] + th1 * (st->r[2][i] + th * (st->r[3][i] + th1 * st->r[4][i])));
+    } else {
+        double h00 = (1.0 + 2.0 * th) * th1 * th1, h10 = th * th1 * th1, h01 = th * th * (3.0 - 2.0 * th),
+               h11 = -th * th * th1;
+        for (size_t i = 0; i < n; ++i)
+            y[i] = h00 * st->r[0][i] + h10 * st->r[2][i] + h01 * st->r[1][i] + h11 * st->r[3][i];
+    }
+}
 
 #endif
