@@ -4,7 +4,7 @@
  * process clock, the median of 5 timings of repeated runs (each >= 20 ms).
  *
  * Usage: scipy_case METHOD TOL EXACT PERIODS RECORD [SET ...]
- *   METHOD dopri5|dop853, EXACT 0|1 (solver.exact_linear), SET: further
+ *   METHOD dopri5|dop853|auto, EXACT 0|1 (solver.exact_linear), SET: further
  *   section.key=value settings. Prints "cpu_seconds rhs_evals" and the last
  *   RECORD section points (x v per line). */
 #include <math.h>
@@ -76,7 +76,7 @@ int main(int argc, char **argv)
         return 2;
     }
     sd_solver_options o = sd_solver_options_default();
-    o.method = strcmp(argv[1], "dop853") ? SD_METHOD_DOPRI5 : SD_METHOD_DOP853;
+    o.method = !strcmp(argv[1], "dop853") ? SD_METHOD_DOP853 : !strcmp(argv[1], "auto") ? SD_METHOD_AUTO : SD_METHOD_DOPRI5;
     o.rtol = o.atol = atof(argv[2]);
     o.exact_linear = atoi(argv[3]);
     int periods = atoi(argv[4]), record = atoi(argv[5]);

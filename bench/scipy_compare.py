@@ -6,7 +6,11 @@ Both are measured in this one run on this machine, integration only:
 SciPy's time.process_time around its loop (best of 3 runs); spurdyn's
 process CPU time around the library calls in bench/scipy_case.c (median of
 5 timings of repeated runs, no output files; built by bench/run.sh). The
-reference is spurdyn dopri5 at tol 1e-13.
+reference is spurdyn dopri5 at tol 1e-13. dop853 also runs on a denser
+tolerance grid (2x and 4x each decade): its Poincare error is not monotone
+in tol (the events, not the steps, dominate it), so the cheapest run at
+least as accurate as a SciPy run is searched, not assumed at SciPy's tol.
+`auto` (the default solver.method) runs at SciPy's tolerances.
 
 Usage: scipy_compare.py SCIPY_CASE_BINARY
 Prints a Markdown table and the speed-up at equal error."""
@@ -52,8 +56,10 @@ def err(a, b):
 _, _, ref = spurdyn(1e-13)
 rows = []
 print("| code | method | tol | CPU s | rhs evals | max Poincare error |\n|---|---|---|---|---|---|")
-for m in ("dopri5", "dop853"):
-    for tol in (1e-6, 1e-8, 1e-10, 1e-12):
+DECADES = (1e-6, 1e-8, 1e-10, 1e-12)
+GRID = {"dopri5": DECADES, "dop853": sorted((f * d for d in DECADES for f in (1, 2, 4)), reverse=True), "auto": (1e-8, 1e-10)}
+for m, tols in GRID.items():
+    for tol in tols:
         c, e, p = spurdyn(tol, m)
         rows.append(("spurdyn", m, tol, c, e, err(p, ref)))
 c, e, p = spurdyn(1e-10, "dop853", 1)
@@ -82,3 +88,7 @@ for r in rows:
         s = min(better, key=lambda q: q[3])
         print(f"  - integrating only: spurdyn {s[1]} tol {s[2]:.0e} (error {s[5]:.1e}, {s[3]:.6f} s): "
               f"{r[3] / s[3]:.0f}x")
+    # The default method as a user runs it: auto at SciPy's own tol, if as accurate.
+    same = [s for s in rows if s[1] == "auto" and s[2] == r[2] and s[5] <= r[5]]
+    if same:
+        print(f"  - default (auto) at the same tol: error {same[0][5]:.1e}, {same[0][3]:.6f} s: {r[3] / same[0][3]:.0f}x")
