@@ -574,8 +574,11 @@ static void gear_guards(double t, const double *y, double *gv, int *dir, void *p
     (void)t;
     gv[0] = y[0] - D;
     gv[1] = y[0] + D;
-    dir[0] = g->contact == SD_CONTACT_NONE ? +1 : (g->contact == SD_CONTACT_DRIVE ? -1 : 0);
-    dir[1] = g->contact == SD_CONTACT_NONE ? -1 : (g->contact == SD_CONTACT_BACK ? +1 : 0);
+    /* Armed directions by contact + 1 (back, none, drive): in free flight
+     * both flanks, in contact the separation from it. */
+    static const int arm[3][2] = {{0, +1}, {+1, -1}, {-1, 0}};
+    dir[0] = arm[g->contact + 1][0];
+    dir[1] = arm[g->contact + 1][1];
     if (g->sys.nguards > 2) {
         /* Compliant boundary impact: the penetration rate sign * v falls
          * through 0 at the deepest point; rising again after it, the pair

@@ -110,10 +110,13 @@ static const double dd[4][16] = {
      -0.43533456590011143754432175058e+02, 0.96324553959188282948394950600e+02,
      -0.39177261675615439165231486172e+02, -0.14972683625798562581422125276e+03}};
 
-int sd_stepper_dop853(sd_stepper *st, const sd_system *sys, double t, const double *y, const double *f0,
-                      double h, double *ynew, double rtol, double atol, double *err_norm)
+/* The step for n components, inlined twice: with n = 2 (the gear) the
+ * stage loops unroll. */
+static inline __attribute__((always_inline)) int dop853_step(sd_stepper *st, const sd_system *sys, double t,
+                                                             const double *y, const double *f0, double h,
+                                                             double *ynew, double rtol, double atol,
+                                                             double *err_norm, size_t n)
 {
-    size_t n = st->n;
     double **k = st->k, *ys = st->ystage;
     void *p = sys->params;
     int rc;
@@ -152,7 +155,7 @@ int sd_stepper_dop853(sd_stepper *st, const sd_system *sys, double t, const doub
         double d5 = er1 * k[0][i] + er6 * k[5][i] + er7 * k[6][i] + er8 * k[7][i] + er9 * k[8][i] +
                     er10 * k[9][i] + er11 * k[10][i] + er12 * k[11][i];
         if (i >= st->nerr) continue;
-        double sc = atol + rtol * fmax(fabs(y[i]), fabs(ynew[i]));
+        double ay = fabs(y[i]), an = fabs(ynew[i]), sc = atol + rtol * (ay > an ? ay : an);
         e3 += (d3 / sc) * (d3 / sc);
         e5 += (d5 / sc) * (d5 / sc);
     }
@@ -177,6 +180,13 @@ int sd_stepper_dop853(sd_stepper *st, const sd_system *sys, double t, const doub
     st->kind = SD_DENSE_DOP853;
     return 0;
 #undef STAGE
+}
+
+int sd_stepper_dop853(sd_stepper *st, const sd_system *sys, double t, const double *y, const double *f0,
+                      double h, double *ynew, double rtol, double atol, double *err_norm)
+{
+    if (st->n == 2) return dop853_step(st, sys, t, y, f0, h, ynew, rtol, atol, err_norm, 2);
+    return dop853_step(st, sys, t, y, f0, h, ynew, rtol, atol, err_norm, st->n);
 }
 
 int sd_stepper_dop853_dense_prepare(sd_stepper *st, const sd_system *sys)
