@@ -5,7 +5,8 @@
  * it). After each accepted step the armed guards are checked at the step
  * ends and at a few interior points of the dense output; the earliest
  * crossing is located on the dense output to rounding level, the step is
- * redone exactly up to it, and the system's handler applies the reset.
+ * redone exactly up to it (dop853 reads the state there off its 7th-order
+ * dense output instead), and the system's handler applies the reset.
  * rk4-paper instead takes plain fixed steps and lets the system re-classify
  * its state at step ends, the way a hand-written fixed-step program does.
  *
@@ -751,13 +752,19 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         }
         if (which >= 0) {
             if (tc > s->t) {
-                /* Redo the step exactly up to the event. */
-                rc = take_step(s, tc - s->t, &err);
-                s->stats.evals_redo += s->st.last_evals;
-                if (rc) return rc;
+                /* dop853's dense output is accurate enough to take the
+                 * state from (as Hairer's and SciPy's codes do; ~8 % of its
+                 * evaluations on the gear); the lower-order ones are not. */
+                if (s->st.kind == SD_DENSE_DOP853 && s->st.dense_ready) {
+                    sd_stepper_dense(&s->st, tc, s->ynew);
+                } else {
+                    rc = take_step(s, tc - s->t, &err);
+                    s->stats.evals_redo += s->st.last_evals;
+                    if (rc) return rc;
+                    sd_stepper_set_end(&s->st, tc);
+                    ++s->stats.steps;
+                }
                 if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;
-                sd_stepper_set_end(&s->st, tc);
-                ++s->stats.steps;
                 int stop = obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, tc);
                 if (s->dense_status != SD_OK) return s->dense_status;
                 s->t = tc;
