@@ -17,7 +17,7 @@
 # the family engine, which left all 260 files identical. Rewritten with
 # --write after changes meant to change outputs, each stated in its commit:
 # the solver.method = auto default (dop853), the TLE continuing the
-# classified trajectory, and the pair's tables (scales.csv, stiffness.csv)
+# classified trajectory, dop853's event state off its dense output, and the pair's tables (scales.csv, stiffness.csv)
 # beside every config.ini with the sweep's length_um column.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
