@@ -526,6 +526,25 @@ static double force_at(const sd_gear_sim *g, double t, const double *y, size_t s
     return k * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
 }
 
+/* h F in mesh in general: the cycle functions at the phase, impacts. */
+static __attribute__((noinline)) double contact_term(sd_gear_sim *g, double t, const double *y)
+{
+    const sd_gear_model *m = g->m;
+    double s;
+    size_t seg = segment_at(g, t, &s);
+    double h = eval_seg_memo(g, g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK, seg, s);
+    double F;
+    if (g->bc.active) {
+        F = g->bc.sign * boundary_force(g, y);
+    } else if (impact_on(g, t)) {
+        F = g->imp.sign * impact_force(g, t, y);
+    } else {
+        double k = eval_seg_memo(g, MEMO_STIFFNESS, seg, s);
+        F = k * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
+    }
+    return h * F;
+}
+
 static int gear_rhs(double t, const double *y, double *f, void *params)
 {
     sd_gear_sim *g = params;
@@ -545,23 +564,16 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
     }
     double a = m->p.load + m->ste_amp * g->exc_v;
     if (g->contact != SD_CONTACT_NONE) {
-        /* A constant segment of the stored one needs no phase. */
-        double s = 0.0;
+        /* In mesh on a constant segment (rectangular stiffness, friction
+         * none or constant) outside impacts: the stored values, no phase. */
         size_t seg = g->seg;
-        const double *c = !g->paper && m->seg_const[seg] ? m->seg_val + 3 * seg : NULL;
-        if (!c) seg = segment_at(g, t, &s);
-        int w = g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK;
-        double h = c ? c[w] : eval_seg_memo(g, w, seg, s);
-        double F;
-        if (g->bc.active) {
-            F = g->bc.sign * boundary_force(g, y);
-        } else if (impact_on(g, t)) {
-            F = g->imp.sign * impact_force(g, t, y);
+        if (!g->paper && m->seg_const[seg] && !g->bc.active && !g->imp.active) {
+            const double *c = m->seg_val + 3 * seg;
+            double h = c[g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK];
+            a -= h * (c[MEMO_STIFFNESS] * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
         } else {
-            double k = c ? c[MEMO_STIFFNESS] : eval_seg_memo(g, MEMO_STIFFNESS, seg, s);
-            F = k * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
+            a -= contact_term(g, t, y);
         }
-        a -= h * F;
     }
     f[1] = a;
     return 0;
