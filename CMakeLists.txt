@@ -57,8 +57,27 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 file(GLOB SPURDYN_PLOT_SOURCES CONFIGURE_DEPENDS src/plot/*.c)
 target_sources(spurdyn_obj PRIVATE ${SPURDYN_PLOT_SOURCES})
+# The executable links Debian's static HDF5 archive where it exists: the
+# shared libhdf5_serial pulls in ~35 libraries (curl, ssl, krb5, ...) whose
+# symbol lookups cost the dynamic loader ~12 M instructions at every start,
+# more than a whole short sweep (bench/RESULTS.md §2b). A target that sets
+# the property SPURDYN_HDF5_STATIC gets the archive; libspurdyn.so, the
+# installed package and every other target keep the shared library.
+option(SPURDYN_STATIC_HDF5 "Link the spurdyn executable against the static HDF5 archive when it exists" ON)
+set(SPURDYN_HDF5_LINK PkgConfig::HDF5)
+find_library(SPURDYN_HDF5_ARCHIVE NAMES libhdf5.a HINTS ${HDF5_LIBRARY_DIRS} NO_DEFAULT_PATH)
+find_library(SPURDYN_SZ_LIBRARY sz)
+find_library(SPURDYN_Z_LIBRARY z)
+if(SPURDYN_STATIC_HDF5 AND SPURDYN_HDF5_ARCHIVE AND SPURDYN_SZ_LIBRARY AND SPURDYN_Z_LIBRARY)
+  add_library(spurdyn_hdf5_static INTERFACE IMPORTED)
+  set_target_properties(spurdyn_hdf5_static PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${HDF5_INCLUDE_DIRS}"
+    INTERFACE_LINK_LIBRARIES "${SPURDYN_HDF5_ARCHIVE};${SPURDYN_SZ_LIBRARY};${SPURDYN_Z_LIBRARY};m;${CMAKE_DL_LIBS}")
+  set(SPURDYN_HDF5_LINK "$<BUILD_INTERFACE:$<IF:$<BOOL:$<TARGET_PROPERTY:SPURDYN_HDF5_STATIC>>,spurdyn_hdf5_static,PkgConfig::HDF5>>"
+    "$<INSTALL_INTERFACE:PkgConfig::HDF5>")
+endif()
+message(STATUS "spurdyn: executable's HDF5 ${SPURDYN_HDF5_LINK}")
 foreach(t spurdyn_obj spurdyn_static spurdyn_shared)
-  target_link_libraries(${t} PUBLIC PkgConfig::CAIRO PkgConfig::HDF5)
+  target_link_libraries(${t} PUBLIC PkgConfig::CAIRO ${SPURDYN_HDF5_LINK})
 endforeach()
 # ---- end of figures and HDF5 block ---------------------------------------------
 
@@ -103,7 +122,7 @@ target_link_libraries(spurdyn PRIVATE spurdyn_paper spurdyn_static)
 if(SPURDYN_HAVE_MPI)
   target_link_libraries(spurdyn PRIVATE MPI::MPI_C)
 endif()
-set_target_properties(spurdyn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_target_properties(spurdyn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} SPURDYN_HDF5_STATIC ON)
 
 # Tests: every tests/test_*.c is one ctest executable.
 enable_testing()
