@@ -44,6 +44,9 @@ typedef struct sd_gear_family sd_gear_family;
 sd_gear_family *sd_gear_family_alloc(const sd_config *base, const char *const *keys, size_t nkeys, char *err,
                                      size_t errlen);
 void sd_gear_family_free(sd_gear_family *g);
+/* Hands the base configuration's pair over to the caller (sd_pair_free)
+ * once the family's runs are over: g must not run again. */
+sd_pair *sd_gear_family_take_pair(sd_gear_family *g);
 
 /* The family (valid while g lives; read-only, usable from any thread). */
 const sd_family *sd_gear_family_get(const sd_gear_family *g);

@@ -106,6 +106,7 @@ typedef struct {
     int n, fast, have_base, have_last;
     double base[4], rpm_per_omega, hz_per_rpm;
     double last_values[2], last[4];
+    const sd_pair *pair; /* c's pair when the caller has it (set after init), else NULL: built when needed */
 } sd_row_scales;
 void sd_row_scales_init(sd_row_scales *r, const sd_config *c, const char *const *keys, int n);
 int sd_row_scales_at(sd_row_scales *r, const double *values, double out[4]);

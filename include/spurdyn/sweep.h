@@ -99,6 +99,7 @@
 
 #include "spurdyn/config.h"
 #include "spurdyn/grid.h"
+#include "spurdyn/pair.h"
 #include "spurdyn/status.h"
 
 #ifdef __cplusplus
@@ -199,6 +200,10 @@ typedef struct sd_sweep_result_ {
     int status;                  /* SD_OK or the first failure's status (sd_status; SD_ERR_BADARG
                                     when the pair could not be built at that value) */
     char fault[512];             /* "" or e.g. "model.omega = 1.25 (direction up, impact on): ..." */
+    /* The first segment's base pair (the configuration's own, its impact
+     * setting aside), kept so the output's scales and tables need not build
+     * it again; NULL when the sweep did not run. Freed with the result. */
+    sd_pair *pair;
 } sd_sweep_result;
 
 enum {

@@ -129,6 +129,7 @@ static void write_rows(FILE *f, const sd_sweep_result *r, int tle, const sd_conf
           f);
     sd_row_scales rs;
     sd_row_scales_init(&rs, c, &param, 1);
+    rs.pair = r->pair;
     for (size_t i = 0; i < r->nrows; ++i) {
         const sd_sweep_row *w = &r->rows[i];
         char vb[40], tb[40] = "", eb[40] = "";
@@ -292,7 +293,7 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
         werr = sd_outfile_commit(f, err, sizeof err);
     }
     /* HDF5 copy of the tables and the figures (spurdyn/h5out.h, plot.h) */
-    if (!werr && sd_pair_output_write(dir, c, NULL, "sweep", err, sizeof err)) werr = 1;
+    if (!werr && sd_pair_output_write(dir, c, r->pair, "sweep", err, sizeof err)) werr = 1;
     if (!werr && sd_h5_write_sweep(dir, r, so.param, NULL, args, cfg, err, sizeof err)) werr = 1;
     if (!werr && want_plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
     int frc = cli_job_finish(&job, !werr);

@@ -109,14 +109,16 @@ static void attr_double(h5file *h, hid_t obj, const char *name, double value, co
  * so every dimensionless dataset converts (x D_c, F k_mean D_c, tau /
  * omega_n). Rows of a sweep over a key that changes a scale carry their
  * own physical columns. */
-static void scales_attrs(h5file *h, const char *config)
+static void scales_attrs(h5file *h, const char *config, const sd_pair *have)
 {
     size_t n;
     const sd_config_key *schema = sd_schema(&n);
     sd_config *c = sd_config_alloc(schema, n);
     char err[512];
-    sd_pair *p = c && !sd_config_load_text(c, "config", config, err, sizeof err) ? sd_pair_from_config(c, err, sizeof err)
-                                                                              : NULL;
+    sd_pair *own = !have && c && !sd_config_load_text(c, "config", config, err, sizeof err)
+                       ? sd_pair_from_config(c, err, sizeof err)
+                       : NULL;
+    const sd_pair *p = have ? have : own;
     if (p) {
         const sd_scales *sc = sd_pair_get_scales(p);
         const sd_operating_point *op = sd_pair_get_operating(p);
@@ -129,7 +131,7 @@ static void scales_attrs(h5file *h, const char *config)
         attr_double(h, h->file, "speed", op->speed_rpm, "rpm");
         attr_double(h, h->file, "mesh_frequency", sd_scales_mesh_frequency_hz(sc, op->omega), "Hz");
     }
-    sd_pair_free(p);
+    sd_pair_free(own);
     sd_config_free(c);
 }
 
@@ -145,7 +147,7 @@ static void base_attrs(h5file *h, const char *command, const char *config, int c
 
 static void root_attrs(h5file *h, const char *command, const char *config, int complete, const char *status)
 {
-    scales_attrs(h, config);
+    scales_attrs(h, config, NULL);
     base_attrs(h, command, config, complete, status);
 }
 
@@ -326,7 +328,7 @@ static const char *motion_label(int m) { return sd_motion_name((sd_motion)m); }
  * rows of a sweep (sw, key k1) or of a map (mp, keys k1, k2). malloc'd;
  * NULL when memory runs out. */
 static double (*row_scales(const char *config_text, const char *k1, const char *k2, size_t n, const sd_sweep_row *sw,
-                           const sd_map_point *mp))[4]
+                           const sd_map_point *mp, const sd_pair *pair))[4]
 {
     double (*out)[4] = malloc((n ? n : 1) * sizeof *out);
     size_t ns;
@@ -337,6 +339,7 @@ static double (*row_scales(const char *config_text, const char *k1, const char *
     const char *keys[2] = {k1, k2};
     sd_row_scales rs;
     if (!bad) sd_row_scales_init(&rs, c, keys, mp ? 2 : 1);
+    rs.pair = pair;
     for (size_t i = 0; out && i < n; ++i) {
         double v[2] = {sw ? sw[i].value : mp[i].x_value, mp ? mp[i].y_value : 0.0};
         if (bad) for (int k = 0; k < 4; ++k) out[i][k] = NAN;
@@ -358,7 +361,8 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
     const char *vu = param_unit && *param_unit ? param_unit : "dimensionless";
     char pu[128];
     period_units(config_text, pu, sizeof pu);
-    root_attrs(&h, "sweep", config_text, r->status == 0, r->status == 0 ? "ok" : r->fault);
+    scales_attrs(&h, config_text, r->pair);
+    base_attrs(&h, "sweep", config_text, r->status == 0, r->status == 0 ? "ok" : r->fault);
     attr_string(&h, h.file, "param", param);
     attr_string(&h, h.file, "param_unit", vu);
     attr_string(&h, h.file, "sweep_args", args);
@@ -396,7 +400,7 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
         {"length_um", "um", "the row's D_c", COL_F64, -1},
     };
     const size_t nr = sizeof rows / sizeof rows[0];
-    double (*ph)[4] = row_scales(config_text, param, NULL, r->nrows, r->rows, NULL);
+    double (*ph)[4] = row_scales(config_text, param, NULL, r->nrows, r->rows, NULL, r->pair);
     if (!ph && r->nrows) h.failed = 1;
     table t;
     if (!table_open(&h, &t, "/rows", rows, nr, r->nrows, 0) && r->nrows) {
@@ -751,7 +755,7 @@ int sd_h5_write_map(const char *dir, const sd_map_result *r, const char *x_key, 
     };
     size_t n = r->npoints;
     double *d = malloc(11 * (n ? n : 1) * sizeof *d);
-    double (*ph)[4] = row_scales(config_text, x_key, y_key, n, NULL, r->points);
+    double (*ph)[4] = row_scales(config_text, x_key, y_key, n, NULL, r->points, NULL);
     long long *per = malloc((n ? n : 1) * sizeof *per);
     signed char *bc = malloc(3 * (n ? n : 1));
     if (!d || !per || !bc || !ph) {

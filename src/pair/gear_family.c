@@ -357,6 +357,13 @@ void sd_gear_family_free(sd_gear_family *g)
     free(g);
 }
 
+sd_pair *sd_gear_family_take_pair(sd_gear_family *g)
+{
+    sd_pair *p = g->pair;
+    g->pair = NULL;
+    return p;
+}
+
 const sd_family *sd_gear_family_get(const sd_gear_family *g) { return &g->fam; }
 const sd_family *sd_gear_family_simulated(const sd_gear_family *g) { return &g->simulated; }
 void sd_gear_family_rebuild_always(sd_gear_family *g) { g->all_fast = 0; }

@@ -596,7 +596,8 @@ int sd_row_scales_at(sd_row_scales *r, const double *values, double out[4])
         if (!r->have_base) {
             r->have_base = 1;
             char err[512];
-            sd_pair *p = sd_pair_from_config(r->c, err, sizeof err);
+            sd_pair *own = r->pair ? NULL : sd_pair_from_config(r->c, err, sizeof err);
+            const sd_pair *p = r->pair ? r->pair : own;
             for (int i = 0; i < 4; ++i) r->base[i] = NAN;
             r->rpm_per_omega = r->hz_per_rpm = NAN;
             if (p) {
@@ -607,7 +608,7 @@ int sd_row_scales_at(sd_row_scales *r, const double *values, double out[4])
                 r->rpm_per_omega = sd_scales_rpm_at_omega(&p->scales, 1.0);
                 r->hz_per_rpm = p->scales.teeth_pinion / 60.0;
             }
-            sd_pair_free(p);
+            sd_pair_free(own);
         }
         memcpy(out, r->base, sizeof r->base);
         for (int i = 0; i < r->n; ++i) {

@@ -116,6 +116,7 @@ void sd_sweep_result_free(sd_sweep_result *r)
     if (!r) return;
     free(r->rows);
     free(r->poincare);
+    sd_pair_free(r->pair);
     free(r);
 }
 
@@ -259,6 +260,7 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
             r->values_total = fr->values_total;
             r->status = fr->status;
             snprintf(r->fault, sizeof r->fault, "%s", fr->fault);
+            r->pair = sd_gear_family_take_pair(gf[0]);
             *out = r;
         }
     }
