@@ -39,16 +39,18 @@ static int mat2_solve(const double *M, const double *r, double *x)
     return 1;
 }
 
-/* y_h(t) into out. */
-static void harmonic(const sd_linprop *L, double t, double *out)
+/* y_h(t) into out; returns the forcing's sine at t, which the guards'
+ * slopes at the same point reuse (a sine costs more than the rest). */
+static double harmonic(const sd_linprop *L, double t, double *out)
 {
     if (L->omega == 0.0) {
         out[0] = out[1] = 0.0;
-        return;
+        return L->sn0;
     }
     double th = L->omega * t + L->phase, sn = sin(th), cs = cos(th);
     out[0] = L->ps[0] * sn + L->pc[0] * cs;
     out[1] = L->ps[1] * sn + L->pc[1] * cs;
+    return sn;
 }
 
 int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const double *y0)
@@ -72,6 +74,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     P->d[0] = F->d[0];
     P->d[1] = F->d[1];
     double b[2] = {F->b[0], F->b[1]};
+    if (F->omega == 0.0) P->sn0 = sin(F->phase);
     if (F->omega == 0.0) {
         /* Constant forcing: fold d sin(phase) into b. */
         b[0] += F->d[0] * sin(F->phase);
@@ -100,13 +103,13 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     P->rate = fmax(fmax(sqrt(fabs(det)), fabs(P->mu)), fmax(fabs(F->omega), sqrt(fabs(P->q))));
     P->t0 = t0;
     double yh[2];
-    harmonic(P, t0, yh);
+    P->sn0 = harmonic(P, t0, yh);
     P->z0[0] = y0[0] - P->p0[0] - yh[0];
     P->z0[1] = y0[1] - P->p0[1] - yh[1];
     return 1;
 }
 
-void sd_linprop_eval(const sd_linprop *P, double t, double *y)
+double sd_linprop_eval(const sd_linprop *P, double t, double *y)
 {
     double tau = t - P->t0, C, S;
     if (P->q > 0.0) {
@@ -126,14 +129,14 @@ void sd_linprop_eval(const sd_linprop *P, double t, double *y)
     mat2_vec(P->Am, P->z0, Ez);
     Ez[0] = e * (C * P->z0[0] + S * Ez[0]);
     Ez[1] = e * (C * P->z0[1] + S * Ez[1]);
-    double yh[2];
-    harmonic(P, t, yh);
+    double yh[2], sn = harmonic(P, t, yh);
     y[0] = P->p0[0] + yh[0] + Ez[0];
     y[1] = P->p0[1] + yh[1] + Ez[1];
     if (P->nilpotent) {
         y[0] += P->b[0] * tau + 0.5 * P->Ab[0] * tau * tau;
         y[1] += P->b[1] * tau + 0.5 * P->Ab[1] * tau * tau;
     }
+    return sn;
 }
 
 /* Range of a + b tau + c tau^2 over [0, T]. */
@@ -193,9 +196,13 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
     *hi = center + phi + H + slack;
 }
 
-double sd_linprop_slope(const sd_linprop *P, const double *c, double t, const double *y)
+double sd_linprop_forcing(const sd_linprop *P, double t)
 {
-    double sn = P->omega == 0.0 ? sin(P->phase) : sin(P->omega * t + P->phase);
+    return P->omega == 0.0 || t == P->t0 ? P->sn0 : sin(P->omega * t + P->phase);
+}
+
+double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const double *y)
+{
     double f0 = P->A[0] * y[0] + P->A[1] * y[1] + P->bf[0] + P->d[0] * sn;
     double f1 = P->A[2] * y[0] + P->A[3] * y[1] + P->bf[1] + P->d[1] * sn;
     return c[0] * f0 + c[1] * f1;

@@ -435,12 +435,13 @@ typedef struct {
     double t, g[SD_LINEAR_MAX_GUARDS], dg[SD_LINEAR_MAX_GUARDS];
 } guard_pt;
 
-static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, const double *y, guard_pt *p)
+static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, const double *y, double sn,
+                        guard_pt *p)
 {
     p->t = t;
     for (int i = 0; i < L->naffine; ++i) {
         p->g[i] = L->gc[i][0] * y[0] + L->gc[i][1] * y[1] + L->ge[i];
-        p->dg[i] = sd_linprop_slope(&s->st.lin, L->gc[i], t, y);
+        p->dg[i] = sd_linprop_slope(&s->st.lin, L->gc[i], sn, y);
     }
 }
 
@@ -479,7 +480,7 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
     if (L->naffine <= 0 || (size_t)L->naffine != ng || ng > SD_LINEAR_MAX_GUARDS) return 0;
     for (size_t i = 0; i < ng; ++i) {
         if (s->dir[i] == 0 || s->g0[i] != 0.0) continue;
-        double dg = sd_linprop_slope(&s->st.lin, L->gc[i], s->t, s->y);
+        double dg = sd_linprop_slope(&s->st.lin, L->gc[i], sd_linprop_forcing(&s->st.lin, s->t), s->y);
         if (!(s->dir[i] < 0 ? dg > 0.0 : dg < 0.0)) return 0;
     }
     return 1;
@@ -510,13 +511,12 @@ static double locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, co
             tm = t + dir * 0.5 * tol;
             if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
         }
-        double y[2];
-        sd_linprop_eval(&s->st.lin, tm, y);
+        double y[2], sn = sd_linprop_eval(&s->st.lin, tm, y);
         double gm = L->gc[i][0] * y[0] + L->gc[i][1] * y[1] + L->ge[i];
         if (gm == 0.0) return tm;
         t = tm;
         g = gm;
-        dg = sd_linprop_slope(&s->st.lin, L->gc[i], tm, y);
+        dg = sd_linprop_slope(&s->st.lin, L->gc[i], sn, y);
         if ((gm < 0.0) == (ga < 0.0)) {
             ta = tm;
             ga = gm;
@@ -533,15 +533,16 @@ static double locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, co
  * the curvature bound cannot rule a crossing out, so a span far from every
  * surface costs one evaluation, and no crossing, however brief, is missed
  * (down to an interval of 1e-12 of the span: a tangency within rounding). */
-static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, const double *y1, double *t_cross)
+static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, const double *y1, double sn1,
+                            double *t_cross)
 {
     size_t ng = s->sys.nguards;
     double span = t1 - s->t, M[SD_LINEAR_MAX_GUARDS];
     for (size_t i = 0; i < ng; ++i) M[i] = s->dir[i] ? sd_linprop_curvature(&s->st.lin, L->gc[i], span) : 0.0;
     enum { DEPTH = 64 };
     guard_pt stack[DEPTH + 1], a;
-    guard_point(s, L, s->t, s->y, &a);
-    guard_point(s, L, t1, y1, &stack[0]);
+    guard_point(s, L, s->t, s->y, sd_linprop_forcing(&s->st.lin, s->t), &a);
+    guard_point(s, L, t1, y1, sn1, &stack[0]);
     int top = 1;
     while (top > 0) {
         guard_pt *b = &stack[top - 1];
@@ -569,8 +570,8 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             --top;
             continue;
         }
-        sd_linprop_eval(&s->st.lin, tm, ym);
-        guard_point(s, L, tm, ym, &stack[top++]);
+        double sn = sd_linprop_eval(&s->st.lin, tm, ym);
+        guard_point(s, L, tm, ym, sn, &stack[top++]);
     }
     return -1;
 }
@@ -587,12 +588,12 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
     st->t0 = s->t;
     st->t1 = t1;
     st->h = t1 - s->t;
-    sd_linprop_eval(&st->lin, t1, s->ynew);
+    double sn1 = sd_linprop_eval(&st->lin, t1, s->ynew);
     if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;
     ++s->stats.steps;
     ++s->stats.exact_steps;
     double tc;
-    int which = bounded ? bounded_crossing(s, L, t1, s->ynew, &tc) : find_crossing(s, s->t, t1, &tc, 0);
+    int which = bounded ? bounded_crossing(s, L, t1, s->ynew, sn1, &tc) : find_crossing(s, s->t, t1, &tc, 0);
     if (which >= 0) {
         t1 = tc;
         sd_linprop_eval(&st->lin, tc, s->ynew);

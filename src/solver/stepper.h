@@ -20,12 +20,16 @@ typedef struct {
     double omega, phase, rate;
     int nilpotent;
     double t0, z0[2];
+    double sn0; /* sin(omega t0 + phase) (omega = 0: sin(phase)) */
 } sd_linprop;
 
 /* 1 and P set up from (t0, y0); 0 if the field is outside the cases solved
  * in closed form. */
 int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const double *y0);
-void sd_linprop_eval(const sd_linprop *P, double t, double *y);
+/* y(t) into y; returns the forcing's sine at t (sd_linprop_forcing). */
+double sd_linprop_eval(const sd_linprop *P, double t, double *y);
+/* sin(w t + phase), the forcing's sine at t (sin(phase) for w = 0). */
+double sd_linprop_forcing(const sd_linprop *P, double t);
 
 /* Bounds lo <= c . y(t) <= hi for every t in [t0, t0 + tau_max] (t0 that
  * of sd_linprop_init): the equilibrium part exactly, the harmonic part by
@@ -34,8 +38,9 @@ void sd_linprop_eval(const sd_linprop *P, double t, double *y);
  * what lets the driver skip the sampled guard checks of a whole segment. */
 void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, double *lo, double *hi);
 
-/* c . y'(t) at t, from the field itself: c . (A y + b + d sin(w t + phase)). */
-double sd_linprop_slope(const sd_linprop *P, const double *c, double t, const double *y);
+/* c . y'(t) at t, from the field itself: c . (A y + b + d sn), sn the
+ * forcing's sine at t (from sd_linprop_eval or sd_linprop_forcing). */
+double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const double *y);
 
 /* A bound M >= |c . y''(t)| for every t in [t0, t0 + tau_max]: y'' = A^2 y +
  * A b + A d sin + w d cos, with y enclosed by sd_linprop_bound. */
