@@ -25,6 +25,33 @@ static void field(FILE *f, double v, int first)
     if (isfinite(v)) fprintf(f, "%.17g", v);
 }
 
+/* field() through the texts of the last few values: most of the mesh
+ * cycle's fields repeat one printed shortly before (the constant k and
+ * friction factors, the back flank's shares), and a %.17g costs more than
+ * the rest of a row. Bitwise equality: -0 and 0 print differently. */
+typedef struct {
+    double v[8];
+    char s[8][32];
+    int n, next;
+} field_memo;
+
+static void field_m(FILE *f, double v, field_memo *m)
+{
+    fputc(',', f);
+    if (!isfinite(v)) return;
+    for (int i = 0; i < m->n; ++i)
+        if (!memcmp(&m->v[i], &v, sizeof v)) {
+            fputs(m->s[i], f);
+            return;
+        }
+    int j = m->next;
+    m->next = (j + 1) % 8;
+    if (m->n < 8) ++m->n;
+    m->v[j] = v;
+    snprintf(m->s[j], sizeof m->s[j], "%.17g", v);
+    fputs(m->s[j], f);
+}
+
 static void write_scales(FILE *f, const sd_config *c, const sd_pair *p)
 {
     const sd_scales *sc = sd_pair_get_scales(p);
@@ -77,6 +104,7 @@ static void write_cycle(FILE *f, const sd_pair *p)
     fputs("s,k_N_per_um,k_loaded_N_per_um,share1_loaded,share2_loaded,L1_drive,L2_drive,L1_back,L2_back,h_drive,"
           "h_back\n",
           f);
+    field_memo m = {.n = 0};
     for (int i = 0; i < CYCLE_POINTS; ++i) {
         double s = (double)i / (CYCLE_POINTS - 1), si = i == CYCLE_POINTS - 1 ? 1.0 - 1e-12 : s;
         sd_tca_point tp;
@@ -85,16 +113,16 @@ static void write_cycle(FILE *f, const sd_pair *p)
         sd_mesh_friction_pairs(mf, SD_FLANK_DRIVE, si, d);
         sd_mesh_friction_pairs(mf, SD_FLANK_BACK, si, b);
         field(f, s, 1);
-        field(f, kmean * sd_stiffness_eval(k, si) / 1e6, 0);
-        field(f, tca ? sd_tca_cycle_stiffness(tca, si) / 1e6 : NAN, 0);
-        field(f, have ? tp.share[0] : NAN, 0);
-        field(f, have && tp.npairs == 2 ? tp.share[1] : NAN, 0);
-        field(f, d[0].in_contact ? d[0].L : NAN, 0);
-        field(f, d[1].in_contact ? d[1].L : NAN, 0);
-        field(f, b[0].in_contact ? b[0].L : NAN, 0);
-        field(f, b[1].in_contact ? b[1].L : NAN, 0);
-        field(f, sd_mesh_friction_factor(mf, SD_FLANK_DRIVE, si), 0);
-        field(f, sd_mesh_friction_factor(mf, SD_FLANK_BACK, si), 0);
+        field_m(f, kmean * sd_stiffness_eval(k, si) / 1e6, &m);
+        field_m(f, tca ? sd_tca_cycle_stiffness(tca, si) / 1e6 : NAN, &m);
+        field_m(f, have ? tp.share[0] : NAN, &m);
+        field_m(f, have && tp.npairs == 2 ? tp.share[1] : NAN, &m);
+        field_m(f, d[0].in_contact ? d[0].L : NAN, &m);
+        field_m(f, d[1].in_contact ? d[1].L : NAN, &m);
+        field_m(f, b[0].in_contact ? b[0].L : NAN, &m);
+        field_m(f, b[1].in_contact ? b[1].L : NAN, &m);
+        field_m(f, sd_mesh_friction_factor(mf, SD_FLANK_DRIVE, si), &m);
+        field_m(f, sd_mesh_friction_factor(mf, SD_FLANK_BACK, si), &m);
         fputc('\n', f);
     }
 }
