@@ -48,6 +48,14 @@ void sd_gear_family_free(sd_gear_family *g);
  * once the family's runs are over: g must not run again. */
 sd_pair *sd_gear_family_take_pair(sd_gear_family *g);
 
+/* The model of c's pair p with the real-valued key set to v, when the key
+ * only changes the model's parameters (model.omega, model.damping, ...:
+ * the keys a family varies without rebuilding its pair): allocated
+ * (sd_gear_model_free), or NULL with the reason in err. *fast = 0 and NULL
+ * (err untouched) for any other key. */
+sd_gear_model *sd_gear_model_at_key(const sd_config *c, const sd_pair *p, const char *key, double v, int *fast,
+                                    char *err, size_t errlen);
+
 /* The family (valid while g lives; read-only, usable from any thread). */
 const sd_family *sd_gear_family_get(const sd_gear_family *g);
 /* The same family with the gear's own runs (sd_family.run: sd_simulate

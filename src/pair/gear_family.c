@@ -357,6 +357,17 @@ void sd_gear_family_free(sd_gear_family *g)
     free(g);
 }
 
+sd_gear_model *sd_gear_model_at_key(const sd_config *c, const sd_pair *p, const char *key, double v, int *fast,
+                                    char *err, size_t errlen)
+{
+    fast_key k = classify(key, sd_config_get_enum(c, "friction.model") == SD_FRICTION_EHL,
+                          sd_config_get_enum(c, "ste.model") == SD_STE_HARMONIC);
+    if (!(*fast = k != FAST_NONE)) return NULL;
+    sd_gear_params gp = *sd_gear_model_params(sd_pair_get_model(p));
+    set_fast(&gp, k, v);
+    return sd_gear_model_with_params(sd_pair_get_model(p), &gp, err, errlen);
+}
+
 sd_pair *sd_gear_family_take_pair(sd_gear_family *g)
 {
     sd_pair *p = g->pair;

@@ -81,6 +81,9 @@ int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, siz
     if (!d) ARG_FAIL("out of memory");
     int settings[2], ns = impact_settings(o->impact, settings);
     int rc = 0;
+    /* A key of the model's parameters needs the pair built at one end only
+     * (the family, too, derives the other values' models from one pair). */
+    sd_pair *first[2] = {NULL, NULL};
     for (int e = 0; e < 2 && !rc; ++e) {
         double v = e ? o->to : o->from;
         const char *opt = e ? "--to" : "--from";
@@ -97,14 +100,20 @@ int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, siz
                 rc = SD_SWEEP_ERR_ARG;
                 break;
             }
-            sd_pair *p = sd_pair_from_config(d, why, sizeof why);
-            if (!p) {
+            int fast = 0;
+            sd_gear_model *m = first[s] ? sd_gear_model_at_key(d, first[s], o->param, v, &fast, why, sizeof why) : NULL;
+            sd_pair *p = fast ? NULL : sd_pair_from_config(d, why, sizeof why);
+            if (fast ? !m : !p) {
                 snprintf(err, errlen, "%s %.17g: %s", opt, v, why);
                 rc = SD_SWEEP_ERR_ARG;
             }
-            sd_pair_free(p);
+            sd_gear_model_free(m);
+            if (!e) first[s] = p;
+            else sd_pair_free(p);
         }
     }
+    sd_pair_free(first[0]);
+    sd_pair_free(first[1]);
     sd_config_free(d);
     return rc;
 }
