@@ -57,6 +57,35 @@ static double harmonic(const sd_linprop *L, double t, double *out)
     return sn;
 }
 
+/* The part of sd_linprop_init that depends on the start (t0, y0). */
+static void start_at(sd_linprop *P, double t0, const double *y0)
+{
+    P->t0 = t0;
+    double yh[2];
+    P->sn0 = harmonic(P, t0, yh);
+    P->z0[0] = y0[0] - P->p0[0] - yh[0];
+    P->z0[1] = y0[1] - P->p0[1] - yh[1];
+}
+
+int sd_linprop_init_cached(sd_linprop_cache *C, sd_linprop *P, const sd_linear_field *F, double t0,
+                           const double *y0)
+{
+    double key[10] = {F->A[0], F->A[1], F->A[2], F->A[3], F->b[0], F->b[1], F->d[0], F->d[1], F->omega, F->phase};
+    for (int i = 0; i < C->n; ++i)
+        if (!memcmp(C->key[i], key, sizeof key)) {
+            *P = C->p[i];
+            start_at(P, t0, y0);
+            return 1;
+        }
+    if (!sd_linprop_init(P, F, t0, y0)) return 0;
+    int j = C->next;
+    C->next = (j + 1) % 4;
+    if (C->n < 4) ++C->n;
+    memcpy(C->key[j], key, sizeof key);
+    C->p[j] = *P;
+    return 1;
+}
+
 int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const double *y0)
 {
     memset(P, 0, sizeof *P);
@@ -105,11 +134,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     }
     /* Rate scale: the fastest of the free motion and the forcing. */
     P->rate = fmax(fmax(sqrt(fabs(det)), fabs(P->mu)), fmax(fabs(F->omega), sqrt(fabs(P->q))));
-    P->t0 = t0;
-    double yh[2];
-    P->sn0 = harmonic(P, t0, yh);
-    P->z0[0] = y0[0] - P->p0[0] - yh[0];
-    P->z0[1] = y0[1] - P->p0[1] - yh[1];
+    start_at(P, t0, y0);
     return 1;
 }
 

@@ -670,7 +670,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         if (s->linear && s->opt.exact_linear && s->n == 2) {
             sd_linear_field L;
             memset(&L, 0, sizeof L);
-            if (s->linear(s->t, &L, s->sys.params) && sd_linprop_init(&s->st.lin, &L, s->t, s->y)) {
+            if (s->linear(s->t, &L, s->sys.params) && sd_linprop_init_cached(&s->st.lin_cache, &s->st.lin, &L, s->t, s->y)) {
                 rc = exact_step(s, &L, target, span, is_time_event, obs);
                 if (rc < 0) return rc;
                 if (rc > 0) return SD_OK;

@@ -26,6 +26,16 @@ typedef struct {
 /* 1 and P set up from (t0, y0); 0 if the field is outside the cases solved
  * in closed form. */
 int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const double *y0);
+/* The same through the set-ups of the last fields seen (a piecewise linear
+ * system cycles through a few: the stiffness zones, free flight): all of
+ * P but its start depends on the field alone. C zeroed before first use. */
+typedef struct {
+    sd_linprop p[4];
+    double key[4][10]; /* A, b, d, omega, phase */
+    int n, next;
+} sd_linprop_cache;
+int sd_linprop_init_cached(sd_linprop_cache *C, sd_linprop *P, const sd_linear_field *F, double t0,
+                           const double *y0);
 /* y(t) into y; returns the forcing's sine at t (sd_linprop_forcing). */
 double sd_linprop_eval(const sd_linprop *P, double t, double *y);
 /* sin(w t + phase), the forcing's sine at t (sin(phase) for w = 0). */
@@ -59,6 +69,7 @@ typedef struct {
     unsigned last_evals; /* rhs evaluations made by the last step */
     unsigned long dense_evals; /* dop853: evaluations for dense output, cumulative */
     sd_linprop lin;      /* SD_DENSE_EXACT: the step is the closed-form solution */
+    sd_linprop_cache lin_cache;
 } sd_stepper;
 
 int sd_stepper_init(sd_stepper *st, size_t n);
