@@ -227,32 +227,41 @@ static int table_open(h5file *h, table *t, const char *group, const colspec *spe
     t->group = H5Gcreate2(h->file, group, H5P_DEFAULT, gcpl, H5P_DEFAULT);
     H5Pclose(gcpl);
     if (t->group < 0) return h->failed = 1, 1;
+    /* one pair of property lists for all the columns (creating them costs
+     * about as much as the dataset) */
+    hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_obj_track_times(dcpl, 0);
+    if (extendable) {
+        hsize_t chunk[1] = {CHUNK_ROWS};
+        H5Pset_chunk(dcpl, 1, chunk);
+        H5Pset_shuffle(dcpl);
+        H5Pset_deflate(dcpl, 4);
+    }
+    /* Rows are written once, in order, a whole chunk at a time: a chunk
+     * cache of one chunk keeps the memory of a long time series at that
+     * of a short one (the default 1 MB per dataset would fill up). */
+    hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+    if (extendable) H5Pset_chunk_cache(dapl, H5D_CHUNK_CACHE_NSLOTS_DEFAULT, CHUNK_ROWS * 8, 1.0);
     for (size_t j = 0; j < ncols; ++j) {
         hsize_t dims[1] = {extendable ? 0 : n}, maxd[1] = {extendable ? H5S_UNLIMITED : n};
         hid_t sp = H5Screate_simple(1, dims, maxd);
-        hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-        H5Pset_obj_track_times(dcpl, 0);
-        if (extendable) {
-            hsize_t chunk[1] = {CHUNK_ROWS};
-            H5Pset_chunk(dcpl, 1, chunk);
-            H5Pset_shuffle(dcpl);
-            H5Pset_deflate(dcpl, 4);
-        }
-        /* Rows are written once, in order, a whole chunk at a time: a chunk
-         * cache of one chunk keeps the memory of a long time series at that
-         * of a short one (the default 1 MB per dataset would fill up). */
-        hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
-        if (extendable) H5Pset_chunk_cache(dapl, H5D_CHUNK_CACHE_NSLOTS_DEFAULT, CHUNK_ROWS * 8, 1.0);
         t->ds[j] = H5Dcreate2(t->group, spec[j].name, file_type(&spec[j]), sp, H5P_DEFAULT, dcpl, dapl);
-        H5Pclose(dapl);
-        H5Pclose(dcpl);
         H5Sclose(sp);
-        if (t->ds[j] < 0) return h->failed = 1, 1;
-        attr_string(h, t->ds[j], "units", spec[j].units);
-        attr_string(h, t->ds[j], "unit", spec[j].units && *spec[j].units ? spec[j].units : "dimensionless");
-        attr_string(h, t->ds[j], "description", spec[j].description);
-        if (extendable && !(t->buf[j] = malloc(CHUNK_ROWS * kind_size(spec[j].kind)))) return h->failed = 1, 1;
+        int bad = t->ds[j] < 0;
+        if (!bad) {
+            attr_string(h, t->ds[j], "units", spec[j].units);
+            attr_string(h, t->ds[j], "unit", spec[j].units && *spec[j].units ? spec[j].units : "dimensionless");
+            attr_string(h, t->ds[j], "description", spec[j].description);
+            bad = extendable && !(t->buf[j] = malloc(CHUNK_ROWS * kind_size(spec[j].kind)));
+        }
+        if (bad) {
+            H5Pclose(dapl);
+            H5Pclose(dcpl);
+            return h->failed = 1, 1;
+        }
     }
+    H5Pclose(dapl);
+    H5Pclose(dcpl);
     return 0;
 }
 
