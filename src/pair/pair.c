@@ -505,8 +505,10 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
         size_t nt = sd_tca_cycle_breaks(p->tca, tb, 32);
         for (size_t i = 0; i < nt && i < 32 && nb < 48; ++i) breaks[nb++] = tb[i];
     }
-    sd_mesh_cycle cyc = {p->geom.contact_ratio, p->tca ? loaded_stiffness_fn : stiffness_fn, friction_drive_fn,
-                         friction_back_fn, p, breaks, nb, 1,
+    /* friction none: h = 1 exactly, the model's own unit factor (no table look-ups) */
+    int unit = fs.model == SD_FRICTION_NONE;
+    sd_mesh_cycle cyc = {p->geom.contact_ratio, p->tca ? loaded_stiffness_fn : stiffness_fn,
+                         unit ? NULL : friction_drive_fn, unit ? NULL : friction_back_fn, p, breaks, nb, 1,
                          p->ste ? table_curvature_fn : p->tca ? loaded_curvature_fn : NULL};
     if (p->rev) {
         cyc.stiffness = revolution_fn;
