@@ -102,8 +102,74 @@ static double run(forced o, double t_end, int exact, unsigned long *evals, doubl
     return e;
 }
 
+/* Five stiffness zones in turn, switched by time events every 0.7: more
+ * fields than the closed form's set-up cache holds (4), so its hits and its
+ * replacements both run; the reference is dop853 at tol 1e-13. */
+static const double zone_k[5] = {1.7, 0.9, 2.4, 1.2, 3.1};
+static int zone_of(double t) { return (int)floor(t / 0.7 + 1e-9) % 5; }
+static int z_rhs(double t, const double *y, double *f, void *p)
+{
+    (void)p;
+    f[0] = y[1];
+    f[1] = 0.14 + 0.3 * sin(1.2 * t) - 0.2 * y[1] - zone_k[zone_of(t)] * y[0];
+    return 0;
+}
+static int z_linear(double t, sd_linear_field *L, void *p)
+{
+    (void)p;
+    *L = (sd_linear_field){.A = {0.0, 1.0, -zone_k[zone_of(t)], -0.2}, .b = {0.0, 0.14}, .d = {0.0, 0.3}, .omega = 1.2};
+    return 1;
+}
+static double z_next(double t, void *p)
+{
+    (void)p;
+    return 0.7 * (floor(t / 0.7 + 1e-9) + 1.0);
+}
+static int z_event(double t, double *y, int which, void *p)
+{
+    (void)t, (void)y, (void)which, (void)p;
+    return 0;
+}
+static void zones_run(int exact, double tol, double *y)
+{
+    sd_system sys = {2, z_rhs, 0, NULL, z_next, z_event, NULL, NULL};
+    sd_solver_options opt = sd_solver_options_default();
+    opt.method = SD_METHOD_DOP853;
+    opt.rtol = opt.atol = tol;
+    opt.exact_linear = exact;
+    sd_solver *s = sd_solver_alloc(&sys, &opt);
+    sd_solver_set_linear(s, z_linear);
+    double y0[2] = {0.3, -0.2};
+    sd_solver_reset(s, 0.0, y0);
+    CHECK(sd_solver_advance(s, 70.0, NULL) == SD_OK, "five zones run");
+    CHECK(!exact || sd_solver_get_stats(s).rhs_evals == 0, "five zones: closed form throughout");
+    memcpy(y, sd_solver_state(s), 2 * sizeof *y);
+    sd_solver_free(s);
+}
+
 int main(void)
 {
+    /* 0. A field cycling through more zones than the set-up cache holds,
+     *    against the zones' closed forms composed here (complex roots). */
+    {
+        double ye[2], yi[2], x = 0.3, v = -0.2;
+        zones_run(1, 1e-13, ye);
+        zones_run(0, 1e-13, yi);
+        for (int n = 0; n < 100; ++n) {
+            double t0 = 0.7 * n, t1 = 0.7 * (n + 1), k = zone_k[n % 5], c = 0.2, w = 1.2;
+            double complex P = -I * 0.3 / (k - w * w + I * c * w), e0 = cexp(I * w * t0), e1 = cexp(I * w * t1);
+            double xp0 = 0.14 / k + creal(P * e0), vp0 = creal(P * I * w * e0);
+            double complex disc = csqrt((double complex)(c * c - 4.0 * k)), r1 = (-c + disc) / 2.0, r2 = (-c - disc) / 2.0;
+            double complex B = ((x - xp0) * r1 - (v - vp0)) / (r1 - r2), A = (x - xp0) - B;
+            double complex q1 = cexp(r1 * (t1 - t0)), q2 = cexp(r2 * (t1 - t0));
+            x = 0.14 / k + creal(P * e1) + creal(A * q1 + B * q2);
+            v = creal(P * I * w * e1) + creal(A * r1 * q1 + B * r2 * q2);
+        }
+        double e = fmax(fabs(ye[0] - x), fabs(ye[1] - v)), ei = fmax(fabs(yi[0] - x), fabs(yi[1] - v));
+        printf("five zones at t = 70: closed form %.3g, dop853 tol 1e-13 %.3g from the composed exact solution\n", e, ei);
+        CHECK(e < 1e-12, "five zones: closed form = the zones' composed solution to 1e-12");
+        CHECK(ei < 1e-9, "five zones: dop853 agrees to 1e-9");
+    }
     /* 1. Underdamped, overdamped, free flight: closed form to 1e-12 (relative
      *    to the size of the solution), with no rhs evaluation at all. */
     {

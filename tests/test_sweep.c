@@ -11,6 +11,7 @@
 
 #include "check.h"
 #include "spurdyn/classify.h"
+#include "spurdyn/gear_family.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
 #include "spurdyn/simulate.h"
@@ -462,8 +463,50 @@ static void test_chunks(void)
     sd_config_free(c);
 }
 
+/* sd_gear_model_at_key (the sweep check's model at --to): a key of the
+ * model's parameters gives the pair's model with that value and the rest
+ * unchanged, refuses an invalid value, leaves other keys alone; the sweep
+ * result keeps a pair with the configuration's own scales. */
+static void test_model_at_key(void)
+{
+    static const char *const sets[] = {"solver.transient=2", "solver.periods=2", NULL};
+    sd_config *c = config(sets);
+    char err[512] = "";
+    sd_pair *p = sd_pair_from_config(c, err, sizeof err);
+    CHECK(p != NULL, err);
+    int fast = -1;
+    sd_gear_model *m = sd_gear_model_at_key(c, p, "model.omega", 1.23, &fast, err, sizeof err);
+    CHECK(fast == 1 && m != NULL, "model.omega: the pair's model at the value");
+    if (m) {
+        const sd_gear_params *a = sd_gear_model_params(m), *b = sd_gear_model_params(sd_pair_get_model(p));
+        CHECK(a->omega == 1.23 && a->damping == b->damping && a->load == b->load && a->backlash == b->backlash,
+              "only omega changes");
+    }
+    sd_gear_model_free(m);
+    m = sd_gear_model_at_key(c, p, "model.omega", -1.0, &fast, err, sizeof err);
+    CHECK(fast == 1 && m == NULL && strstr(err, "omega") != NULL, "model.omega = -1 refused with its reason");
+    m = sd_gear_model_at_key(c, p, "pair.module", 4.0, &fast, err, sizeof err);
+    CHECK(fast == 0 && m == NULL, "pair.module is not a model parameter");
+
+    sd_sweep_options o = sd_sweep_options_default();
+    o.param = "model.omega";
+    o.from = 1.0;
+    o.to = 1.2;
+    o.points = 2;
+    sd_sweep_result *r = NULL;
+    CHECK(sd_sweep_run(c, &o, &r, err, sizeof err) == SD_SWEEP_OK && r && r->pair, "the result keeps a pair");
+    if (r && r->pair)
+        CHECK(sd_pair_get_scales(r->pair)->length == sd_pair_get_scales(p)->length &&
+                  sd_pair_get_scales(r->pair)->force == sd_pair_get_scales(p)->force,
+              "the kept pair has the configuration's scales");
+    sd_sweep_result_free(r);
+    sd_pair_free(p);
+    sd_config_free(c);
+}
+
 int main(void)
 {
+    test_model_at_key();
     test_values();
     test_chunks();
     test_arguments();
