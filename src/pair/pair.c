@@ -505,8 +505,10 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
         size_t nt = sd_tca_cycle_breaks(p->tca, tb, 32);
         for (size_t i = 0; i < nt && i < 32 && nb < 48; ++i) breaks[nb++] = tb[i];
     }
-    sd_mesh_cycle cyc = {p->geom.contact_ratio, p->tca ? loaded_stiffness_fn : stiffness_fn, friction_drive_fn,
-                         friction_back_fn, p, breaks, nb, 1,
+    /* friction none: h = 1 exactly, the model's own unit factor (no table look-ups) */
+    int unit = fs.model == SD_FRICTION_NONE;
+    sd_mesh_cycle cyc = {p->geom.contact_ratio, p->tca ? loaded_stiffness_fn : stiffness_fn,
+                         unit ? NULL : friction_drive_fn, unit ? NULL : friction_back_fn, p, breaks, nb, 1,
                          p->ste ? table_curvature_fn : p->tca ? loaded_curvature_fn : NULL};
     if (p->rev) {
         cyc.stiffness = revolution_fn;
@@ -596,7 +598,8 @@ int sd_row_scales_at(sd_row_scales *r, const double *values, double out[4])
         if (!r->have_base) {
             r->have_base = 1;
             char err[512];
-            sd_pair *p = sd_pair_from_config(r->c, err, sizeof err);
+            sd_pair *own = r->pair ? NULL : sd_pair_from_config(r->c, err, sizeof err);
+            const sd_pair *p = r->pair ? r->pair : own;
             for (int i = 0; i < 4; ++i) r->base[i] = NAN;
             r->rpm_per_omega = r->hz_per_rpm = NAN;
             if (p) {
@@ -607,7 +610,7 @@ int sd_row_scales_at(sd_row_scales *r, const double *values, double out[4])
                 r->rpm_per_omega = sd_scales_rpm_at_omega(&p->scales, 1.0);
                 r->hz_per_rpm = p->scales.teeth_pinion / 60.0;
             }
-            sd_pair_free(p);
+            sd_pair_free(own);
         }
         memcpy(out, r->base, sizeof r->base);
         for (int i = 0; i < r->n; ++i) {

@@ -21,6 +21,10 @@
 
 #include "stepper.h"
 
+/* fmin/fmax for finite values (libm's calls keep NaN rules not needed here) */
+static double min2(double a, double b) { return a < b ? a : b; }
+static double max2(double a, double b) { return a > b ? a : b; }
+
 static void mat2_vec(const double *M, const double *v, double *out)
 {
     double a = M[0] * v[0] + M[1] * v[1], b = M[2] * v[0] + M[3] * v[1];
@@ -39,16 +43,47 @@ static int mat2_solve(const double *M, const double *r, double *x)
     return 1;
 }
 
-/* y_h(t) into out. */
-static void harmonic(const sd_linprop *L, double t, double *out)
+/* y_h(t) into out; returns the forcing's sine at t, which the guards'
+ * slopes at the same point reuse (a sine costs more than the rest). */
+static double harmonic(const sd_linprop *L, double t, double *out)
 {
     if (L->omega == 0.0) {
         out[0] = out[1] = 0.0;
-        return;
+        return L->sn0;
     }
     double th = L->omega * t + L->phase, sn = sin(th), cs = cos(th);
     out[0] = L->ps[0] * sn + L->pc[0] * cs;
     out[1] = L->ps[1] * sn + L->pc[1] * cs;
+    return sn;
+}
+
+/* The part of sd_linprop_init that depends on the start (t0, y0). */
+static void start_at(sd_linprop *P, double t0, const double *y0)
+{
+    P->t0 = t0;
+    double yh[2];
+    P->sn0 = harmonic(P, t0, yh);
+    P->z0[0] = y0[0] - P->p0[0] - yh[0];
+    P->z0[1] = y0[1] - P->p0[1] - yh[1];
+}
+
+int sd_linprop_init_cached(sd_linprop_cache *C, sd_linprop *P, const sd_linear_field *F, double t0,
+                           const double *y0)
+{
+    double key[10] = {F->A[0], F->A[1], F->A[2], F->A[3], F->b[0], F->b[1], F->d[0], F->d[1], F->omega, F->phase};
+    for (int i = 0; i < C->n; ++i)
+        if (!memcmp(C->key[i], key, sizeof key)) {
+            *P = C->p[i];
+            start_at(P, t0, y0);
+            return 1;
+        }
+    if (!sd_linprop_init(P, F, t0, y0)) return 0;
+    int j = C->next;
+    C->next = (j + 1) % 4;
+    if (C->n < 4) ++C->n;
+    memcpy(C->key[j], key, sizeof key);
+    C->p[j] = *P;
+    return 1;
 }
 
 int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const double *y0)
@@ -72,6 +107,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     P->d[0] = F->d[0];
     P->d[1] = F->d[1];
     double b[2] = {F->b[0], F->b[1]};
+    if (F->omega == 0.0) P->sn0 = sin(F->phase);
     if (F->omega == 0.0) {
         /* Constant forcing: fold d sin(phase) into b. */
         b[0] += F->d[0] * sin(F->phase);
@@ -98,15 +134,11 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     }
     /* Rate scale: the fastest of the free motion and the forcing. */
     P->rate = fmax(fmax(sqrt(fabs(det)), fabs(P->mu)), fmax(fabs(F->omega), sqrt(fabs(P->q))));
-    P->t0 = t0;
-    double yh[2];
-    harmonic(P, t0, yh);
-    P->z0[0] = y0[0] - P->p0[0] - yh[0];
-    P->z0[1] = y0[1] - P->p0[1] - yh[1];
+    start_at(P, t0, y0);
     return 1;
 }
 
-void sd_linprop_eval(const sd_linprop *P, double t, double *y)
+double sd_linprop_eval(const sd_linprop *P, double t, double *y)
 {
     double tau = t - P->t0, C, S;
     if (P->q > 0.0) {
@@ -126,28 +158,28 @@ void sd_linprop_eval(const sd_linprop *P, double t, double *y)
     mat2_vec(P->Am, P->z0, Ez);
     Ez[0] = e * (C * P->z0[0] + S * Ez[0]);
     Ez[1] = e * (C * P->z0[1] + S * Ez[1]);
-    double yh[2];
-    harmonic(P, t, yh);
+    double yh[2], sn = harmonic(P, t, yh);
     y[0] = P->p0[0] + yh[0] + Ez[0];
     y[1] = P->p0[1] + yh[1] + Ez[1];
     if (P->nilpotent) {
         y[0] += P->b[0] * tau + 0.5 * P->Ab[0] * tau * tau;
         y[1] += P->b[1] * tau + 0.5 * P->Ab[1] * tau * tau;
     }
+    return sn;
 }
 
 /* Range of a + b tau + c tau^2 over [0, T]. */
 static void quad_range(double a, double b, double c, double T, double *lo, double *hi)
 {
     double v0 = a, v1 = a + T * (b + c * T);
-    *lo = fmin(v0, v1);
-    *hi = fmax(v0, v1);
+    *lo = min2(v0, v1);
+    *hi = max2(v0, v1);
     if (c != 0.0) {
         double tv = -b / (2.0 * c);
         if (tv > 0.0 && tv < T) {
             double vv = a + tv * (b + c * tv);
-            *lo = fmin(*lo, vv);
-            *hi = fmax(*hi, vv);
+            *lo = min2(*lo, vv);
+            *hi = max2(*hi, vv);
         }
     }
 }
@@ -174,7 +206,7 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
         if (P->q < 0.0) {
             double em = P->mu > 0.0 ? exp(P->mu * T) : 1.0;
             ec = em;
-            es = em * fmin(T, 1.0 / sqrt(-P->q));
+            es = em * min2(T, 1.0 / sqrt(-P->q));
         } else if (P->q > 0.0) {
             double g = P->mu + sqrt(P->q), em = g > 0.0 ? exp(g * T) : 1.0;
             ec = em;
@@ -188,14 +220,18 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
         plo = -R;
         phi = R;
     }
-    double slack = 1e-12 * (fabs(center) + H + fmax(fabs(plo), fabs(phi)));
+    double slack = 1e-12 * (fabs(center) + H + max2(fabs(plo), fabs(phi)));
     *lo = center + plo - H - slack;
     *hi = center + phi + H + slack;
 }
 
-double sd_linprop_slope(const sd_linprop *P, const double *c, double t, const double *y)
+double sd_linprop_forcing(const sd_linprop *P, double t)
 {
-    double sn = P->omega == 0.0 ? sin(P->phase) : sin(P->omega * t + P->phase);
+    return P->omega == 0.0 || t == P->t0 ? P->sn0 : sin(P->omega * t + P->phase);
+}
+
+double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const double *y)
+{
     double f0 = P->A[0] * y[0] + P->A[1] * y[1] + P->bf[0] + P->d[0] * sn;
     double f1 = P->A[2] * y[0] + P->A[3] * y[1] + P->bf[1] + P->d[1] * sn;
     return c[0] * f0 + c[1] * f1;
@@ -212,7 +248,7 @@ double sd_linprop_curvature(const sd_linprop *P, const double *c, double tau_max
         if (w2[j] == 0.0) continue;
         double e[2] = {j == 0, j == 1}, lo, hi;
         sd_linprop_bound(P, e, tau_max, &lo, &hi);
-        M += fabs(w2[j]) * fmax(fabs(lo), fabs(hi));
+        M += fabs(w2[j]) * max2(fabs(lo), fabs(hi));
     }
     double wb = w[0] * P->bf[0] + w[1] * P->bf[1], wd = w[0] * P->d[0] + w[1] * P->d[1];
     double cd = P->omega * (c[0] * P->d[0] + c[1] * P->d[1]);

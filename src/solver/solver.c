@@ -444,14 +444,20 @@ typedef struct {
     double t, g[SD_LINEAR_MAX_GUARDS], dg[SD_LINEAR_MAX_GUARDS];
 } guard_pt;
 
-static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, const double *y, guard_pt *p)
+static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, const double *y, double sn,
+                        guard_pt *p)
 {
     p->t = t;
     for (int i = 0; i < L->naffine; ++i) {
         p->g[i] = L->gc[i][0] * y[0] + L->gc[i][1] * y[1] + L->ge[i];
-        p->dg[i] = sd_linprop_slope(&s->st.lin, L->gc[i], t, y);
+        p->dg[i] = sd_linprop_slope(&s->st.lin, L->gc[i], sn, y);
     }
 }
+
+/* fmin/fmax for the finite values of the guard tests: libm's calls (kept
+ * for their NaN rules) cost more than the tests themselves. */
+static double min2(double a, double b) { return a < b ? a : b; }
+static double max2(double a, double b) { return a > b ? a : b; }
 
 /* Whether guard i provably stays off its crossing side on [a, b], given
  * |g''| <= M there: the chord plus M d^2 / 8, and the Taylor bounds from
@@ -464,15 +470,15 @@ static int stays_clear(int dir, double M, const guard_pt *a, const guard_pt *b, 
      * the bound at b. */
     if (dir < 0) { /* must stay > 0 */
         double ta = ga + a->dg[i] * d - q;
-        double lo = fmin(ga, gb) - 0.25 * q;
-        lo = fmax(lo, ga == 0.0 && a->dg[i] > 0.0 ? fmin(ta, gb) : fmin(ga, ta));
-        lo = fmax(lo, fmin(gb, gb - b->dg[i] * d - q));
+        double lo = min2(ga, gb) - 0.25 * q;
+        lo = max2(lo, ga == 0.0 && a->dg[i] > 0.0 ? min2(ta, gb) : min2(ga, ta));
+        lo = max2(lo, min2(gb, gb - b->dg[i] * d - q));
         return lo > 0.0;
     }
     double ta = ga + a->dg[i] * d + q;
-    double hi = fmax(ga, gb) + 0.25 * q;
-    hi = fmin(hi, ga == 0.0 && a->dg[i] < 0.0 ? fmax(ta, gb) : fmax(ga, ta));
-    hi = fmin(hi, fmax(gb, gb - b->dg[i] * d + q));
+    double hi = max2(ga, gb) + 0.25 * q;
+    hi = min2(hi, ga == 0.0 && a->dg[i] < 0.0 ? max2(ta, gb) : max2(ga, ta));
+    hi = min2(hi, max2(gb, gb - b->dg[i] * d + q));
     return hi < 0.0;
 }
 
@@ -488,7 +494,7 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
     if (L->naffine <= 0 || (size_t)L->naffine != ng || ng > SD_LINEAR_MAX_GUARDS) return 0;
     for (size_t i = 0; i < ng; ++i) {
         if (s->dir[i] == 0 || s->g0[i] != 0.0) continue;
-        double dg = sd_linprop_slope(&s->st.lin, L->gc[i], s->t, s->y);
+        double dg = sd_linprop_slope(&s->st.lin, L->gc[i], sd_linprop_forcing(&s->st.lin, s->t), s->y);
         if (!(s->dir[i] < 0 ? dg > 0.0 : dg < 0.0)) return 0;
     }
     return 1;
@@ -508,7 +514,7 @@ static double locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, co
     double t = fabs(ga) < fabs(gb) ? ta : tb, g = fabs(ga) < fabs(gb) ? ga : gb;
     double dg = fabs(ga) < fabs(gb) ? a->dg[i] : b->dg[i];
     for (int it = 0; it < 200; ++it) {
-        double tol = 4.0 * DBL_EPSILON * fmax(fabs(ta), fabs(tb));
+        double tol = 4.0 * DBL_EPSILON * max2(fabs(ta), fabs(tb));
         if (tb - ta <= tol) break;
         double tm = dg != 0.0 ? t - g / dg : NAN;
         if (!(tm > ta && tm < tb)) tm = (ga * tb - gb * ta) / (ga - gb);
@@ -519,13 +525,12 @@ static double locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, co
             tm = t + dir * 0.5 * tol;
             if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
         }
-        double y[2];
-        sd_linprop_eval(&s->st.lin, tm, y);
+        double y[2], sn = sd_linprop_eval(&s->st.lin, tm, y);
         double gm = L->gc[i][0] * y[0] + L->gc[i][1] * y[1] + L->ge[i];
         if (gm == 0.0) return tm;
         t = tm;
         g = gm;
-        dg = sd_linprop_slope(&s->st.lin, L->gc[i], tm, y);
+        dg = sd_linprop_slope(&s->st.lin, L->gc[i], sn, y);
         if ((gm < 0.0) == (ga < 0.0)) {
             ta = tm;
             ga = gm;
@@ -542,15 +547,16 @@ static double locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, co
  * the curvature bound cannot rule a crossing out, so a span far from every
  * surface costs one evaluation, and no crossing, however brief, is missed
  * (down to an interval of 1e-12 of the span: a tangency within rounding). */
-static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, const double *y1, double *t_cross)
+static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, const double *y1, double sn1,
+                            double *t_cross)
 {
     size_t ng = s->sys.nguards;
     double span = t1 - s->t, M[SD_LINEAR_MAX_GUARDS];
     for (size_t i = 0; i < ng; ++i) M[i] = s->dir[i] ? sd_linprop_curvature(&s->st.lin, L->gc[i], span) : 0.0;
     enum { DEPTH = 64 };
     guard_pt stack[DEPTH + 1], a;
-    guard_point(s, L, s->t, s->y, &a);
-    guard_point(s, L, t1, y1, &stack[0]);
+    guard_point(s, L, s->t, s->y, sd_linprop_forcing(&s->st.lin, s->t), &a);
+    guard_point(s, L, t1, y1, sn1, &stack[0]);
     int top = 1;
     while (top > 0) {
         guard_pt *b = &stack[top - 1];
@@ -578,8 +584,8 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             --top;
             continue;
         }
-        sd_linprop_eval(&s->st.lin, tm, ym);
-        guard_point(s, L, tm, ym, &stack[top++]);
+        double sn = sd_linprop_eval(&s->st.lin, tm, ym);
+        guard_point(s, L, tm, ym, sn, &stack[top++]);
     }
     return -1;
 }
@@ -596,12 +602,12 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
     st->t0 = s->t;
     st->t1 = t1;
     st->h = t1 - s->t;
-    sd_linprop_eval(&st->lin, t1, s->ynew);
+    double sn1 = sd_linprop_eval(&st->lin, t1, s->ynew);
     if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;
     ++s->stats.steps;
     ++s->stats.exact_steps;
     double tc;
-    int which = bounded ? bounded_crossing(s, L, t1, s->ynew, &tc) : find_crossing(s, s->t, t1, &tc, 0);
+    int which = bounded ? bounded_crossing(s, L, t1, s->ynew, sn1, &tc) : find_crossing(s, s->t, t1, &tc, 0);
     if (which >= 0) {
         t1 = tc;
         sd_linprop_eval(&st->lin, tc, s->ynew);
@@ -673,7 +679,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         if (s->linear && s->opt.exact_linear && s->n == 2) {
             sd_linear_field L;
             memset(&L, 0, sizeof L);
-            if (s->linear(s->t, &L, s->sys.params) && sd_linprop_init(&s->st.lin, &L, s->t, s->y)) {
+            if (s->linear(s->t, &L, s->sys.params) && sd_linprop_init_cached(&s->st.lin_cache, &s->st.lin, &L, s->t, s->y)) {
                 rc = exact_step(s, &L, target, span, is_time_event, obs);
                 if (rc < 0) return rc;
                 if (rc > 0) return SD_OK;
