@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,12 +38,19 @@ typedef struct {
     int failed;
 } h5file;
 
+/* The separator between dir and a file name in it ("" when dir ends in '/'). */
+static const char *sep(const char *dir)
+{
+    size_t l = strlen(dir);
+    return l && dir[l - 1] == '/' ? "" : "/";
+}
+
 static int h5_open(h5file *h, const char *dir, const char *name, char *err, size_t errlen)
 {
     memset(h, 0, sizeof *h);
-    size_t l = strlen(dir);
-    snprintf(h->path, sizeof h->path, "%s%s%s", dir, l && dir[l - 1] == '/' ? "" : "/", name);
-    snprintf(h->tmp, sizeof h->tmp, "%s%s.%s.tmp%ld", dir, l && dir[l - 1] == '/' ? "" : "/", name, (long)getpid());
+    err[0] = '\0';
+    snprintf(h->path, sizeof h->path, "%s%s%s", dir, sep(dir), name);
+    snprintf(h->tmp, sizeof h->tmp, "%s%s.%s.tmp%ld", dir, sep(dir), name, (long)getpid());
     H5Eget_auto2(H5E_DEFAULT, &h->old_func, &h->old_data);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     h->file = H5Fcreate(h->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -92,14 +100,24 @@ static void attr_string(h5file *h, hid_t obj, const char *name, const char *valu
     H5Tclose(t);
 }
 
+static void attr_scalar(h5file *h, hid_t obj, const char *name, hid_t file_t, hid_t mem_t, const void *value)
+{
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = sp < 0 ? -1 : H5Acreate2(obj, name, file_t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    if (a < 0 || H5Awrite(a, mem_t, value) < 0) h->failed = 1;
+    if (a >= 0) H5Aclose(a);
+    if (sp >= 0) H5Sclose(sp);
+}
+
+static void attr_long(h5file *h, const char *name, long long value)
+{
+    attr_scalar(h, h->file, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &value);
+}
+
 static void attr_double(h5file *h, hid_t obj, const char *name, double value, const char *unit)
 {
     if (h->failed) return;
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(obj, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, H5T_NATIVE_DOUBLE, &value) < 0) h->failed = 1;
-    if (a >= 0) H5Aclose(a);
-    if (sp >= 0) H5Sclose(sp);
+    attr_scalar(h, obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
     char un[96];
     snprintf(un, sizeof un, "%s_unit", name);
     attr_string(h, obj, un, unit);
@@ -133,20 +151,25 @@ static void scales_attrs(h5file *h, const char *config)
     sd_config_free(c);
 }
 
-/* The attributes every spurdyn file carries (spurdyn/h5out.h). */
-static void base_attrs(h5file *h, const char *command, const char *config, int complete, const char *status)
+/* Root string attributes from name, value pairs. */
+static void attr_strings(h5file *h, const char *const *kv, size_t n)
 {
-    attr_string(h, h->file, "spurdyn_version", SPURDYN_VERSION);
-    attr_string(h, h->file, "command", command);
-    attr_string(h, h->file, "config", config);
-    attr_string(h, h->file, "complete", complete ? "true" : "false");
-    attr_string(h, h->file, "status", status);
+    for (size_t k = 0; k + 1 < n; k += 2) attr_string(h, h->file, kv[k], kv[k + 1]);
 }
 
-static void root_attrs(h5file *h, const char *command, const char *config, int complete, const char *status)
+/* The attributes every spurdyn file carries (spurdyn/h5out.h); status is
+ * "ok" when complete, else fault. */
+static void base_attrs(h5file *h, const char *command, const char *config, int complete, const char *fault)
+{
+    const char *kv[] = {"spurdyn_version", SPURDYN_VERSION, "command", command, "config", config,
+                        "complete", complete ? "true" : "false", "status", complete ? "ok" : fault};
+    attr_strings(h, kv, sizeof kv / sizeof kv[0]);
+}
+
+static void root_attrs(h5file *h, const char *command, const char *config, int complete, const char *fault)
 {
     scales_attrs(h, config);
-    base_attrs(h, command, config, complete, status);
+    base_attrs(h, command, config, complete, fault);
 }
 
 /* The unit of the periods of the run a configuration text describes
@@ -206,6 +229,17 @@ static hid_t file_type(const colspec *c)
     case COL_U64: return H5T_STD_U64LE;
     case COL_I8: return H5T_STD_I8LE;
     default: return H5T_IEEE_F64LE;
+    }
+}
+
+/* Row i of a column buffer of the given kind: v for COL_F64, iv otherwise. */
+static void put_cell(void *col, int kind, size_t i, double v, long long iv)
+{
+    switch (kind) {
+    case COL_F64: ((double *)col)[i] = v; break;
+    case COL_I8: ((signed char *)col)[i] = (signed char)iv; break;
+    case COL_U64: ((unsigned long long *)col)[i] = (unsigned long long)iv; break;
+    default: ((long long *)col)[i] = iv; break;
     }
 }
 
@@ -285,14 +319,7 @@ static void table_flush(h5file *h, table *t)
 /* One row: v[j] for COL_F64 columns, iv[j] for integer columns. */
 static void table_row(h5file *h, table *t, const double *v, const long long *iv)
 {
-    for (size_t j = 0; j < t->ncols; ++j) {
-        switch (t->spec[j].kind) {
-        case COL_F64: ((double *)t->buf[j])[t->nbuf] = v[j]; break;
-        case COL_I8: ((signed char *)t->buf[j])[t->nbuf] = (signed char)iv[j]; break;
-        case COL_U64: ((unsigned long long *)t->buf[j])[t->nbuf] = (unsigned long long)iv[j]; break;
-        default: ((long long *)t->buf[j])[t->nbuf] = iv[j]; break;
-        }
-    }
+    for (size_t j = 0; j < t->ncols; ++j) put_cell(t->buf[j], t->spec[j].kind, t->nbuf, v[j], iv[j]);
     if (++t->nbuf == CHUNK_ROWS) table_flush(h, t);
 }
 
@@ -305,6 +332,35 @@ static void table_close(h5file *h, table *t)
     }
     if (t->group > 0) H5Gclose(t->group);
     memset(t, 0, sizeof *t);
+}
+
+/* Fills row i of a fixed table: d[j] for COL_F64 columns, iv[j] for integer
+ * ones; both arrive zeroed. */
+typedef void row_fill(const void *ctx, size_t i, double *d, long long *iv);
+
+/* A fixed-size group of n rows filled row by row through fill. */
+static void fixed_table(h5file *h, const char *group, const colspec *spec, size_t nc, size_t n, row_fill *fill,
+                        const void *ctx)
+{
+    if (h->failed) return;
+    size_t m = n ? n : 1;
+    unsigned char *buf = malloc(nc * m * 8);
+    table t;
+    if (!buf) {
+        h->failed = 1;
+    } else if (!table_open(h, &t, group, spec, nc, n, 0)) {
+        double d[TABLE_MAX_COLS];
+        long long iv[TABLE_MAX_COLS];
+        for (size_t i = 0; i < n; ++i) {
+            memset(d, 0, sizeof d);
+            memset(iv, 0, sizeof iv);
+            fill(ctx, i, d, iv);
+            for (size_t j = 0; j < nc; ++j) put_cell(buf + j * m * 8, spec[j].kind, i, d[j], iv[j]);
+        }
+        for (size_t j = 0; j < nc && !h->failed; ++j) write_col(h, &t, j, buf + j * m * 8, 0, n);
+    }
+    if (buf) table_close(h, &t);
+    free(buf);
 }
 
 static hid_t enum_type(const char *(*name)(int), int first, int count)
@@ -346,28 +402,62 @@ static double (*row_scales(const char *config_text, const char *k1, const char *
     return out;
 }
 
+/* Point k of a points table: its owner (row, attractor) and its index in
+ * the result's points; owner SIZE_MAX where the owners' counts fall short. */
+typedef struct {
+    size_t owner, at;
+} point_ref;
+
 /* ----- sweep.h5 ------------------------------------------------------------------------- */
+
+typedef struct {
+    const sd_sweep_result *r;
+    double (*scales)[4];
+    point_ref *pt;
+} sweep_ctx;
+
+static void fill_sweep_row(const void *ctx, size_t i, double *d, long long *iv)
+{
+    const sweep_ctx *x = ctx;
+    const sd_sweep_row *w = &x->r->rows[i];
+    const double *s = x->scales[i];
+    const double dv[] = {w->value, 0, 0, 0, w->tle, w->x_min, w->x_max, w->x_rms, w->F_max,
+                         w->disengaged_fraction, 0, w->x_end, w->v_end, 0, 0, w->tle_error, 0,
+                         s[2], s[3], w->x_min * s[1] * 1e6, w->x_max * s[1] * 1e6,
+                         w->x_rms * s[1] * 1e6, w->F_max * s[0], s[1] * 1e6};
+    const long long q[] = {0, w->direction, w->impact, w->period, 0, 0, 0, 0, 0, 0,
+                           w->back_contact, 0, 0, (long long)w->poincare_first,
+                           (long long)w->poincare_count, 0, w->motion, 0, 0, 0, 0, 0, 0, 0};
+    memcpy(d, dv, sizeof dv);
+    memcpy(iv, q, sizeof q);
+}
+
+static void fill_sweep_point(const void *ctx, size_t k, double *d, long long *iv)
+{
+    const sweep_ctx *x = ctx;
+    point_ref p = x->pt[k];
+    if (p.owner == SIZE_MAX) {
+        d[0] = d[4] = d[5] = NAN;
+        return;
+    }
+    const sd_sweep_row *w = &x->r->rows[p.owner];
+    d[0] = w->value, iv[1] = w->direction, iv[2] = w->impact, iv[3] = (long long)p.owner;
+    d[4] = x->r->poincare[2 * p.at], d[5] = x->r->poincare[2 * p.at + 1];
+}
 
 int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *param, const char *param_unit,
                       const char *args, const char *config_text, char *err, size_t errlen)
 {
     h5file h;
-    err[0] = '\0';
     if (h5_open(&h, dir, "sweep.h5", err, errlen)) return 1;
     if (!param_unit) param_unit = sd_schema_unit(param);
     const char *vu = param_unit && *param_unit ? param_unit : "dimensionless";
     char pu[128];
     period_units(config_text, pu, sizeof pu);
-    root_attrs(&h, "sweep", config_text, r->status == 0, r->status == 0 ? "ok" : r->fault);
-    attr_string(&h, h.file, "param", param);
-    attr_string(&h, h.file, "param_unit", vu);
-    attr_string(&h, h.file, "sweep_args", args);
-    attr_string(&h, h.file, "fault", r->fault);
-    hid_t dir_t = H5Tenum_create(H5T_NATIVE_SCHAR);
-    for (int d = SD_SWEEP_UP; d <= SD_SWEEP_DOWN; ++d) {
-        signed char v = (signed char)d;
-        H5Tenum_insert(dir_t, direction_label(d), &v);
-    }
+    root_attrs(&h, "sweep", config_text, r->status == 0, r->fault);
+    const char *kv[] = {"param", param, "param_unit", vu, "sweep_args", args, "fault", r->fault};
+    attr_strings(&h, kv, sizeof kv / sizeof kv[0]);
+    hid_t dir_t = enum_type(direction_label, SD_SWEEP_UP, SD_SWEEP_DOWN - SD_SWEEP_UP + 1);
     hid_t mot_t = enum_type(motion_label, SD_MOTION_UNRESOLVED, 4);
     const colspec rows[] = {
         {"value", vu, "value of the swept key", COL_F64, -1},
@@ -395,47 +485,6 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
         {"F_max_N", "N", "F_max times the row's k_mean D_c", COL_F64, -1},
         {"length_um", "um", "the row's D_c", COL_F64, -1},
     };
-    const size_t nr = sizeof rows / sizeof rows[0];
-    double (*ph)[4] = row_scales(config_text, param, NULL, r->nrows, r->rows, NULL);
-    if (!ph && r->nrows) h.failed = 1;
-    table t;
-    if (!table_open(&h, &t, "/rows", rows, nr, r->nrows, 0) && r->nrows) {
-        double *d = malloc(r->nrows * sizeof *d);
-        long long *q = malloc(r->nrows * sizeof *q);
-        signed char *c = malloc(r->nrows);
-        unsigned long long *u = malloc(r->nrows * sizeof *u);
-        if (!d || !q || !c || !u) {
-            h.failed = 1;
-        } else {
-            for (size_t j = 0; j < nr && !h.failed; ++j) {
-                for (size_t i = 0; i < r->nrows; ++i) {
-                    const sd_sweep_row *w = &r->rows[i];
-                    const double *s = ph[i];
-                    const double dv[] = {w->value, 0, 0, 0, w->tle, w->x_min, w->x_max, w->x_rms, w->F_max,
-                                         w->disengaged_fraction, 0, w->x_end, w->v_end, 0, 0, w->tle_error, 0,
-                                         s[2], s[3], w->x_min * s[1] * 1e6, w->x_max * s[1] * 1e6,
-                                         w->x_rms * s[1] * 1e6, w->F_max * s[0], s[1] * 1e6};
-                    const long long iv[] = {0, w->direction, w->impact, w->period, 0, 0, 0, 0, 0, 0,
-                                            w->back_contact, 0, 0, (long long)w->poincare_first,
-                                            (long long)w->poincare_count, 0, w->motion, 0, 0, 0, 0, 0, 0, 0};
-                    d[i] = dv[j];
-                    q[i] = iv[j];
-                    c[i] = (signed char)iv[j];
-                    u[i] = (unsigned long long)iv[j];
-                }
-                const void *src = rows[j].kind == COL_F64 ? (const void *)d
-                                : rows[j].kind == COL_I8  ? (const void *)c
-                                : rows[j].kind == COL_U64 ? (const void *)u : (const void *)q;
-                write_col(&h, &t, j, src, 0, r->nrows);
-            }
-        }
-        free(d);
-        free(q);
-        free(c);
-        free(u);
-    }
-    table_close(&h, &t);
-    free(ph);
     const colspec pts[] = {
         {"value", vu, "value of the swept key", COL_F64, -1},
         {"direction", "", "sweep direction (enum: up = 1, down = 2)", COL_I8, dir_t},
@@ -444,43 +493,22 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
         {"x", "dimensionless (units of D_c)", "x at the Poincare section Gamma_n", COL_F64, -1},
         {"v", "dimensionless", "v = dx/dtau at the Poincare section", COL_F64, -1},
     };
-    if (!h.failed && !table_open(&h, &t, "/bifurcation", pts, 6, r->npoincare, 0) && r->npoincare) {
-        size_t n = r->npoincare;
-        double *dv = malloc(n * sizeof *dv), *xv = malloc(n * sizeof *xv), *vv = malloc(n * sizeof *vv);
-        signed char *dd = malloc(n), *ii = malloc(n);
-        unsigned long long *rr = malloc(n * sizeof *rr);
-        if (!dv || !xv || !vv || !dd || !ii || !rr) {
-            h.failed = 1;
-        } else {
-            size_t k = 0;
-            for (size_t i = 0; i < r->nrows; ++i) {
-                const sd_sweep_row *w = &r->rows[i];
-                for (size_t j = 0; j < w->poincare_count && k < n; ++j, ++k) {
-                    dv[k] = w->value;
-                    dd[k] = (signed char)w->direction;
-                    ii[k] = (signed char)w->impact;
-                    rr[k] = i;
-                    xv[k] = r->poincare[2 * (w->poincare_first + j)];
-                    vv[k] = r->poincare[2 * (w->poincare_first + j) + 1];
-                }
-            }
-            for (; k < n; ++k) dv[k] = xv[k] = vv[k] = NAN, dd[k] = ii[k] = 0, rr[k] = 0;
-            const void *src[6] = {dv, dd, ii, rr, xv, vv};
-            for (size_t j = 0; j < 6; ++j) write_col(&h, &t, j, src[j], 0, n);
-        }
-        free(dv);
-        free(xv);
-        free(vv);
-        free(dd);
-        free(ii);
-        free(rr);
-    }
-    table_close(&h, &t);
+    size_t n = r->npoincare, k = 0;
+    sweep_ctx x = {r, row_scales(config_text, param, NULL, r->nrows, r->rows, NULL),
+                   malloc((n ? n : 1) * sizeof(point_ref))};
+    if (!x.scales || !x.pt) h.failed = 1;
+    fixed_table(&h, "/rows", rows, sizeof rows / sizeof rows[0], r->nrows, fill_sweep_row, &x);
+    for (size_t i = 0; x.pt && i < r->nrows; ++i)
+        for (size_t j = 0; j < r->rows[i].poincare_count && k < n; ++j, ++k)
+            x.pt[k] = (point_ref){i, r->rows[i].poincare_first + j};
+    for (; x.pt && k < n; ++k) x.pt[k] = (point_ref){SIZE_MAX, 0};
+    fixed_table(&h, "/bifurcation", pts, 6, n, fill_sweep_point, &x);
+    free(x.scales);
+    free(x.pt);
     H5Tclose(dir_t);
     H5Tclose(mot_t);
     return h5_close(&h, !h.failed, err, errlen);
 }
-
 /* ----- timeseries.h5 ------------------------------------------------------------------------- */
 
 /* Reads one line (any length) into *buf; -1 at EOF. */
@@ -519,8 +547,7 @@ static int convert(h5file *h, const char *dir, const char *group, const csv_layo
                    size_t statuslen, char *err, size_t errlen)
 {
     char path[4200];
-    size_t l = strlen(dir);
-    snprintf(path, sizeof path, "%s%s%s", dir, l && dir[l - 1] == '/' ? "" : "/", L->file);
+    snprintf(path, sizeof path, "%s%s%s", dir, sep(dir), L->file);
     FILE *f = fopen(path, "r");
     if (!f) {
         if (!required) return 0;
@@ -627,8 +654,7 @@ int sd_h5_write_timeseries(const char *dir, const char *config_text, char *err, 
     char *own = NULL;
     if (!config_text) {
         char p[4200];
-        size_t l = strlen(dir);
-        snprintf(p, sizeof p, "%s%sconfig.ini", dir, l && dir[l - 1] == '/' ? "" : "/");
+        snprintf(p, sizeof p, "%s%sconfig.ini", dir, sep(dir));
         config_text = own = read_all(p);
     }
     h5file h;
@@ -677,7 +703,7 @@ int sd_h5_write_timeseries(const char *dir, const char *config_text, char *err, 
     if (!rc) rc = convert(&h, dir, "/poincare", &lpc, 0, status, sizeof status, err, errlen);
     if (!rc) rc = convert(&h, dir, "/events", &lev, 0, status, sizeof status, err, errlen);
     if (!rc) {
-        root_attrs(&h, "simulate", config_text, !status[0], status[0] ? status : "ok");
+        root_attrs(&h, "simulate", config_text, !status[0], status);
         attr_string(&h, h.file, "source", "converted from the CSV files of the same directory");
     }
     H5Tclose(st_t);
@@ -687,50 +713,48 @@ int sd_h5_write_timeseries(const char *dir, const char *config_text, char *err, 
     return rc ? rc : crc;
 }
 
+
 /* ----- map.h5 and basins.h5 ------------------------------------------------------------------ */
 
-static void attr_long(h5file *h, hid_t obj, const char *name, long long value)
+/* The root attributes of a map.h5 after the ones every file carries. */
+static void map_attrs(h5file *h, const char *x_key, const char *y_key, const char *xu, const char *yu,
+                      const char *args, const char *fault, size_t nx, size_t ny, size_t total)
 {
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(obj, name, H5T_STD_I64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, H5T_NATIVE_LLONG, &value) < 0) h->failed = 1;
-    if (a >= 0) H5Aclose(a);
-    H5Sclose(sp);
+    const char *kv[] = {"x_key", x_key, "y_key", y_key, "x_unit", xu, "y_unit", yu, "map_args", args, "fault", fault};
+    attr_strings(h, kv, sizeof kv / sizeof kv[0]);
+    attr_long(h, "nx", (long long)nx);
+    attr_long(h, "ny", (long long)ny);
+    attr_long(h, "total", (long long)total);
 }
 
+typedef struct {
+    const sd_map_point *p;
+    double (*scales)[4];
+    int tle;
+} map_ctx;
 
-/* A fixed-size group of n rows whose columns are given as arrays (double
- * for COL_F64, long long for COL_I64, signed char for COL_I8, unsigned long
- * long for COL_U64). */
-static void fixed_table(h5file *h, const char *group, const colspec *spec, size_t ncols, size_t n,
-                        const void *const *cols)
+static void fill_map_row(const void *ctx, size_t i, double *d, long long *iv)
 {
-    table t;
-    if (h->failed) return;
-    if (!table_open(h, &t, group, spec, ncols, n, 0))
-        for (size_t j = 0; j < ncols && !h->failed; ++j) write_col(h, &t, j, cols[j], 0, n);
-    table_close(h, &t);
+    const map_ctx *x = ctx;
+    const sd_map_point *p = &x->p[i];
+    const double *s = x->scales[i];
+    const double dv[] = {p->x_value, p->y_value, 0, x->tle ? p->tle : NAN, p->x_min, p->x_max,
+                         p->disengaged_fraction, 0, 0, x->tle ? p->tle_error : NAN, 0,
+                         s[2], s[3], p->x_min * s[1] * 1e6, p->x_max * s[1] * 1e6};
+    memcpy(d, dv, sizeof dv);
+    iv[2] = p->period, iv[7] = p->back_contact, iv[8] = p->impact, iv[10] = p->motion;
 }
 
 int sd_h5_write_map(const char *dir, const sd_map_result *r, const char *x_key, const char *y_key, const char *args,
                     const char *config_text, int tle, char *err, size_t errlen)
 {
     h5file h;
-    err[0] = '\0';
     if (h5_open(&h, dir, "map.h5", err, errlen)) return 1;
     const char *xu = sd_schema_unit(x_key), *yu = sd_schema_unit(y_key);
     char pu[128];
     period_units(config_text, pu, sizeof pu);
-    root_attrs(&h, "map", config_text, r->status == 0, r->status == 0 ? "ok" : r->fault);
-    attr_string(&h, h.file, "x_key", x_key);
-    attr_string(&h, h.file, "y_key", y_key);
-    attr_string(&h, h.file, "x_unit", xu);
-    attr_string(&h, h.file, "y_unit", yu);
-    attr_string(&h, h.file, "map_args", args);
-    attr_string(&h, h.file, "fault", r->fault);
-    attr_long(&h, h.file, "nx", (long long)r->nx);
-    attr_long(&h, h.file, "ny", (long long)r->ny);
-    attr_long(&h, h.file, "total", (long long)r->total);
+    root_attrs(&h, "map", config_text, r->status == 0, r->fault);
+    map_attrs(&h, x_key, y_key, xu, yu, args, r->fault, r->nx, r->ny, r->total);
     hid_t mot_t = enum_type(motion_label, SD_MOTION_UNRESOLVED, 4);
     const colspec spec[] = {
         {"x_value", xu, "value of the x key (fast index)", COL_F64, -1},
@@ -749,60 +773,57 @@ int sd_h5_write_map(const char *dir, const sd_map_result *r, const char *x_key, 
         {"x_min_um", "um", "x_min times the point's D_c", COL_F64, -1},
         {"x_max_um", "um", "x_max times the point's D_c", COL_F64, -1},
     };
-    size_t n = r->npoints;
-    double *d = malloc(11 * (n ? n : 1) * sizeof *d);
-    double (*ph)[4] = row_scales(config_text, x_key, y_key, n, NULL, r->points);
-    long long *per = malloc((n ? n : 1) * sizeof *per);
-    signed char *bc = malloc(3 * (n ? n : 1));
-    if (!d || !per || !bc || !ph) {
-        h.failed = 1;
-    } else {
-        for (size_t i = 0; i < n; ++i) {
-            const sd_map_point *p = &r->points[i];
-            d[7 * n + i] = ph[i][2];
-            d[8 * n + i] = ph[i][3];
-            d[9 * n + i] = p->x_min * ph[i][1] * 1e6;
-            d[10 * n + i] = p->x_max * ph[i][1] * 1e6;
-            d[i] = p->x_value;
-            d[n + i] = p->y_value;
-            d[2 * n + i] = tle ? p->tle : NAN;
-            d[3 * n + i] = p->x_min;
-            d[4 * n + i] = p->x_max;
-            d[5 * n + i] = p->disengaged_fraction;
-            per[i] = p->period;
-            bc[i] = (signed char)p->back_contact;
-            bc[n + i] = (signed char)p->impact;
-            d[6 * n + i] = tle ? p->tle_error : NAN;
-            bc[2 * n + i] = (signed char)p->motion;
-        }
-        const void *cols[] = {d, d + n, per, d + 2 * n, d + 3 * n, d + 4 * n, d + 5 * n, bc, bc + n, d + 6 * n,
-                              bc + 2 * n, d + 7 * n, d + 8 * n, d + 9 * n, d + 10 * n};
-        fixed_table(&h, "/rows", spec, sizeof spec / sizeof spec[0], n, cols);
-    }
-    free(d);
-    free(ph);
-    free(per);
-    free(bc);
+    map_ctx x = {r->points, row_scales(config_text, x_key, y_key, r->npoints, NULL, r->points), tle};
+    if (!x.scales) h.failed = 1;
+    fixed_table(&h, "/rows", spec, sizeof spec / sizeof spec[0], r->npoints, fill_map_row, &x);
+    free(x.scales);
     H5Tclose(mot_t);
     return h5_close(&h, !h.failed, err, errlen);
+}
+
+typedef struct {
+    const sd_basins_result *r;
+    point_ref *pt;
+} basins_ctx;
+
+static void fill_cell(const void *ctx, size_t i, double *d, long long *iv)
+{
+    const sd_basins_cell *c = &((const basins_ctx *)ctx)->r->cells[i];
+    d[0] = c->x0, d[1] = c->v0, iv[2] = c->attractor, iv[3] = c->period;
+}
+
+static void fill_attractor(const void *ctx, size_t a, double *d, long long *iv)
+{
+    const sd_basins_attractor *t = &((const basins_ctx *)ctx)->r->attractors[a];
+    iv[0] = (long long)(a + 1), iv[1] = t->period, d[2] = t->tle, iv[3] = t->chaotic;
+    iv[4] = (long long)t->cells, iv[5] = (long long)t->first_cell;
+    iv[6] = (long long)t->point_first, iv[7] = (long long)t->point_count;
+    for (int k = 0; k < 4; ++k) d[8 + k] = t->box[k];
+}
+
+static void fill_attractor_point(const void *ctx, size_t k, double *d, long long *iv)
+{
+    const basins_ctx *x = ctx;
+    point_ref p = x->pt[k];
+    iv[0] = (long long)(p.owner + 1), iv[1] = x->r->attractors[p.owner].period;
+    d[2] = x->r->points[2 * p.at], d[3] = x->r->points[2 * p.at + 1];
 }
 
 int sd_h5_write_basins(const char *dir, const sd_basins_result *r, const char *args, const char *config_text,
                        char *err, size_t errlen)
 {
     h5file h;
-    err[0] = '\0';
     if (h5_open(&h, dir, "basins.h5", err, errlen)) return 1;
     char pu[128];
     period_units(config_text, pu, sizeof pu);
-    root_attrs(&h, "basins", config_text, r->status == 0, r->status == 0 ? "ok" : r->fault);
-    attr_string(&h, h.file, "basins_args", args);
-    attr_string(&h, h.file, "fault", r->fault);
-    attr_long(&h, h.file, "nx", (long long)r->nx);
-    attr_long(&h, h.file, "nv", (long long)r->nv);
-    attr_long(&h, h.file, "total", (long long)r->total);
-    attr_long(&h, h.file, "attractors", (long long)r->nattractors);
-    size_t n = r->ncells, na = r->nattractors, np = 0;
+    root_attrs(&h, "basins", config_text, r->status == 0, r->fault);
+    const char *kv[] = {"basins_args", args, "fault", r->fault};
+    attr_strings(&h, kv, 4);
+    attr_long(&h, "nx", (long long)r->nx);
+    attr_long(&h, "nv", (long long)r->nv);
+    attr_long(&h, "total", (long long)r->total);
+    attr_long(&h, "attractors", (long long)r->nattractors);
+    size_t na = r->nattractors, np = 0;
     for (size_t a = 0; a < na; ++a) np += r->attractors[a].point_count;
     const colspec cells[] = {
         {"x0", "dimensionless (units of D_c)", "initial displacement (fast index)", COL_F64, -1},
@@ -830,121 +851,94 @@ int sd_h5_write_basins(const char *dir, const sd_basins_result *r, const char *a
         {"x", "dimensionless (units of D_c)", "x at the Poincare section", COL_F64, -1},
         {"v", "dimensionless", "v = dx/dtau at the Poincare section", COL_F64, -1},
     };
-    size_t m = n > na ? n : na;
-    m = m > np ? m : np;
-    if (!m) m = 1;
-    double *d = malloc(6 * m * sizeof *d);
-    long long *q = malloc(2 * m * sizeof *q);
-    unsigned long long *u = malloc(4 * m * sizeof *u);
-    signed char *c = malloc(m);
-    if (!d || !q || !u || !c) {
-        h.failed = 1;
-    } else {
-        for (size_t i = 0; i < n; ++i) {
-            d[i] = r->cells[i].x0;
-            d[m + i] = r->cells[i].v0;
-            q[i] = r->cells[i].attractor;
-            q[m + i] = r->cells[i].period;
-        }
-        const void *cc[] = {d, d + m, q, q + m};
-        fixed_table(&h, "/cells", cells, 4, n, cc);
-        for (size_t a = 0; a < na; ++a) {
-            const sd_basins_attractor *t = &r->attractors[a];
-            q[a] = (long long)(a + 1);
-            q[m + a] = t->period;
-            d[a] = t->tle;
-            for (int k = 0; k < 4; ++k) d[(1 + k) * m + a] = t->box[k];
-            c[a] = (signed char)t->chaotic;
-            u[a] = t->cells;
-            u[m + a] = t->first_cell;
-            u[2 * m + a] = t->point_first;
-            u[3 * m + a] = t->point_count;
-        }
-        const void *ac[] = {q, q + m, d, c, u, u + m, u + 2 * m, u + 3 * m, d + m, d + 2 * m, d + 3 * m, d + 4 * m};
-        fixed_table(&h, "/attractors", atts, 12, na, ac);
-        size_t k = 0;
-        for (size_t a = 0; a < na; ++a) {
-            const sd_basins_attractor *t = &r->attractors[a];
-            for (size_t j = 0; j < t->point_count && k < np; ++j, ++k) {
-                q[k] = (long long)(a + 1);
-                q[m + k] = t->period;
-                d[k] = r->points[2 * (t->point_first + j)];
-                d[m + k] = r->points[2 * (t->point_first + j) + 1];
-            }
-        }
-        const void *pc[] = {q, q + m, d, d + m};
-        fixed_table(&h, "/points", pts, 4, np, pc);
-    }
-    free(d);
-    free(q);
-    free(u);
-    free(c);
+    basins_ctx x = {r, malloc((np ? np : 1) * sizeof(point_ref))};
+    if (!x.pt) h.failed = 1;
+    for (size_t a = 0, k = 0; x.pt && a < na; ++a)
+        for (size_t j = 0; j < r->attractors[a].point_count; ++j, ++k)
+            x.pt[k] = (point_ref){a, r->attractors[a].point_first + j};
+    fixed_table(&h, "/cells", cells, 4, r->ncells, fill_cell, &x);
+    fixed_table(&h, "/attractors", atts, 12, na, fill_attractor, &x);
+    fixed_table(&h, "/points", pts, 4, np, fill_attractor_point, &x);
+    free(x.pt);
     return h5_close(&h, !h.failed, err, errlen);
 }
 
-/* ----- branch.h5 (spurdyn/branch_output.h) ------------------------------------------------------ */
+/* ----- branch.h5 and curves.h5 (spurdyn/branch_output.h, spurdyn/curve_output.h) ---------------- */
 
-int sd_h5_write_branch(const char *dir, const sd_continuation_result *r, const char *key, const char *args,
-                       const char *config_text, char *err, size_t errlen)
+/* The multiplier columns mu1_re, mu1_im, .. of a dim-dimensional orbit. */
+static size_t mu_specs(colspec *spec, char (*names)[16], size_t dim)
 {
-    h5file h;
-    err[0] = '\0';
-    if (h5_open(&h, dir, "branch.h5", err, errlen)) return 1;
-    const char *ku = sd_schema_unit(key);
-    root_attrs(&h, "continue", config_text ? config_text : "", r->status == 0, r->status == 0 ? "ok" : r->fault);
-    attr_string(&h, h.file, "param", key);
-    attr_string(&h, h.file, "param_unit", ku);
-    attr_string(&h, h.file, "continue_args", args ? args : "");
-    attr_string(&h, h.file, "fault", r->fault);
-    /* /branch: the multipliers as mu_re_i, mu_im_i for every state dimension. */
-    size_t n = r->npoints, dim = n ? r->points[0].orbit.dim : 2;
-    enum { NREAL = 8 };
-    colspec spec[NREAL + 4 + 2 * SD_ORBIT_MAX_DIM];
-    char names[2 * SD_ORBIT_MAX_DIM][16];
     size_t nc = 0;
-    spec[nc++] = (colspec){"branch", "", "branch index (0: the starting branch)", COL_I64, -1};
-    spec[nc++] = (colspec){"value", ku, "value of the continued key", COL_F64, -1};
-    spec[nc++] = (colspec){"period", "forcing periods", "period n of the orbit (of the map P^n)", COL_I64, -1};
-    spec[nc++] = (colspec){"x", "dimensionless", "section point, first coordinate (phase 0)", COL_F64, -1};
-    spec[nc++] = (colspec){"v", "dimensionless", "section point, second coordinate", COL_F64, -1};
-    spec[nc++] = (colspec){"stable", "", "1: every Floquet multiplier inside the unit circle", COL_I8, -1};
-    spec[nc++] = (colspec){"mu_max_abs", "1", "largest multiplier modulus", COL_F64, -1};
-    spec[nc++] = (colspec){"x_min", "dimensionless", "minimum of x along the orbit", COL_F64, -1};
-    spec[nc++] = (colspec){"x_max", "dimensionless", "maximum of x along the orbit", COL_F64, -1};
-    spec[nc++] = (colspec){"events", "per orbit", "events along the orbit", COL_I64, -1};
-    spec[nc++] = (colspec){"approach", "guard units", "grazing test: closest approach of an unfired guard", COL_F64, -1};
-    spec[nc++] = (colspec){"residual", "dimensionless", "|P^n(u) - u| at the solution", COL_F64, -1};
     for (size_t i = 0; i < dim && i < SD_ORBIT_MAX_DIM; ++i) {
         snprintf(names[2 * i], sizeof names[0], "mu%zu_re", i + 1);
         snprintf(names[2 * i + 1], sizeof names[0], "mu%zu_im", i + 1);
         spec[nc++] = (colspec){names[2 * i], "1", "Floquet multiplier (by modulus), real part", COL_F64, -1};
         spec[nc++] = (colspec){names[2 * i + 1], "1", "Floquet multiplier (by modulus), imaginary part", COL_F64, -1};
     }
-    size_t m = n ? n : 1, nd = 8 + 2 * dim;
-    double *d = malloc(nd * m * sizeof *d);
-    long long *iv = malloc(3 * m * sizeof *iv);
-    signed char *st = malloc(m);
-    if (!d || !iv || !st) {
-        h.failed = 1;
-    } else {
-        for (size_t i = 0; i < n; ++i) {
-            const sd_orbit *o = &r->points[i].orbit;
-            iv[i] = r->points[i].branch, iv[m + i] = o->period, iv[2 * m + i] = (long long)o->nevents;
-            d[i] = o->p, d[m + i] = o->u[0], d[2 * m + i] = o->dim > 1 ? o->u[1] : NAN;
-            d[3 * m + i] = o->mu_max_abs, d[4 * m + i] = o->coord_min, d[5 * m + i] = o->coord_max;
-            d[6 * m + i] = isfinite(o->approach) ? o->approach : NAN, d[7 * m + i] = o->residual;
-            for (size_t j = 0; j < dim; ++j) d[(8 + 2 * j) * m + i] = o->mu_re[j], d[(9 + 2 * j) * m + i] = o->mu_im[j];
-            st[i] = (signed char)o->stable;
-        }
-        const void *cols[12 + 2 * SD_ORBIT_MAX_DIM] = {iv, d, iv + m, d + m, d + 2 * m, st, d + 3 * m, d + 4 * m,
-                                                       d + 5 * m, iv + 2 * m, d + 6 * m, d + 7 * m};
-        for (size_t j = 0; j < 2 * dim; ++j) cols[12 + j] = d + (8 + j) * m;
-        fixed_table(&h, "/branch", spec, nc, n, cols);
-    }
-    free(d);
-    free(iv);
-    free(st);
-    /* /bifurcations */
+    return nc;
+}
+
+static void mu_values(const sd_orbit *o, size_t dim, double *d)
+{
+    for (size_t j = 0; j < dim; ++j) d[2 * j] = o->mu_re[j], d[2 * j + 1] = o->mu_im[j];
+}
+
+/* The second coordinate of an orbit's section point (NaN in one dimension). */
+static double second_coord(const sd_orbit *o) { return o->dim > 1 ? o->u[1] : NAN; }
+
+typedef struct {
+    const void *r;   /* sd_continuation_result or sd_curve_result */
+    size_t dim;
+} orbit_ctx;
+
+static void fill_branch_point(const void *ctx, size_t i, double *d, long long *iv)
+{
+    const orbit_ctx *x = ctx;
+    const sd_continuation_result *r = x->r;
+    const sd_orbit *o = &r->points[i].orbit;
+    iv[0] = r->points[i].branch, iv[2] = o->period, iv[5] = o->stable, iv[9] = (long long)o->nevents;
+    d[1] = o->p, d[3] = o->u[0], d[4] = second_coord(o), d[6] = o->mu_max_abs, d[7] = o->coord_min;
+    d[8] = o->coord_max, d[10] = isfinite(o->approach) ? o->approach : NAN, d[11] = o->residual;
+    mu_values(o, x->dim, d + 12);
+}
+
+static void fill_bifurcation(const void *ctx, size_t i, double *d, long long *iv)
+{
+    const sd_bifurcation *b = &((const sd_continuation_result *)((const orbit_ctx *)ctx)->r)->bifs[i];
+    iv[0] = b->type, iv[2] = b->orbit.period, iv[7] = b->branch, iv[9] = b->child;
+    d[1] = b->orbit.p, d[3] = b->orbit.u[0], d[4] = b->orbit.u[1];
+    d[5] = b->mu_re, d[6] = b->mu_im, d[8] = b->bracket;
+}
+
+int sd_h5_write_branch(const char *dir, const sd_continuation_result *r, const char *key, const char *args,
+                       const char *config_text, char *err, size_t errlen)
+{
+    h5file h;
+    if (h5_open(&h, dir, "branch.h5", err, errlen)) return 1;
+    const char *ku = sd_schema_unit(key);
+    root_attrs(&h, "continue", config_text ? config_text : "", r->status == 0, r->fault);
+    const char *kv[] = {"param", key, "param_unit", ku, "continue_args", args ? args : "", "fault", r->fault};
+    attr_strings(&h, kv, sizeof kv / sizeof kv[0]);
+    /* /branch: the multipliers as mu_re_i, mu_im_i for every state dimension. */
+    size_t dim = r->npoints ? r->points[0].orbit.dim : 2;
+    colspec spec[12 + 2 * SD_ORBIT_MAX_DIM] = {
+        {"branch", "", "branch index (0: the starting branch)", COL_I64, -1},
+        {"value", ku, "value of the continued key", COL_F64, -1},
+        {"period", "forcing periods", "period n of the orbit (of the map P^n)", COL_I64, -1},
+        {"x", "dimensionless", "section point, first coordinate (phase 0)", COL_F64, -1},
+        {"v", "dimensionless", "section point, second coordinate", COL_F64, -1},
+        {"stable", "", "1: every Floquet multiplier inside the unit circle", COL_I8, -1},
+        {"mu_max_abs", "1", "largest multiplier modulus", COL_F64, -1},
+        {"x_min", "dimensionless", "minimum of x along the orbit", COL_F64, -1},
+        {"x_max", "dimensionless", "maximum of x along the orbit", COL_F64, -1},
+        {"events", "per orbit", "events along the orbit", COL_I64, -1},
+        {"approach", "guard units", "grazing test: closest approach of an unfired guard", COL_F64, -1},
+        {"residual", "dimensionless", "|P^n(u) - u| at the solution", COL_F64, -1},
+    };
+    char names[2 * SD_ORBIT_MAX_DIM][16];
+    size_t nc = 12 + mu_specs(spec + 12, names, dim);
+    orbit_ctx x = {r, dim};
+    fixed_table(&h, "/branch", spec, nc, r->npoints, fill_branch_point, &x);
     hid_t type_t = enum_type(sd_bifurcation_name, 0, SD_BIF_TYPE_COUNT);
     const colspec bs[] = {
         {"type", "", "fold, period-doubling, neimark-sacker, grazing or event-change", COL_I8, type_t},
@@ -958,51 +952,44 @@ int sd_h5_write_branch(const char *dir, const sd_continuation_result *r, const c
         {"bracket", ku, "width of the final bracket", COL_F64, -1},
         {"child", "", "branch started here (-1: none)", COL_I64, -1},
     };
-    size_t nb = r->nbifs, mb = nb ? nb : 1;
-    double *bd = malloc(6 * mb * sizeof *bd);
-    long long *bi = malloc(3 * mb * sizeof *bi);
-    signed char *bt = malloc(mb);
-    if (!bd || !bi || !bt) {
-        h.failed = 1;
-    } else {
-        for (size_t i = 0; i < nb; ++i) {
-            const sd_bifurcation *b = &r->bifs[i];
-            bt[i] = (signed char)b->type;
-            bd[i] = b->orbit.p, bd[mb + i] = b->orbit.u[0], bd[2 * mb + i] = b->orbit.u[1];
-            bd[3 * mb + i] = b->mu_re, bd[4 * mb + i] = b->mu_im, bd[5 * mb + i] = b->bracket;
-            bi[i] = b->orbit.period, bi[mb + i] = b->branch, bi[2 * mb + i] = b->child;
-        }
-        const void *cols[] = {bt, bd, bi, bd + mb, bd + 2 * mb, bd + 3 * mb, bd + 4 * mb, bi + mb, bd + 5 * mb,
-                              bi + 2 * mb};
-        fixed_table(&h, "/bifurcations", bs, sizeof bs / sizeof bs[0], nb, cols);
-    }
-    free(bd);
-    free(bi);
-    free(bt);
+    fixed_table(&h, "/bifurcations", bs, sizeof bs / sizeof bs[0], r->nbifs, fill_bifurcation, &x);
     H5Tclose(type_t);
     return h5_close(&h, !h.failed, err, errlen);
 }
 
-/* ----- two-parameter curves (spurdyn/curve_output.h) ------------------------------- */
+static void fill_curve_point(const void *ctx, size_t i, double *d, long long *iv)
+{
+    const orbit_ctx *x = ctx;
+    const sd_curve_point *q = &((const sd_curve_result *)x->r)->points[i];
+    const sd_orbit *o = &q->orbit;
+    const double dv[] = {0, 0, q->p, q->p2, 0, o->u[0], second_coord(o), q->mu_re, q->mu_im, o->mu_max_abs, 0,
+                         q->test, 0, q->t_graze, 0, o->coord_min, o->coord_max, o->residual};
+    memcpy(d, dv, sizeof dv);
+    iv[0] = q->curve, iv[1] = q->type, iv[4] = o->period, iv[10] = o->stable, iv[12] = q->guard;
+    iv[14] = (long long)o->nevents;
+    mu_values(o, x->dim, d + 18);
+}
+
+static void fill_codim2(const void *ctx, size_t i, double *d, long long *iv)
+{
+    const sd_codim2_point *s = &((const sd_curve_result *)((const orbit_ctx *)ctx)->r)->special[i];
+    iv[0] = s->type, iv[1] = s->at.curve, iv[4] = s->at.orbit.period;
+    d[2] = s->at.p, d[3] = s->at.p2, d[5] = s->at.orbit.u[0], d[6] = second_coord(&s->at.orbit), d[7] = s->bracket;
+}
 
 int sd_h5_write_curves(const char *dir, const sd_curve_result *r, const char *key, const char *key2, const char *args,
                        const char *config_text, char *err, size_t errlen)
 {
     h5file h;
-    err[0] = '\0';
     if (h5_open(&h, dir, "curves.h5", err, errlen)) return 1;
     const char *ku = sd_schema_unit(key), *ku2 = sd_schema_unit(key2);
-    root_attrs(&h, "continue2", config_text ? config_text : "", r->status == 0, r->status == 0 ? "ok" : r->fault);
-    attr_string(&h, h.file, "param", key);
-    attr_string(&h, h.file, "param_unit", ku);
-    attr_string(&h, h.file, "param2", key2);
-    attr_string(&h, h.file, "param2_unit", ku2);
-    attr_string(&h, h.file, "continue2_args", args ? args : "");
-    attr_string(&h, h.file, "fault", r->fault);
-    size_t n = r->npoints, dim = n ? r->points[0].orbit.dim : 2;
-    enum { NF = 12, NI = 4 };
+    root_attrs(&h, "continue2", config_text ? config_text : "", r->status == 0, r->fault);
+    const char *kv[] = {"param", key, "param_unit", ku, "param2", key2, "param2_unit", ku2,
+                        "continue2_args", args ? args : "", "fault", r->fault};
+    attr_strings(&h, kv, sizeof kv / sizeof kv[0]);
+    size_t dim = r->npoints ? r->points[0].orbit.dim : 2;
     hid_t type_t = enum_type(sd_bifurcation_name, 0, SD_BIF_TYPE_COUNT);
-    colspec spec[NF + NI + 2 + 2 * SD_ORBIT_MAX_DIM] = {
+    colspec spec[18 + 2 * SD_ORBIT_MAX_DIM] = {
         {"curve", "", "curve index", COL_I64, -1},
         {"type", "", "fold, period-doubling or grazing", COL_I8, type_t},
         {"value", ku, "value of the first key", COL_F64, -1},
@@ -1022,43 +1009,11 @@ int sd_h5_write_curves(const char *dir, const sd_curve_result *r, const char *ke
         {"x_max", "dimensionless", "maximum of x along the orbit", COL_F64, -1},
         {"residual", "dimensionless", "|P^n(u) - u| at the point", COL_F64, -1},
     };
-    size_t nc = 18;
     char names[2 * SD_ORBIT_MAX_DIM][16];
-    for (size_t i = 0; i < dim && i < SD_ORBIT_MAX_DIM; ++i) {
-        snprintf(names[2 * i], sizeof names[0], "mu%zu_re", i + 1);
-        snprintf(names[2 * i + 1], sizeof names[0], "mu%zu_im", i + 1);
-        spec[nc++] = (colspec){names[2 * i], "1", "Floquet multiplier (by modulus), real part", COL_F64, -1};
-        spec[nc++] = (colspec){names[2 * i + 1], "1", "Floquet multiplier (by modulus), imaginary part", COL_F64, -1};
-    }
-    size_t m = n ? n : 1, nd = 13 + 2 * dim;
-    double *d = malloc(nd * m * sizeof *d);
-    long long *iv = malloc(4 * m * sizeof *iv);
-    signed char *c8 = malloc(2 * m);
-    if (!d || !iv || !c8) {
-        h.failed = 1;
-    } else {
-        for (size_t i = 0; i < n; ++i) {
-            const sd_curve_point *q = &r->points[i];
-            const sd_orbit *o = &q->orbit;
-            iv[i] = q->curve, iv[m + i] = o->period, iv[2 * m + i] = q->guard, iv[3 * m + i] = (long long)o->nevents;
-            c8[i] = (signed char)q->type, c8[m + i] = (signed char)o->stable;
-            double row[13] = {q->p, q->p2, o->u[0], o->dim > 1 ? o->u[1] : NAN, q->mu_re, q->mu_im, o->mu_max_abs,
-                              q->test, q->t_graze, o->coord_min, o->coord_max, o->residual, 0.0};
-            for (size_t j = 0; j < 12; ++j) d[j * m + i] = row[j];
-            for (size_t j = 0; j < dim; ++j) d[(13 + 2 * j) * m + i] = o->mu_re[j], d[(14 + 2 * j) * m + i] = o->mu_im[j];
-        }
-        const void *cols[18 + 2 * SD_ORBIT_MAX_DIM] = {iv,          c8,         d,          d + m,          iv + m,
-                                                       d + 2 * m,   d + 3 * m,  d + 4 * m,  d + 5 * m,      d + 6 * m,
-                                                       c8 + m,      d + 7 * m,  iv + 2 * m, d + 8 * m,      iv + 3 * m,
-                                                       d + 9 * m,   d + 10 * m, d + 11 * m};
-        for (size_t j = 0; j < 2 * dim; ++j) cols[18 + j] = d + (13 + j) * m;
-        fixed_table(&h, "/curves", spec, nc, n, cols);
-    }
-    free(d);
-    free(iv);
-    free(c8);
+    size_t nc = 18 + mu_specs(spec + 18, names, dim);
+    orbit_ctx x = {r, dim};
+    fixed_table(&h, "/curves", spec, nc, r->npoints, fill_curve_point, &x);
     H5Tclose(type_t);
-    /* /codim2 */
     hid_t c2_t = enum_type(sd_codim2_name, 0, SD_CODIM2_TYPE_COUNT);
     const colspec cs[] = {
         {"type", "", "cusp, fold-flip, resonance-1:1, resonance-1:2, fold-grazing, flip-grazing, degenerate-grazing, "
@@ -1071,26 +1026,7 @@ int sd_h5_write_curves(const char *dir, const sd_curve_result *r, const char *ke
         {"v", "dimensionless", "section point, second coordinate", COL_F64, -1},
         {"bracket", "arclength", "width of the final bracket in arclength", COL_F64, -1},
     };
-    size_t ns = r->nspecial, ms = ns ? ns : 1;
-    double *sd = malloc(5 * ms * sizeof *sd);
-    long long *si = malloc(2 * ms * sizeof *si);
-    signed char *st = malloc(ms);
-    if (!sd || !si || !st) {
-        h.failed = 1;
-    } else {
-        for (size_t i = 0; i < ns; ++i) {
-            const sd_codim2_point *s = &r->special[i];
-            st[i] = (signed char)s->type;
-            si[i] = s->at.curve, si[ms + i] = s->at.orbit.period;
-            sd[i] = s->at.p, sd[ms + i] = s->at.p2, sd[2 * ms + i] = s->at.orbit.u[0];
-            sd[3 * ms + i] = s->at.orbit.dim > 1 ? s->at.orbit.u[1] : NAN, sd[4 * ms + i] = s->bracket;
-        }
-        const void *cols[] = {st, si, sd, sd + ms, si + ms, sd + 2 * ms, sd + 3 * ms, sd + 4 * ms};
-        fixed_table(&h, "/codim2", cs, sizeof cs / sizeof cs[0], ns, cols);
-    }
-    free(sd);
-    free(si);
-    free(st);
+    fixed_table(&h, "/codim2", cs, sizeof cs / sizeof cs[0], r->nspecial, fill_codim2, &x);
     H5Tclose(c2_t);
     return h5_close(&h, !h.failed, err, errlen);
 }
@@ -1136,45 +1072,13 @@ static size_t family_stat_specs(const sd_family *f, const sd_family_run_options 
     return nc;
 }
 
-/* Column j of the shared stats of q as a double (kind F64) or integer. */
+/* The shared stats of q (family_stat_specs' columns) into d, iv. */
 static void family_stat_values(const sd_family_steady_result *q, size_t nextra, double *d, long long *iv)
 {
     const double dv[] = {0, q->tle, q->tle_error, 0, q->coord_min, q->coord_max, q->guard_min};
-    for (size_t j = 0; j < 7; ++j) d[j] = dv[j], iv[j] = 0;
+    memcpy(d, dv, sizeof dv);
     iv[0] = q->period, iv[3] = q->motion;
-    for (size_t j = 0; j < nextra; ++j) d[7 + j] = q->extra[j], iv[7 + j] = 0;
-}
-
-/* A fixed table of n rows filled row by row through fill(ctx, i, d, iv). */
-static void rowwise_table(h5file *h, const char *group, const colspec *spec, size_t nc, size_t n,
-                          void (*fill)(const void *ctx, size_t i, double *d, long long *iv), const void *ctx)
-{
-    size_t m = n ? n : 1;
-    double *d = malloc(nc * m * sizeof *d), row_d[TABLE_MAX_COLS];
-    long long *q = malloc(nc * m * sizeof *q), row_i[TABLE_MAX_COLS];
-    signed char *c = malloc(nc * m);
-    unsigned long long *u = malloc(nc * m * sizeof *u);
-    if (!d || !q || !c || !u) {
-        h->failed = 1;
-    } else {
-        for (size_t i = 0; i < n; ++i) {
-            fill(ctx, i, row_d, row_i);
-            for (size_t j = 0; j < nc; ++j) {
-                d[j * m + i] = row_d[j], q[j * m + i] = row_i[j];
-                c[j * m + i] = (signed char)row_i[j], u[j * m + i] = (unsigned long long)row_i[j];
-            }
-        }
-        const void *cols[TABLE_MAX_COLS];
-        for (size_t j = 0; j < nc; ++j)
-            cols[j] = spec[j].kind == COL_F64 ? (const void *)(d + j * m)
-                    : spec[j].kind == COL_I8  ? (const void *)(c + j * m)
-                    : spec[j].kind == COL_U64 ? (const void *)(u + j * m) : (const void *)(q + j * m);
-        fixed_table(h, group, spec, nc, n, cols);
-    }
-    free(d);
-    free(q);
-    free(c);
-    free(u);
+    for (size_t j = 0; j < nextra; ++j) d[7 + j] = q->extra[j];
 }
 
 typedef struct {
@@ -1182,26 +1086,24 @@ typedef struct {
     size_t nextra, dim, *row_of; /* row_of: the row of each Poincaré point */
 } family_sweep_ctx;
 
-static void fill_sweep_row(const void *ctx, size_t i, double *d, long long *iv)
+static void fill_family_row(const void *ctx, size_t i, double *d, long long *iv)
 {
     const family_sweep_ctx *x = ctx;
     const sd_family_row *w = &x->r->rows[i];
-    d[0] = w->value, iv[0] = 0, iv[1] = w->direction, iv[2] = 0, iv[3] = (long long)w->family;
-    d[1] = d[2] = d[3] = 0;
+    d[0] = w->value, iv[1] = w->direction, iv[3] = (long long)w->family;
     family_stat_values(&w->r, x->nextra, d + 4, iv + 4);
     size_t k = 4 + 7 + x->nextra;
-    for (size_t j = 0; j < x->dim; ++j, ++k) d[k] = x->r->end[i * x->dim + j], iv[k] = 0;
-    d[k] = d[k + 1] = 0;
+    for (size_t j = 0; j < x->dim; ++j, ++k) d[k] = x->r->end[i * x->dim + j];
     iv[k] = (long long)w->poincare_first, iv[k + 1] = (long long)w->poincare_count;
 }
 
-static void fill_bifurcation_row(const void *ctx, size_t p, double *d, long long *iv)
+static void fill_family_point(const void *ctx, size_t p, double *d, long long *iv)
 {
     const family_sweep_ctx *x = ctx;
     size_t i = x->row_of[p];
     const sd_family_row *w = &x->r->rows[i];
-    d[0] = w->value, iv[0] = 0, iv[1] = w->direction, iv[2] = 0, iv[3] = (long long)w->family, iv[4] = (long long)i;
-    for (size_t j = 0; j < x->dim; ++j) d[5 + j] = x->r->poincare[p * x->dim + j], iv[5 + j] = 0;
+    d[0] = w->value, iv[1] = w->direction, iv[3] = (long long)w->family, iv[4] = (long long)i;
+    for (size_t j = 0; j < x->dim; ++j) d[5 + j] = x->r->poincare[p * x->dim + j];
 }
 
 int sd_h5_write_family_sweep(const sd_family *f, const sd_family_sweep_options *o, const sd_family_output_options *w,
@@ -1209,15 +1111,13 @@ int sd_h5_write_family_sweep(const sd_family *f, const sd_family_sweep_options *
                              size_t errlen)
 {
     h5file h;
-    err[0] = '\0';
     if (h5_open(&h, w->dir, "sweep.h5", err, errlen)) return 1;
     char pn[64], tle_unit[96], names[2 + SD_FAMILY_MAX_EXTRA + SD_FAMILY_MAX_DIM][80];
     const char *vu = unit_of(w->param_units, o->param.index);
-    base_attrs(&h, w->command ? w->command : "family", identity, r->status == 0, r->status == 0 ? "ok" : r->fault);
-    attr_string(&h, h.file, "param", sd_family_output_param_name(f, o->param.index, pn, sizeof pn));
-    attr_string(&h, h.file, "param_unit", vu);
-    attr_string(&h, h.file, "sweep_args", args);
-    attr_string(&h, h.file, "fault", r->fault);
+    base_attrs(&h, w->command ? w->command : "family", identity, r->status == 0, r->fault);
+    const char *kv[] = {"param", sd_family_output_param_name(f, o->param.index, pn, sizeof pn), "param_unit", vu,
+                        "sweep_args", args, "fault", r->fault};
+    attr_strings(&h, kv, sizeof kv / sizeof kv[0]);
     hid_t dir_t = enum_type(family_direction_label, SD_FAMILY_UP, 2);
     hid_t mot_t = enum_type(motion_label, SD_MOTION_UNRESOLVED, 4);
     colspec spec[TABLE_MAX_COLS];
@@ -1239,7 +1139,7 @@ int sd_h5_write_family_sweep(const sd_family *f, const sd_family_sweep_options *
     spec[nc++] = (colspec){"poincare_count", "", "number of the row's points in /bifurcation", COL_U64, -1};
     family_sweep_ctx x = {r, f->nextra, dim, malloc((r->npoincare ? r->npoincare : 1) * sizeof(size_t))};
     if (!x.row_of) h.failed = 1;
-    rowwise_table(&h, "/rows", spec, nc, r->nrows, fill_sweep_row, &x);
+    fixed_table(&h, "/rows", spec, nc, r->nrows, fill_family_row, &x);
     /* /bifurcation: the rows of bifurcation.csv, in its order */
     colspec pts[5 + SD_FAMILY_MAX_DIM];
     char pnames[SD_FAMILY_MAX_DIM][64];
@@ -1254,7 +1154,7 @@ int sd_h5_write_family_sweep(const sd_family *f, const sd_family_sweep_options *
     for (size_t i = 0; x.row_of && i < r->nrows; ++i)
         for (size_t p = 0; p < r->rows[i].poincare_count && r->rows[i].poincare_first + p < r->npoincare; ++p)
             x.row_of[np++] = i;
-    if (!h.failed) rowwise_table(&h, "/bifurcation", pts, 5 + dim, np, fill_bifurcation_row, &x);
+    if (!h.failed) fixed_table(&h, "/bifurcation", pts, 5 + dim, np, fill_family_point, &x);
     free(x.row_of);
     H5Tclose(dir_t);
     H5Tclose(mot_t);
@@ -1266,11 +1166,11 @@ typedef struct {
     size_t nextra;
 } family_map_ctx;
 
-static void fill_map_row(const void *ctx, size_t i, double *d, long long *iv)
+static void fill_family_map_row(const void *ctx, size_t i, double *d, long long *iv)
 {
     const family_map_ctx *x = ctx;
     const sd_family_map_point *p = &x->r->points[i];
-    d[0] = p->x_value, d[1] = p->y_value, iv[0] = iv[1] = 0;
+    d[0] = p->x_value, d[1] = p->y_value;
     family_stat_values(&p->r, x->nextra, d + 2, iv + 2);
 }
 
@@ -1279,21 +1179,14 @@ int sd_h5_write_family_map(const sd_family *f, const sd_family_map_options *o, c
                            size_t errlen)
 {
     h5file h;
-    err[0] = '\0';
     if (h5_open(&h, w->dir, "map.h5", err, errlen)) return 1;
     char xn[64], yn[64], tle_unit[96], names[2 + SD_FAMILY_MAX_EXTRA][80];
     const char *xu = unit_of(w->param_units, o->x.index), *yu = unit_of(w->param_units, o->y.index);
     int complete = r->status == 0 && r->npoints == r->total;
-    base_attrs(&h, w->command ? w->command : "family", identity, complete, complete ? "ok" : r->fault);
-    attr_string(&h, h.file, "x_key", sd_family_output_param_name(f, o->x.index, xn, sizeof xn));
-    attr_string(&h, h.file, "y_key", sd_family_output_param_name(f, o->y.index, yn, sizeof yn));
-    attr_string(&h, h.file, "x_unit", xu);
-    attr_string(&h, h.file, "y_unit", yu);
-    attr_string(&h, h.file, "map_args", args);
-    attr_string(&h, h.file, "fault", r->fault);
-    attr_long(&h, h.file, "nx", (long long)r->nx);
-    attr_long(&h, h.file, "ny", (long long)r->ny);
-    attr_long(&h, h.file, "total", (long long)r->total);
+    base_attrs(&h, w->command ? w->command : "family", identity, complete, r->fault);
+    map_attrs(&h, sd_family_output_param_name(f, o->x.index, xn, sizeof xn),
+              sd_family_output_param_name(f, o->y.index, yn, sizeof yn), xu, yu, args, r->fault, r->nx, r->ny,
+              r->total);
     hid_t mot_t = enum_type(motion_label, SD_MOTION_UNRESOLVED, 4);
     colspec spec[TABLE_MAX_COLS];
     size_t nc = 0;
@@ -1301,7 +1194,7 @@ int sd_h5_write_family_map(const sd_family *f, const sd_family_map_options *o, c
     spec[nc++] = (colspec){"y_value", yu, "value of the y parameter (slow index)", COL_F64, -1};
     nc += family_stat_specs(f, &o->run, w, mot_t, spec + nc, names, tle_unit, sizeof tle_unit);
     family_map_ctx x = {r, f->nextra};
-    rowwise_table(&h, "/rows", spec, nc, r->npoints, fill_map_row, &x);
+    fixed_table(&h, "/rows", spec, nc, r->npoints, fill_family_map_row, &x);
     H5Tclose(mot_t);
     return h5_close(&h, !h.failed, err, errlen);
 }
