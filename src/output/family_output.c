@@ -4,7 +4,6 @@
  * rows and points and their reading back, the writers. */
 #include "spurdyn/family_output.h"
 
-#define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -88,11 +87,6 @@ static int open_checkpoint(const sd_family_output_options *w, const char *kind, 
 }
 
 typedef struct {
-    char *s;
-    size_t n;
-} id_text;
-
-typedef struct {
     sd_checkpoint *ck;
     const sd_family *f;
     const sd_family_output_options *w;
@@ -134,15 +128,38 @@ static void unpack_result(const double *d, size_t nextra, sd_family_steady_resul
     memcpy(q->extra, d + 5, nextra * sizeof *d);
 }
 
-static int commit_or(sd_outfile *o, int ok, char *err, size_t errlen)
+/* The checkpoint identity of a run: the command's head line, its base
+ * parameters and start (variants >= 0: their number), then put_run. NULL
+ * when memory runs out. */
+static char *identity_text(const char *head, const double *base, const double *y0, long variants,
+                           const sd_family *f, const sd_family_run_options *run, const sd_family_output_options *w)
 {
-    if (!o) return SD_FAMILY_ERR_IO;
-    if (!ok) {
-        sd_outfile_abort(o);
-        snprintf(err, errlen, "out of memory");
-        return SD_FAMILY_ERR_NOMEM;
+    char *id = NULL;
+    size_t n;
+    FILE *t = open_memstream(&id, &n);
+    if (!t) return NULL;
+    fprintf(t, "%s\n", head);
+    put_vector(t, "base", base, f->nparams);
+    put_vector(t, "y0", y0, f->dim);
+    if (variants >= 0) fprintf(t, "variants: %ld\n", variants);
+    put_run(t, f, run, w);
+    if (!fclose(t)) return id;
+    free(id);
+    return NULL;
+}
+
+/* rc of a finished sweep_run / map_run through the hooks, with err for a
+ * failed checkpoint write or a stop (what: "values" or "points"). */
+static int run_outcome(const hooks *h, int rc, const char *what, const char *dir, char *err, size_t errlen)
+{
+    if (h->failed) {
+        snprintf(err, errlen, "%s", h->err);
+        return SD_FAMILY_ERR_IO;
     }
-    return sd_outfile_commit(o, err, errlen) ? SD_FAMILY_ERR_IO : 0;
+    if (rc == SD_FAMILY_STOPPED)
+        snprintf(err, errlen, "stopped: the finished %s are in %s/%s (resume to complete the run)", what, dir,
+                 SD_CHECKPOINT_NAME);
+    return rc;
 }
 
 /* Closes the checkpoint; once the files are committed (rc OK or FAULT) it
@@ -301,8 +318,7 @@ static int write_sweep(const sd_family *f, const sd_family_sweep_options *o, con
             }
         }
         if (r->status) fprintf(s, "# INCOMPLETE: %s\n", r->fault);
-        int rc = commit_or(of, 1, err, errlen);
-        if (rc) return rc;
+        if (sd_outfile_commit(of, err, errlen)) return SD_FAMILY_ERR_IO;
     }
     return 0;
 }
@@ -313,20 +329,14 @@ int sd_family_sweep_files(const sd_family *f, const sd_family_sweep_options *o, 
     *out = NULL;
     int rc = sd_family_sweep_check(f, o, err, errlen);
     if (rc) return rc;
-    char args[400];
+    char args[400], head[420];
     sweep_args(f, o, args, sizeof args);
-    id_text id = {0};
-    FILE *t = open_memstream(&id.s, &id.n);
-    if (!t) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
-    fprintf(t, "sweep: %s\n", args);
-    put_vector(t, "base", o->base, f->nparams);
-    put_vector(t, "y0", o->y0, f->dim);
-    fprintf(t, "variants: %zu\n", o->nvariants);
-    put_run(t, f, &o->run, w);
-    if (fclose(t)) return free(id.s), snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
+    snprintf(head, sizeof head, "sweep: %s", args);
+    char *id = identity_text(head, o->base, o->y0, (long)o->nvariants, f, &o->run, w);
+    if (!id) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
     hooks h = {.f = f, .w = w};
     sd_family_sweep_result *resume = NULL;
-    if ((rc = open_checkpoint(w, "family-sweep", id.s, &h.ck, err, errlen)) == 0 &&
+    if ((rc = open_checkpoint(w, "family-sweep", id, &h.ck, err, errlen)) == 0 &&
         (rc = load_rows(h.ck, f, &resume)) != 0)
         snprintf(err, errlen, "out of memory");
     sd_family_sweep_result *r = NULL;
@@ -336,26 +346,19 @@ int sd_family_sweep_files(const sd_family *f, const sd_family_sweep_options *o, 
         so.on_value = put_row;
         so.should_stop = stop_hook;
         so.hook_ctx = &h;
-        rc = sd_family_sweep_run(f, &so, &r, err, errlen);
-        if (h.failed) {
-            rc = SD_FAMILY_ERR_IO;
-            snprintf(err, errlen, "%s", h.err);
-        } else if (rc == SD_FAMILY_STOPPED) {
-            snprintf(err, errlen, "stopped: the finished values are in %s/%s (resume to complete the run)", w->dir,
-                     SD_CHECKPOINT_NAME);
-        }
+        rc = run_outcome(&h, sd_family_sweep_run(f, &so, &r, err, errlen), "values", w->dir, err, errlen);
     }
     if (r && (rc == SD_FAMILY_OK || rc == SD_FAMILY_ERR_FAULT)) {
         char werr[512];
         int wrc = remove_stale(w, "sweep.h5", werr, sizeof werr);
-        if (!wrc) wrc = write_sweep(f, o, w, r, args, id.s, werr, sizeof werr);
-        if (!wrc && !w->no_h5 && sd_h5_write_family_sweep(f, o, w, r, args, id.s, werr, sizeof werr))
+        if (!wrc) wrc = write_sweep(f, o, w, r, args, id, werr, sizeof werr);
+        if (!wrc && !w->no_h5 && sd_h5_write_family_sweep(f, o, w, r, args, id, werr, sizeof werr))
             wrc = SD_FAMILY_ERR_IO;
         if (wrc) rc = wrc, snprintf(err, errlen, "%s", werr);
     }
     rc = finish(&h, w, rc, err, errlen);
     sd_family_sweep_result_free(resume);
-    free(id.s);
+    free(id);
     if (rc == SD_FAMILY_OK || rc == SD_FAMILY_ERR_FAULT) *out = r;
     else sd_family_sweep_result_free(r);
     return rc;
@@ -380,24 +383,19 @@ int sd_family_map_files(const sd_family *f, const sd_family_map_options *o, cons
     *out = NULL;
     int rc = sd_family_map_check(f, o, err, errlen);
     if (rc) return rc;
-    char args[400], xn[64], yn[64], b[4][40];
+    char args[400], xn[64], yn[64], b[4][40], head[420];
     snprintf(args, sizeof args, "--x %s:%s:%s:%ld --y %s:%s:%s:%ld%s", sd_family_output_param_name(f, o->x.index, xn, sizeof xn),
              sd_sweep_format(o->x.from, b[0], 40), sd_sweep_format(o->x.to, b[1], 40), o->x.points,
              sd_family_output_param_name(f, o->y.index, yn, sizeof yn), sd_sweep_format(o->y.from, b[2], 40),
              sd_sweep_format(o->y.to, b[3], 40), o->y.points, o->run.tle ? " --tle" : "");
-    id_text id = {0};
-    FILE *t = open_memstream(&id.s, &id.n);
-    if (!t) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
-    fprintf(t, "map: %s\n", args);
-    put_vector(t, "base", o->base, f->nparams);
-    put_vector(t, "y0", o->y0, f->dim);
-    put_run(t, f, &o->run, w);
-    if (fclose(t)) return free(id.s), snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
+    snprintf(head, sizeof head, "map: %s", args);
+    char *id = identity_text(head, o->base, o->y0, -1, f, &o->run, w);
+    if (!id) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
     size_t total = (size_t)o->x.points * (size_t)o->y.points;
     hooks h = {.f = f, .w = w};
     unsigned char *done = NULL;
     sd_family_map_point *pts = NULL;
-    if ((rc = open_checkpoint(w, "family-map", id.s, &h.ck, err, errlen)) == 0) {
+    if ((rc = open_checkpoint(w, "family-map", id, &h.ck, err, errlen)) == 0) {
         done = calloc(total, 1);
         pts = calloc(total, sizeof *pts);
         if (!done || !pts) rc = SD_FAMILY_ERR_NOMEM, snprintf(err, errlen, "out of memory");
@@ -423,14 +421,7 @@ int sd_family_map_files(const sd_family *f, const sd_family_map_options *o, cons
         mo.on_point = put_point;
         mo.should_stop = stop_hook;
         mo.hook_ctx = &h;
-        rc = sd_family_map_run(f, &mo, &r, err, errlen);
-        if (h.failed) {
-            rc = SD_FAMILY_ERR_IO;
-            snprintf(err, errlen, "%s", h.err);
-        } else if (rc == SD_FAMILY_STOPPED) {
-            snprintf(err, errlen, "stopped: the finished points are in %s/%s (resume to complete the run)", w->dir,
-                     SD_CHECKPOINT_NAME);
-        }
+        rc = run_outcome(&h, sd_family_map_run(f, &mo, &r, err, errlen), "points", w->dir, err, errlen);
     }
     if (r && (rc == SD_FAMILY_OK || rc == SD_FAMILY_ERR_FAULT)) {
         char line[600];
@@ -441,7 +432,7 @@ int sd_family_map_files(const sd_family *f, const sd_family_map_options *o, cons
         } else {
             FILE *s = sd_outfile_stream(of);
             snprintf(line, sizeof line, "%s map: %s", w->command ? w->command : "family", args);
-            sd_write_provenance(s, line, id.s);
+            sd_write_provenance(s, line, id);
             fprintf(s, "x_value,y_value,");
             put_stat_header(s, f, &o->run, w);
             fprintf(s, "\n");
@@ -453,8 +444,8 @@ int sd_family_map_files(const sd_family *f, const sd_family_map_options *o, cons
             }
             if (r->npoints < r->total) fprintf(s, "# INCOMPLETE: %s\n", r->fault);
             char werr[512];
-            int wrc = commit_or(of, 1, werr, sizeof werr);
-            if (!wrc && !w->no_h5 && sd_h5_write_family_map(f, o, w, r, args, id.s, werr, sizeof werr))
+            int wrc = sd_outfile_commit(of, werr, sizeof werr) ? SD_FAMILY_ERR_IO : 0;
+            if (!wrc && !w->no_h5 && sd_h5_write_family_map(f, o, w, r, args, id, werr, sizeof werr))
                 wrc = SD_FAMILY_ERR_IO;
             if (wrc) rc = wrc, snprintf(err, errlen, "%s", werr);
         }
@@ -462,7 +453,7 @@ int sd_family_map_files(const sd_family *f, const sd_family_map_options *o, cons
     rc = finish(&h, w, rc, err, errlen);
     free(done);
     free(pts);
-    free(id.s);
+    free(id);
     if (rc == SD_FAMILY_OK || rc == SD_FAMILY_ERR_FAULT) *out = r;
     else sd_family_map_result_free(r);
     return rc;

@@ -485,14 +485,12 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
         {"F_max_N", "N", "F_max times the row's k_mean D_c", COL_F64, -1},
         {"length_um", "um", "the row's D_c", COL_F64, -1},
     };
-    const colspec pts[] = {
-        {"value", vu, "value of the swept key", COL_F64, -1},
-        {"direction", "", "sweep direction (enum: up = 1, down = 2)", COL_I8, dir_t},
-        {"impact", "", "impact.enabled of the run (1: meshing impact on)", COL_I8, -1},
-        {"row", "", "index of the point's row in /rows", COL_U64, -1},
+    colspec pts[6] = {
+        [3] = {"row", "", "index of the point's row in /rows", COL_U64, -1},
         {"x", "dimensionless (units of D_c)", "x at the Poincare section Gamma_n", COL_F64, -1},
         {"v", "dimensionless", "v = dx/dtau at the Poincare section", COL_F64, -1},
     };
+    memcpy(pts, rows, 3 * sizeof *pts); /* value, direction, impact */
     size_t n = r->npoincare, k = 0;
     sweep_ctx x = {r, row_scales(config_text, param, NULL, r->nrows, r->rows, NULL),
                    malloc((n ? n : 1) * sizeof(point_ref))};
@@ -510,28 +508,6 @@ int sd_h5_write_sweep(const char *dir, const sd_sweep_result *r, const char *par
     return h5_close(&h, !h.failed, err, errlen);
 }
 /* ----- timeseries.h5 ------------------------------------------------------------------------- */
-
-/* Reads one line (any length) into *buf; -1 at EOF. */
-static long get_line(FILE *f, char **buf, size_t *cap)
-{
-    size_t n = 0;
-    int c;
-    while ((c = fgetc(f)) != EOF && c != '\n') {
-        if (n + 2 > *cap) {
-            size_t nc = *cap ? 2 * *cap : 512;
-            char *nb = realloc(*buf, nc);
-            if (!nb) return -1;
-            *buf = nb;
-            *cap = nc;
-        }
-        (*buf)[n++] = (char)c;
-    }
-    if (c == EOF && n == 0) return -1;
-    if (!*buf && !(*buf = malloc(*cap = 512))) return -1;
-    if (n && (*buf)[n - 1] == '\r') --n;
-    (*buf)[n] = '\0';
-    return (long)n;
-}
 
 typedef struct {
     const char *file, *header;
@@ -565,8 +541,11 @@ static int convert(h5file *h, const char *dir, const char *group, const csv_layo
     int rc = 0, seen_header = 0;
     double v[16];
     long long iv[16];
-    while (get_line(f, &line, &cap) >= 0) {
+    ssize_t len;
+    while ((len = getline(&line, &cap, f)) >= 0) {
         ++lineno;
+        if (len && line[len - 1] == '\n') line[--len] = '\0';
+        if (len && line[len - 1] == '\r') line[--len] = '\0';
         if (line[0] == '#') {
             if (!strncmp(line, "# INCOMPLETE: ", 14) && status && !status[0]) snprintf(status, statuslen, "%s", line + 14);
             continue;
@@ -629,22 +608,15 @@ static char *read_all(const char *path)
 {
     FILE *f = fopen(path, "rb");
     if (!f) return NULL;
-    size_t n = 0, cap = 8192;
-    char *b = malloc(cap);
-    size_t k;
-    while (b && (k = fread(b + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n < 2) {
-            char *nb = realloc(b, cap *= 2);
-            if (!nb) {
-                free(b);
-                b = NULL;
-            }
-            b = nb;
-        }
+    char *b = NULL;
+    size_t n;
+    FILE *m = open_memstream(&b, &n);
+    for (int c; m && (c = getc(f)) != EOF;) putc(c, m);
+    if (!m || fclose(m)) {
+        free(b);
+        b = NULL;
     }
     fclose(f);
-    if (b) b[n] = '\0';
     return b;
 }
 
