@@ -18,11 +18,16 @@
 /* the samples of the mesh cycle and of a revolution (per mesh cycle) */
 enum { CYCLE_POINTS = 1201, REV_PER_CYCLE = 240 };
 
-/* v with 17 digits, or an empty field when it is not finite */
-static void field(FILE *f, double v, int first)
+/* A CSV row of n values with 17 digits, empty fields where not finite,
+ * after a leading field lead (NULL: none). */
+static void row(FILE *f, const char *lead, const double *v, size_t n)
 {
-    if (!first) fputc(',', f);
-    if (isfinite(v)) fprintf(f, "%.17g", v);
+    if (lead) fputs(lead, f);
+    for (size_t i = 0; i < n; ++i) {
+        if (i || lead) fputc(',', f);
+        if (isfinite(v[i])) fprintf(f, "%.17g", v[i]);
+    }
+    fputc('\n', f);
 }
 
 static void write_scales(FILE *f, const sd_config *c, const sd_pair *p)
@@ -44,23 +49,14 @@ static void write_scales(FILE *f, const sd_config *c, const sd_pair *p)
           "eta_T_at_zero_load,eta_T_per_load,eta_T_critical,contact_ratio,k_mean_N_per_m,tca_load_N,"
           "revolution_cycles,revolution_k_mean_N_per_m\n",
           f);
-    field(f, sc->length, 1);
-    field(f, sc->force, 0);
-    field(f, sc->omega_n, 0);
-    field(f, op->backlash, 0);
-    field(f, op->omega, 0);
-    field(f, sd_scales_rpm_at_omega(sc, 1.0), 0);
-    field(f, sd_scales_mesh_frequency_hz(sc, op->omega), 0);
-    field(f, sd_scales_torque_at_load(sc, 1.0), 0);
-    field(f, e0, 0);
-    field(f, e1 - e0, 0);
-    field(f, eta ? sc->eta_T_critical : NAN, 0);
-    field(f, g->contact_ratio, 0);
-    field(f, sd_stiffness_mean(sd_pair_get_stiffness(p)), 0);
-    field(f, tca ? sd_tca_cycle_load(tca) : NAN, 0);
-    fprintf(f, ",%d", rev ? sd_revolution_cycles(rev) : 0);
-    field(f, rev ? sd_revolution_healthy_mean(rev) : NAN, 0);
-    fputc('\n', f);
+    /* revolution_cycles is an integer (0 without a faulty gear): %.17g prints it as %d */
+    const double v[] = {sc->length, sc->force, sc->omega_n, op->backlash, op->omega,
+                        sd_scales_rpm_at_omega(sc, 1.0), sd_scales_mesh_frequency_hz(sc, op->omega),
+                        sd_scales_torque_at_load(sc, 1.0), e0, e1 - e0, eta ? sc->eta_T_critical : NAN,
+                        g->contact_ratio, sd_stiffness_mean(sd_pair_get_stiffness(p)),
+                        tca ? sd_tca_cycle_load(tca) : NAN, rev ? sd_revolution_cycles(rev) : 0,
+                        rev ? sd_revolution_healthy_mean(rev) : NAN};
+    row(f, NULL, v, sizeof v / sizeof v[0]);
 }
 
 static void write_cycle(FILE *f, const sd_pair *p)
@@ -84,18 +80,13 @@ static void write_cycle(FILE *f, const sd_pair *p)
         sd_pair_friction d[2], b[2];
         sd_mesh_friction_pairs(mf, SD_FLANK_DRIVE, si, d);
         sd_mesh_friction_pairs(mf, SD_FLANK_BACK, si, b);
-        field(f, s, 1);
-        field(f, kmean * sd_stiffness_eval(k, si) / 1e6, 0);
-        field(f, tca ? sd_tca_cycle_stiffness(tca, si) / 1e6 : NAN, 0);
-        field(f, have ? tp.share[0] : NAN, 0);
-        field(f, have && tp.npairs == 2 ? tp.share[1] : NAN, 0);
-        field(f, d[0].in_contact ? d[0].L : NAN, 0);
-        field(f, d[1].in_contact ? d[1].L : NAN, 0);
-        field(f, b[0].in_contact ? b[0].L : NAN, 0);
-        field(f, b[1].in_contact ? b[1].L : NAN, 0);
-        field(f, sd_mesh_friction_factor(mf, SD_FLANK_DRIVE, si), 0);
-        field(f, sd_mesh_friction_factor(mf, SD_FLANK_BACK, si), 0);
-        fputc('\n', f);
+        const double v[] = {s, kmean * sd_stiffness_eval(k, si) / 1e6,
+                            tca ? sd_tca_cycle_stiffness(tca, si) / 1e6 : NAN, have ? tp.share[0] : NAN,
+                            have && tp.npairs == 2 ? tp.share[1] : NAN, d[0].in_contact ? d[0].L : NAN,
+                            d[1].in_contact ? d[1].L : NAN, b[0].in_contact ? b[0].L : NAN,
+                            b[1].in_contact ? b[1].L : NAN, sd_mesh_friction_factor(mf, SD_FLANK_DRIVE, si),
+                            sd_mesh_friction_factor(mf, SD_FLANK_BACK, si)};
+        row(f, NULL, v, sizeof v / sizeof v[0]);
     }
 }
 
@@ -108,21 +99,13 @@ static void write_revolution(FILE *f, const sd_revolution *rev)
           "and a close-up s in [-1, 3]; k in N/um\n",
           f);
     fputs("part,s,k_faulty_N_per_um,k_healthy_N_per_um\n", f);
-    for (size_t i = 0; i < n; ++i) {
-        double s = (double)N * (double)i / (double)(n - 1), si = i == n - 1 ? N - 1e-12 : s;
-        fputs("revolution", f);
-        field(f, s, 0);
-        field(f, kmean * sd_revolution_eval(rev, si) / 1e6, 0);
-        field(f, kmean * sd_revolution_eval_healthy(rev, si) / 1e6, 0);
-        fputc('\n', f);
-    }
-    for (size_t i = 0; i < nz; ++i) {
-        double s = -1.0 + 4.0 * (double)i / (double)(nz - 1);
-        fputs("closeup", f);
-        field(f, s, 0);
-        field(f, kmean * sd_revolution_eval(rev, s) / 1e6, 0);
-        field(f, kmean * sd_revolution_eval_healthy(rev, s) / 1e6, 0);
-        fputc('\n', f);
+    for (size_t i = 0; i < n + nz; ++i) {
+        int whole = i < n;
+        double s = whole ? (double)N * (double)i / (double)(n - 1) : -1.0 + 4.0 * (double)(i - n) / (double)(nz - 1);
+        double si = i == n - 1 ? N - 1e-12 : s; /* the revolution's last row just inside it */
+        const double v[] = {s, kmean * sd_revolution_eval(rev, si) / 1e6,
+                            kmean * sd_revolution_eval_healthy(rev, si) / 1e6};
+        row(f, whole ? "revolution" : "closeup", v, 3);
     }
 }
 
