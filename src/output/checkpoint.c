@@ -94,6 +94,28 @@ static int write_all(int fd, const char *p, size_t n)
     return 0;
 }
 
+/* Room for need elements of size bytes in the array *at points to
+ * (capacity *cap, a first allocation of at least first); -1 when memory
+ * runs out. The pointer is read and written with memcpy: at is a T **. */
+static int grow(void *at, size_t *cap, size_t need, size_t size, size_t first)
+{
+    if (need <= *cap) return 0;
+    size_t c = *cap ? *cap : first;
+    while (c < need) c *= 2;
+    void *old, *q;
+    memcpy(&old, at, sizeof old);
+    if (!(q = realloc(old, c * size))) return -1;
+    memcpy(at, &q, sizeof q);
+    *cap = c;
+    return 0;
+}
+
+static int nomem(char *err, size_t errlen)
+{
+    snprintf(err, errlen, "out of memory");
+    return SD_CKPT_ERR_NOMEM;
+}
+
 /* A growable string. */
 typedef struct {
     char *s;
@@ -103,18 +125,7 @@ typedef struct {
 
 static void sb_add(strbuf *b, const char *p, size_t n)
 {
-    if (b->nomem) return;
-    if (b->n + n + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 256;
-        while (cap < b->n + n + 1) cap *= 2;
-        char *q = realloc(b->s, cap);
-        if (!q) {
-            b->nomem = 1;
-            return;
-        }
-        b->s = q;
-        b->cap = cap;
-    }
+    if (b->nomem || (b->nomem = grow(&b->s, &b->cap, b->n + n + 1, 1, 256) != 0)) return;
     memcpy(b->s + b->n, p, n);
     b->n += n;
     b->s[b->n] = '\0';
@@ -156,29 +167,10 @@ static char *header_text(const char *kind, const char *identity, size_t *len)
 
 static int push_record(sd_checkpoint *ck, const long *iv, size_t ni, const double *dv, size_t nd)
 {
-    if (ck->nrec == ck->caprec) {
-        size_t cap = ck->caprec ? 2 * ck->caprec : 64;
-        record *r = realloc(ck->rec, cap * sizeof *r);
-        if (!r) return -1;
-        ck->rec = r;
-        ck->caprec = cap;
-    }
-    if (ck->nints + ni > ck->capints) {
-        size_t cap = ck->capints ? ck->capints : 256;
-        while (cap < ck->nints + ni) cap *= 2;
-        long *p = realloc(ck->ints, cap * sizeof *p);
-        if (!p) return -1;
-        ck->ints = p;
-        ck->capints = cap;
-    }
-    if (ck->nreals + nd > ck->capreals) {
-        size_t cap = ck->capreals ? ck->capreals : 1024;
-        while (cap < ck->nreals + nd) cap *= 2;
-        double *p = realloc(ck->reals, cap * sizeof *p);
-        if (!p) return -1;
-        ck->reals = p;
-        ck->capreals = cap;
-    }
+    if (grow(&ck->rec, &ck->caprec, ck->nrec + 1, sizeof *ck->rec, 64) ||
+        grow(&ck->ints, &ck->capints, ck->nints + ni, sizeof *ck->ints, 256) ||
+        grow(&ck->reals, &ck->capreals, ck->nreals + nd, sizeof *ck->reals, 1024))
+        return -1;
     ck->rec[ck->nrec++] = (record){.io = ck->nints, .ni = ni, .dof = ck->nreals, .nd = nd};
     if (ni) memcpy(ck->ints + ck->nints, iv, ni * sizeof *iv);
     if (nd) memcpy(ck->reals + ck->nreals, dv, nd * sizeof *dv);
@@ -214,18 +206,8 @@ static int parse_record(sd_checkpoint *ck, const char *line, size_t len, long **
     unsigned long long nd = strtoull(p, &end, 10);
     if (end == p || errno || ni > (1u << 20) || nd > (1ull << 32)) return 1;
     p = end;
-    if (ni > *icap) {
-        long *q = realloc(*iv, (size_t)ni * sizeof *q);
-        if (!q) return -1;
-        *iv = q;
-        *icap = (size_t)ni;
-    }
-    if (nd > *dcap) {
-        double *q = realloc(*dv, (size_t)nd * sizeof *q);
-        if (!q) return -1;
-        *dv = q;
-        *dcap = (size_t)nd;
-    }
+    if (grow(iv, icap, (size_t)ni, sizeof **iv, (size_t)ni) || grow(dv, dcap, (size_t)nd, sizeof **dv, (size_t)nd))
+        return -1;
     for (size_t i = 0; i < ni; ++i) {
         if (p >= stop || *p != ' ') return 1;
         ++p;
@@ -252,7 +234,6 @@ static int parse_record(sd_checkpoint *ck, const char *line, size_t len, long **
     return push_record(ck, *iv, (size_t)ni, *dv, (size_t)nd) ? -1 : 0;
 }
 
-/* The n-th line of text (0-based; "" past the end) into buf, shortened. */
 /* Line n of text into buf, from about 20 characters before column col
  * (where two identities first differ) and at most 60 characters long,
  * with "..." where it is cut. */
@@ -277,10 +258,7 @@ static int check_header(const char *path, const char *stored, size_t hlen, const
 {
     size_t elen;
     char *expect = header_text(kind, identity, &elen);
-    if (!expect) {
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
-    }
+    if (!expect) return nomem(err, errlen);
     int same = elen == hlen && !memcmp(expect, stored, hlen);
     free(expect);
     if (same) return 0;
@@ -349,8 +327,7 @@ static int create_new(sd_checkpoint *ck, const char *dir, const char *kind, cons
     if (!h || !tmp) {
         free(h);
         free(tmp);
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
+        return nomem(err, errlen);
     }
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     int bad = fd < 0 || write_all(fd, h, hlen) || fsync(fd);
@@ -404,7 +381,7 @@ static int load_existing(sd_checkpoint *ck, const char *kind, const char *identi
         }
         if (hdr.n == (size_t)n && strncmp(line, "spurdyn-checkpoint ", 19)) break;
     }
-    if (hdr.nomem) rc = SD_CKPT_ERR_NOMEM, snprintf(err, errlen, "out of memory");
+    if (hdr.nomem) rc = nomem(err, errlen);
     else if (!have_header) {
         rc = SD_CKPT_MISMATCH;
         snprintf(err, errlen, "%s: not a spurdyn checkpoint (or its header is damaged)", ck->path);
@@ -418,14 +395,9 @@ static int load_existing(sd_checkpoint *ck, const char *kind, const char *identi
     while (!rc && (n = getline(&line, &cap, f)) > 0) {
         size += n;
         int pr = parse_record(ck, line, (size_t)n, &iv, &icap, &dv, &dcap);
-        if (pr < 0) {
-            rc = SD_CKPT_ERR_NOMEM;
-            snprintf(err, errlen, "out of memory");
-        } else if (pr > 0) {
-            break;
-        } else {
-            valid = size;
-        }
+        if (pr > 0) break;
+        if (pr < 0) rc = nomem(err, errlen);
+        else valid = size;
     }
     if (!rc && ferror(f)) {
         rc = SD_CKPT_ERR_IO;
@@ -453,23 +425,27 @@ static int load_existing(sd_checkpoint *ck, const char *kind, const char *identi
     return 0;
 }
 
+/* An empty checkpoint without a file, or NULL when memory runs out. */
+static sd_checkpoint *ck_new(void)
+{
+    sd_checkpoint *ck = calloc(1, sizeof *ck);
+    if (ck && pthread_mutex_init(&ck->lock, NULL)) {
+        free(ck);
+        return NULL;
+    }
+    if (ck) ck->fd = -1;
+    return ck;
+}
+
 int sd_checkpoint_open(const char *dir, const char *kind, const char *identity, int resume, double sync_interval,
                        sd_checkpoint **out, char *err, size_t errlen)
 {
     *out = NULL;
     if (err && errlen) err[0] = '\0';
-    sd_checkpoint *ck = calloc(1, sizeof *ck);
+    sd_checkpoint *ck = ck_new();
     if (!ck || !(ck->path = join_path(dir, SD_CHECKPOINT_NAME))) {
-        free(ck);
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
-    }
-    ck->fd = -1;
-    if (pthread_mutex_init(&ck->lock, NULL)) {
-        free(ck->path);
-        free(ck);
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
+        ck_free(ck);
+        return nomem(err, errlen);
     }
     ck->sync_interval = sync_interval;
     ck->last_sync = now_seconds();
@@ -499,17 +475,10 @@ void sd_checkpoint_record(const sd_checkpoint *ck, size_t i, const long **ints, 
 
 int sd_checkpoint_forward(sd_checkpoint_send_fn send, void *ctx, sd_checkpoint **out)
 {
-    *out = NULL;
-    sd_checkpoint *ck = calloc(1, sizeof *ck);
+    sd_checkpoint *ck = *out = ck_new();
     if (!ck) return SD_CKPT_ERR_NOMEM;
-    if (pthread_mutex_init(&ck->lock, NULL)) {
-        free(ck);
-        return SD_CKPT_ERR_NOMEM;
-    }
-    ck->fd = -1;
     ck->send = send;
     ck->send_ctx = ctx;
-    *out = ck;
     return SD_CKPT_OK;
 }
 
@@ -539,15 +508,7 @@ static int append_locked(sd_checkpoint *ck, const long *ints, size_t ni, const d
                          size_t errlen)
 {
     size_t need = 64 + 22 * ni + 17 * nd;
-    if (need > ck->linecap) {
-        char *p = realloc(ck->line, need);
-        if (!p) {
-            snprintf(err, errlen, "out of memory");
-            return SD_CKPT_ERR_NOMEM;
-        }
-        ck->line = p;
-        ck->linecap = need;
-    }
+    if (grow(&ck->line, &ck->linecap, need, 1, need)) return nomem(err, errlen);
     char *p = ck->line;
     p += sprintf(p, "R %zu %zu", ni, nd);
     for (size_t i = 0; i < ni; ++i) p += sprintf(p, " %ld", ints[i]);
@@ -563,10 +524,7 @@ static int append_locked(sd_checkpoint *ck, const long *ints, size_t ni, const d
         return SD_CKPT_ERR_IO;
     }
     ck->dirty = 1;
-    if (ck->keep && push_record(ck, ints, ni, reals, nd)) {
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
-    }
+    if (ck->keep && push_record(ck, ints, ni, reals, nd)) return nomem(err, errlen);
     if (ck->sync_interval >= 0) {
         double t = ck->sync_interval > 0 ? now_seconds() : 0.0;
         if (ck->sync_interval == 0 || t - ck->last_sync >= ck->sync_interval) {
@@ -605,10 +563,7 @@ int sd_checkpoint_close(sd_checkpoint *ck, char *err, size_t errlen)
 int sd_checkpoint_remove(const char *dir, char *err, size_t errlen)
 {
     char *path = join_path(dir, SD_CHECKPOINT_NAME);
-    if (!path) {
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
-    }
+    if (!path) return nomem(err, errlen);
     int rc = 0;
     if (unlink(path) && errno != ENOENT) {
         snprintf(err, errlen, "%s: cannot remove: %s", path, strerror(errno));
@@ -622,6 +577,20 @@ int sd_checkpoint_remove(const char *dir, char *err, size_t errlen)
 
 /* ----- sweeps ------------------------------------------------------------------ */
 
+/* Appends a record whose reals are head[0 .. nh) then pts[0 .. 2 npts). */
+static int append_with_points(sd_checkpoint *ck, const long *iv, size_t ni, const double *head, size_t nh,
+                              const double *pts, size_t npts, char *err, size_t errlen)
+{
+    size_t nd = nh + 2 * npts;
+    double *dv = malloc(nd * sizeof *dv);
+    if (!dv) return nomem(err, errlen);
+    memcpy(dv, head, nh * sizeof *dv);
+    if (npts) memcpy(dv + nh, pts, 2 * npts * sizeof *dv);
+    int rc = sd_checkpoint_append(ck, iv, ni, dv, nd, err, errlen);
+    free(dv);
+    return rc;
+}
+
 enum { SW_NI = 9, SW_ND = 10 };
 
 int sd_checkpoint_put_sweep_row(sd_checkpoint *ck, size_t segment, size_t k, const sd_sweep_row *row,
@@ -630,19 +599,9 @@ int sd_checkpoint_put_sweep_row(sd_checkpoint *ck, size_t segment, size_t k, con
     const long iv[SW_NI] = {TAG_SWEEP,   (long)segment,     (long)k,           row->direction,
                             row->impact, row->period,       row->back_contact, (long)row->poincare_count,
                             row->motion};
-    size_t nd = SW_ND + 2 * row->poincare_count;
-    double *dv = malloc(nd * sizeof *dv);
-    if (!dv) {
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
-    }
     const double head[SW_ND] = {row->value, row->tle,   row->x_min, row->x_max, row->x_rms,
                                 row->F_max, row->disengaged_fraction, row->x_end, row->v_end, row->tle_error};
-    memcpy(dv, head, sizeof head);
-    if (row->poincare_count) memcpy(dv + SW_ND, pts, 2 * row->poincare_count * sizeof *pts);
-    int rc = sd_checkpoint_append(ck, iv, SW_NI, dv, nd, err, errlen);
-    free(dv);
-    return rc;
+    return append_with_points(ck, iv, SW_NI, head, SW_ND, pts, row->poincare_count, err, errlen);
 }
 
 typedef struct {
@@ -734,8 +693,7 @@ int sd_checkpoint_sweep_rows(const sd_checkpoint *ck, sd_sweep_result **out, cha
 nomem:
     free(keys);
     sd_sweep_result_free(r);
-    snprintf(err, errlen, "out of memory");
-    return SD_CKPT_ERR_NOMEM;
+    return nomem(err, errlen);
 }
 
 /* ----- maps -------------------------------------------------------------------- */
@@ -761,8 +719,7 @@ int sd_checkpoint_map_points(const sd_checkpoint *ck, size_t total, unsigned cha
         free(*points);
         *done = NULL;
         *points = NULL;
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
+        return nomem(err, errlen);
     }
     for (size_t i = 0; i < ck->nrec; ++i) {
         const long *iv;
@@ -804,19 +761,9 @@ enum { BC_NI = 4, BC_ND = 5 }; /* + 2 npts doubles */
 int sd_checkpoint_put_basins_cell(sd_checkpoint *ck, size_t index, const sd_basins_cell_state *c, char *err,
                                   size_t errlen)
 {
-    size_t nd = BC_ND + 2 * c->npts;
-    double *dv = malloc(nd * sizeof *dv);
-    if (!dv) {
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
-    }
     const long iv[BC_NI] = {TAG_BASINS, (long)index, c->period, (long)c->npts};
-    dv[0] = c->tle;
-    memcpy(dv + 1, c->box, sizeof c->box);
-    if (c->npts) memcpy(dv + BC_ND, c->pts, 2 * c->npts * sizeof *dv);
-    int rc = sd_checkpoint_append(ck, iv, BC_NI, dv, nd, err, errlen);
-    free(dv);
-    return rc;
+    const double head[BC_ND] = {c->tle, c->box[0], c->box[1], c->box[2], c->box[3]};
+    return append_with_points(ck, iv, BC_NI, head, BC_ND, c->pts, c->npts, err, errlen);
 }
 
 int sd_checkpoint_basins_cells(const sd_checkpoint *ck, size_t total, unsigned char **done,
@@ -844,8 +791,7 @@ int sd_checkpoint_basins_cells(const sd_checkpoint *ck, size_t total, unsigned c
         *done = NULL;
         *cells = NULL;
         *pts = NULL;
-        snprintf(err, errlen, "out of memory");
-        return SD_CKPT_ERR_NOMEM;
+        return nomem(err, errlen);
     }
     size_t used = 0;
     for (size_t i = 0; i < ck->nrec; ++i) {

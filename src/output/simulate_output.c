@@ -218,7 +218,11 @@ int sd_simulate_to_dir(const sd_config *c, const sd_pair *p, const char *dir, co
     const sd_gear_model *m = sd_pair_get_model(p);
     sd_sim_options so = sd_sim_options_from_config(c, m);
     int want_ts = so.samples_per_period > 0;
-    sd_outfile *fts = NULL, *fpc = NULL, *fev = NULL, *fim = NULL;
+    /* the streamed files: timeseries (with samples only), poincare, events, impactmap */
+    static const char *const streamed[4] = {"timeseries", "poincare", "events", "impactmap"};
+    sd_outfile *fo[4] = {NULL};
+    FILE *fs[4] = {NULL};
+    char cmd[256], name[32];
     const sd_gear_params *gp = sd_gear_model_params(m);
     const sd_scales *sc = sd_pair_get_scales(p);
     sinks s = {.omega = gp->omega, .mesh_phase = gp->mesh_phase, .o = o, .t_scale = 1.0 / sc->omega_n,
@@ -226,27 +230,18 @@ int sd_simulate_to_dir(const sd_config *c, const sd_pair *p, const char *dir, co
     int rc = SD_SIMOUT_OK;
     sd_sim_summary sum;
     memset(&sum, 0, sizeof sum);
-    if ((want_ts && !(fts = sd_outfile_open(dir, "timeseries.csv", err, errlen))) ||
-        !(fpc = sd_outfile_open(dir, "poincare.csv", err, errlen)) ||
-        !(fev = sd_outfile_open(dir, "events.csv", err, errlen)) ||
-        !(fim = sd_outfile_open(dir, "impactmap.csv", err, errlen))) {
-        rc = SD_SIMOUT_ERR_IO;
-        goto done;
+    for (int k = !want_ts; k < 4; ++k) {
+        snprintf(name, sizeof name, "%s.csv", streamed[k]);
+        if (!(fo[k] = sd_outfile_open(dir, name, err, errlen))) {
+            rc = SD_SIMOUT_ERR_IO;
+            goto done;
+        }
+        fs[k] = sd_outfile_stream(fo[k]);
+        snprintf(cmd, sizeof cmd, "%s %s", label, streamed[k]);
+        sd_write_provenance(fs[k], cmd, cfg ? cfg : "");
     }
-    char cmd[256];
-    s.ts = want_ts ? sd_outfile_stream(fts) : NULL;
-    s.pc = sd_outfile_stream(fpc);
-    s.ev = sd_outfile_stream(fev);
-    s.im = sd_outfile_stream(fim);
-    if (want_ts) {
-        snprintf(cmd, sizeof cmd, "%s timeseries", label);
-        sd_write_provenance(s.ts, cmd, cfg ? cfg : "");
-        fputs("tau,x,v,F,state,impact,t_s,dte_um,F_N\n", s.ts);
-    }
-    snprintf(cmd, sizeof cmd, "%s poincare", label);
-    sd_write_provenance(s.pc, cmd, cfg ? cfg : "");
-    snprintf(cmd, sizeof cmd, "%s events", label);
-    sd_write_provenance(s.ev, cmd, cfg ? cfg : "");
+    s.ts = fs[0], s.pc = fs[1], s.ev = fs[2], s.im = fs[3];
+    if (want_ts) fputs("tau,x,v,F,state,impact,t_s,dte_um,F_N\n", s.ts);
     sd_write_period_unit(s.pc, c);
     fputs("n,tau,x,v\n", s.pc);
     /* F_impact: the Hertz peak force of a boundary impact (MODEL.md §7.2),
@@ -254,8 +249,6 @@ int sd_simulate_to_dir(const sd_config *c, const sd_pair *p, const char *dir, co
     fputs("# F_impact: boundary-impact peak force, dimensionless (units of k_mean D_c), + drive / - back flank, 0: no impact\n",
           s.ev);
     fputs("tau,kind,x_before,v_before,x_after,v_after,F_impact\n", s.ev);
-    snprintf(cmd, sizeof cmd, "%s impactmap", label);
-    sd_write_provenance(s.im, cmd, cfg ? cfg : "");
     fputs("n,tau,phase,v,kind\n", s.im);
     sd_sim_sink sink = {.on_sample = want_ts ? sample : NULL,
                         .on_poincare = poincare,
@@ -267,60 +260,42 @@ int sd_simulate_to_dir(const sd_config *c, const sd_pair *p, const char *dir, co
     int status = sd_simulate(m, &so, &sink, &sum);
     double wall = wall_now() - t0;
     if (status != SD_OK) {
-        FILE *fs[4] = {s.ts, s.pc, s.ev, s.im};
         for (int k = 0; k < 4; ++k)
             if (fs[k]) fprintf(fs[k], "# INCOMPLETE: %s at tau = %.15g\n", sd_status_string(status), sum.tau_end);
         rc = SD_SIMOUT_ERR_NUMERICAL;
     }
     /* After the first failed commit the others are discarded, not left as
      * temporary files. */
-    sd_outfile *streams[4] = {fts, fpc, fev, fim};
     int werr = 0;
     for (int k = 0; k < 4; ++k) {
-        if (!streams[k]) continue;
-        if (werr) sd_outfile_abort(streams[k]);
-        else werr = sd_outfile_commit(streams[k], err, errlen);
+        if (!fo[k]) continue;
+        if (werr) sd_outfile_abort(fo[k]);
+        else werr = sd_outfile_commit(fo[k], err, errlen);
+        fo[k] = NULL;
     }
-    fts = fpc = fev = fim = NULL;
-    if (!werr && s.nspec) {
-        sd_outfile *fsp = sd_outfile_open(dir, "spectrum.csv", err, errlen);
-        if (fsp) {
-            FILE *f = sd_outfile_stream(fsp);
-            snprintf(cmd, sizeof cmd, "%s spectrum", label);
-            sd_write_provenance(f, cmd, cfg ? cfg : "");
-            /* order: multiples of the mesh frequency; over whole revolutions
-             * of a faulty gear the bins are multiples of its rotation. */
-            fprintf(f, "# order: multiples of the mesh frequency, bin step %.10g (the last %ld recorded periods)\n",
-                    s.step, so.spectrum_periods < so.record_periods ? so.spectrum_periods : so.record_periods);
-            sd_write_period_unit(f, c);
-            fputs("order,amp_x,amp_F\n", f);
-            for (size_t k = 0; k < s.nspec; ++k)
-                fprintf(f, "%.10g,%.12g,%.12g\n", (double)k * s.step, s.ax[k], s.aF[k]);
-            werr = sd_outfile_commit(fsp, err, errlen);
-        } else {
-            werr = 1;
-        }
+    /* The files written at the end: each only when all before it are. */
+    sd_outfile *out = !werr && s.nspec ? sd_outfile_open(dir, "spectrum.csv", err, errlen) : NULL;
+    if (out) {
+        FILE *f = sd_outfile_stream(out);
+        snprintf(cmd, sizeof cmd, "%s spectrum", label);
+        sd_write_provenance(f, cmd, cfg ? cfg : "");
+        /* order: multiples of the mesh frequency; over whole revolutions
+         * of a faulty gear the bins are multiples of its rotation. */
+        fprintf(f, "# order: multiples of the mesh frequency, bin step %.10g (the last %ld recorded periods)\n",
+                s.step, so.spectrum_periods < so.record_periods ? so.spectrum_periods : so.record_periods);
+        sd_write_period_unit(f, c);
+        fputs("order,amp_x,amp_F\n", f);
+        for (size_t k = 0; k < s.nspec; ++k) fprintf(f, "%.10g,%.12g,%.12g\n", (double)k * s.step, s.ax[k], s.aF[k]);
     }
-    if (!werr) {
-        sd_outfile *fsum = sd_outfile_open(dir, "summary.json", err, errlen);
-        if (fsum) {
-            write_summary(sd_outfile_stream(fsum), &sum, p, c, cfg ? cfg : "", wall, &s);
-            werr = sd_outfile_commit(fsum, err, errlen);
-        } else {
-            werr = 1;
-        }
+    if (!werr && s.nspec) werr = !out || sd_outfile_commit(out, err, errlen);
+    if ((out = werr ? NULL : sd_outfile_open(dir, "summary.json", err, errlen)))
+        write_summary(sd_outfile_stream(out), &sum, p, c, cfg ? cfg : "", wall, &s);
+    werr = werr || !out || sd_outfile_commit(out, err, errlen);
+    if ((out = werr ? NULL : sd_outfile_open(dir, "config.ini", err, errlen))) {
+        fprintf(sd_outfile_stream(out), "# spurdyn %s %s: the full effective configuration\n", SPURDYN_VERSION, label);
+        sd_config_write(c, sd_outfile_stream(out), 1);
     }
-    if (!werr) {
-        sd_outfile *fcfg = sd_outfile_open(dir, "config.ini", err, errlen);
-        if (fcfg) {
-            fprintf(sd_outfile_stream(fcfg), "# spurdyn %s %s: the full effective configuration\n", SPURDYN_VERSION,
-                    label);
-            sd_config_write(c, sd_outfile_stream(fcfg), 1);
-            werr = sd_outfile_commit(fcfg, err, errlen);
-        } else {
-            werr = 1;
-        }
-    }
+    werr = werr || !out || sd_outfile_commit(out, err, errlen);
     if (!werr) werr = sd_pair_output_write(dir, c, p, label, err, errlen) != 0;
     /* Files this run did not write must not stay behind from an earlier run
      * in the same directory, looking like its results. */
@@ -336,10 +311,7 @@ int sd_simulate_to_dir(const sd_config *c, const sd_pair *p, const char *dir, co
         snprintf(err, errlen, "numerical fault at tau = %.10g (x = %.10g, v = %.10g): %s", sum.tau_end, sum.y_end[0],
                  sum.y_end[1], sd_status_string(status));
 done:
-    sd_outfile_abort(fts);
-    sd_outfile_abort(fpc);
-    sd_outfile_abort(fev);
-    sd_outfile_abort(fim);
+    for (int k = 0; k < 4; ++k) sd_outfile_abort(fo[k]);
     free(s.ax);
     free(s.aF);
     free(cfg);
