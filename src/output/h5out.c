@@ -123,18 +123,30 @@ static void attr_double(h5file *h, hid_t obj, const char *name, double value, co
     attr_string(h, obj, un, unit);
 }
 
+/* The configuration a text describes (NULL: the defaults), or NULL when
+ * it does not load or memory runs out. */
+static sd_config *load_config(const char *text)
+{
+    size_t n;
+    const sd_config_key *schema = sd_schema(&n);
+    sd_config *c = sd_config_alloc(schema, n);
+    char err[512];
+    if (c && sd_config_load_text(c, "config", text ? text : "", err, sizeof err)) {
+        sd_config_free(c);
+        return NULL;
+    }
+    return c;
+}
+
 /* The physical scales of the run's base configuration as root attributes,
  * so every dimensionless dataset converts (x D_c, F k_mean D_c, tau /
  * omega_n). Rows of a sweep over a key that changes a scale carry their
  * own physical columns. */
 static void scales_attrs(h5file *h, const char *config)
 {
-    size_t n;
-    const sd_config_key *schema = sd_schema(&n);
-    sd_config *c = sd_config_alloc(schema, n);
+    sd_config *c = load_config(config);
     char err[512];
-    sd_pair *p = c && !sd_config_load_text(c, "config", config, err, sizeof err) ? sd_pair_from_config(c, err, sizeof err)
-                                                                              : NULL;
+    sd_pair *p = c ? sd_pair_from_config(c, err, sizeof err) : NULL;
     if (p) {
         const sd_scales *sc = sd_pair_get_scales(p);
         const sd_operating_point *op = sd_pair_get_operating(p);
@@ -179,11 +191,8 @@ static const char *period_units(const char *config_text, char *buf, size_t n)
 {
     snprintf(buf, n, "mesh periods");
     if (!config_text) return buf;
-    size_t ns;
-    const sd_config_key *schema = sd_schema(&ns);
-    sd_config *c = sd_config_alloc(schema, ns);
-    char e[256];
-    if (c && sd_config_load_text(c, "config", config_text, e, sizeof e) == 0) sd_config_period_unit(c, buf, n);
+    sd_config *c = load_config(config_text);
+    if (c) sd_config_period_unit(c, buf, n);
     sd_config_free(c);
     return buf;
 }
@@ -210,26 +219,14 @@ typedef struct {
 
 static size_t kind_size(int kind) { return kind == COL_I8 ? 1 : 8; }
 
-static hid_t mem_type(const colspec *c)
+/* The memory (file 0) or file (file 1) type of a column: its enum, or
+ * by kind (COL_F64, COL_I64, COL_I8, COL_U64). */
+static hid_t col_type(const colspec *c, int file)
 {
     if (c->enum_type >= 0) return c->enum_type;
-    switch (c->kind) {
-    case COL_I64: return H5T_NATIVE_LLONG;
-    case COL_U64: return H5T_NATIVE_ULLONG;
-    case COL_I8: return H5T_NATIVE_SCHAR;
-    default: return H5T_NATIVE_DOUBLE;
-    }
-}
-
-static hid_t file_type(const colspec *c)
-{
-    if (c->enum_type >= 0) return c->enum_type;
-    switch (c->kind) {
-    case COL_I64: return H5T_STD_I64LE;
-    case COL_U64: return H5T_STD_U64LE;
-    case COL_I8: return H5T_STD_I8LE;
-    default: return H5T_IEEE_F64LE;
-    }
+    const hid_t mem[] = {H5T_NATIVE_DOUBLE, H5T_NATIVE_LLONG, H5T_NATIVE_SCHAR, H5T_NATIVE_ULLONG};
+    const hid_t disk[] = {H5T_IEEE_F64LE, H5T_STD_I64LE, H5T_STD_I8LE, H5T_STD_U64LE};
+    return file ? disk[c->kind] : mem[c->kind];
 }
 
 /* Row i of a column buffer of the given kind: v for COL_F64, iv otherwise. */
@@ -275,7 +272,7 @@ static int table_open(h5file *h, table *t, const char *group, const colspec *spe
          * of a short one (the default 1 MB per dataset would fill up). */
         hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
         if (extendable) H5Pset_chunk_cache(dapl, H5D_CHUNK_CACHE_NSLOTS_DEFAULT, CHUNK_ROWS * 8, 1.0);
-        t->ds[j] = H5Dcreate2(t->group, spec[j].name, file_type(&spec[j]), sp, H5P_DEFAULT, dcpl, dapl);
+        t->ds[j] = H5Dcreate2(t->group, spec[j].name, col_type(&spec[j], 1), sp, H5P_DEFAULT, dcpl, dapl);
         H5Pclose(dapl);
         H5Pclose(dcpl);
         H5Sclose(sp);
@@ -296,7 +293,7 @@ static void write_col(h5file *h, table *t, size_t j, const void *data, size_t at
     hsize_t start[1] = {at}, count[1] = {n};
     H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
     hid_t ms = H5Screate_simple(1, count, NULL);
-    if (H5Dwrite(t->ds[j], mem_type(&t->spec[j]), ms, fs, H5P_DEFAULT, data) < 0) h->failed = 1;
+    if (H5Dwrite(t->ds[j], col_type(&t->spec[j], 0), ms, fs, H5P_DEFAULT, data) < 0) h->failed = 1;
     H5Sclose(ms);
     H5Sclose(fs);
 }
@@ -373,6 +370,8 @@ static hid_t enum_type(const char *(*name)(int), int first, int count)
     return t;
 }
 
+/* the gear's sweeps and a family's share the codes up = 1, down = 2 */
+_Static_assert((int)SD_SWEEP_DOWN == (int)SD_FAMILY_DOWN && (int)SD_SWEEP_UP == (int)SD_FAMILY_UP, "one enum");
 static const char *direction_label(int d) { return d == SD_SWEEP_DOWN ? "down" : "up"; }
 static const char *motion_label(int m) { return sd_motion_name((sd_motion)m); }
 #define MOTION_DOC                                                                                                \
@@ -385,11 +384,8 @@ static double (*row_scales(const char *config_text, const char *k1, const char *
                            const sd_map_point *mp))[4]
 {
     double (*out)[4] = malloc((n ? n : 1) * sizeof *out);
-    size_t ns;
-    const sd_config_key *schema = sd_schema(&ns);
-    sd_config *c = sd_config_alloc(schema, ns);
-    char err[512];
-    int bad = !c || sd_config_load_text(c, "config", config_text ? config_text : "", err, sizeof err);
+    sd_config *c = load_config(config_text);
+    int bad = !c;
     const char *keys[2] = {k1, k2};
     sd_row_scales rs;
     if (!bad) sd_row_scales_init(&rs, c, keys, mp ? 2 : 1);
@@ -1010,7 +1006,6 @@ static const char *unit_of(const char *const *units, size_t i)
     return units && units[i] && units[i][0] ? units[i] : "dimensionless";
 }
 
-static const char *family_direction_label(int d) { return d == SD_FAMILY_DOWN ? "down" : "up"; }
 
 /* The columns a family's sweep rows and map points share with the CSV
  * files: period .. extras. names: room for their generated names. */
@@ -1090,7 +1085,7 @@ int sd_h5_write_family_sweep(const sd_family *f, const sd_family_sweep_options *
     const char *kv[] = {"param", sd_family_output_param_name(f, o->param.index, pn, sizeof pn), "param_unit", vu,
                         "sweep_args", args, "fault", r->fault};
     attr_strings(&h, kv, sizeof kv / sizeof kv[0]);
-    hid_t dir_t = enum_type(family_direction_label, SD_FAMILY_UP, 2);
+    hid_t dir_t = enum_type(direction_label, SD_FAMILY_UP, 2);
     hid_t mot_t = enum_type(motion_label, SD_MOTION_UNRESOLVED, 4);
     colspec spec[TABLE_MAX_COLS];
     size_t nc = 0, dim = f->dim;
