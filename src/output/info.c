@@ -12,6 +12,12 @@
 #include "spurdyn/tca.h"
 #include "spurdyn/version.h"
 
+static void json_number(FILE *out, double v)
+{
+    if (isfinite(v)) fprintf(out, "%.12g", v);
+    else fputs("null", out);
+}
+
 /* Extremes of the physical stiffness in the double and single zones:
  * sampled, because a table or harmonic stiffness has no closed form. */
 static void zone_extremes(const sd_stiffness *k, double eps, double out[4])
@@ -131,7 +137,6 @@ const char *sd_info_source_text(int from, const char *given, const char *derived
     return from == SD_FROM_DERIVED ? derived : from == SD_FROM_GIVEN ? given : "default";
 }
 
-
 size_t sd_info_effective(const sd_operating_point *op, sd_info_effective_row *r)
 {
     const sd_info_effective_row rows[] = {
@@ -149,12 +154,6 @@ size_t sd_info_effective(const sd_operating_point *op, sd_info_effective_row *r)
     };
     memcpy(r, rows, sizeof rows);
     return sizeof rows / sizeof rows[0];
-}
-
-static void json_number(FILE *out, double v)
-{
-    if (isfinite(v)) fprintf(out, "%.12g", v);
-    else fputs("null", out);
 }
 
 static void operating_json(FILE *out, const sd_config *c, const sd_operating_point *op, const sd_scales *sc)
@@ -192,7 +191,7 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
         int from = op->inertia_from[i];
         fprintf(out, "%s\"%s_kg_m2\": ", i ? ", " : "", who);
         json_number(out, op->inertia[i]);
-        fprintf(out, ", \"%s_from\": \"%s\"", who, from == SD_FROM_DERIVED ? "blank" : from == SD_FROM_GIVEN ? "given" : "default");
+        fprintf(out, ", \"%s_from\": \"%s\"", who, sd_info_source_text(from, "given", "blank"));
         if (from == SD_FROM_DERIVED)
             fprintf(out, ", \"%s_blank\": {\"density_kg_m3\": %.10g, \"bore_mm\": %.10g, \"rim_mm\": %.10g, \"web_mm\": %.10g}",
                    who, op->blank[i].density, op->blank[i].bore * 1e3, op->blank[i].rim * 1e3, op->blank[i].web * 1e3);
@@ -207,7 +206,6 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
     fprintf(out, "},\n");
 }
 
-
 int sd_info_write_json(const sd_config *c, const sd_pair *p, FILE *out)
 {
     char *cfg = sd_config_text(c, 0);
@@ -217,8 +215,7 @@ int sd_info_write_json(const sd_config *c, const sd_pair *p, FILE *out)
     fprintf(out, "{\n  \"version\": \"%s\",\n", SPURDYN_VERSION);
     for (size_t i = 0; i < n; ++i) {
         fprintf(out, "  \"%s\": ", rows[i].key);
-        if (isfinite(rows[i].value)) fprintf(out, "%.12g", rows[i].value);
-        else fputs("null", out);
+        json_number(out, rows[i].value);
         fputs(",\n", out);
     }
     operating_json(out, c, sd_pair_get_operating(p), sd_pair_get_scales(p));

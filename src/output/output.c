@@ -15,15 +15,20 @@ struct sd_outfile {
     char *tmp, *final;
 };
 
+static void outfile_release(sd_outfile *f)
+{
+    if (!f) return;
+    free(f->tmp);
+    free(f->final);
+    free(f);
+}
+
 sd_outfile *sd_outfile_open(const char *dir, const char *name, char *err, size_t errlen)
 {
     sd_outfile *f = calloc(1, sizeof *f);
     size_t n = strlen(dir) + strlen(name) + 32;
     if (!f || !(f->tmp = malloc(n)) || !(f->final = malloc(n))) {
-        if (f) {
-            free(f->tmp);
-            free(f);
-        }
+        outfile_release(f);
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
@@ -42,22 +47,13 @@ sd_outfile *sd_outfile_open(const char *dir, const char *name, char *err, size_t
             close(fd);
             unlink(f->tmp);
         }
-        free(f->tmp);
-        free(f->final);
-        free(f);
+        outfile_release(f);
         return NULL;
     }
     return f;
 }
 
 FILE *sd_outfile_stream(sd_outfile *f) { return f->fp; }
-
-static void outfile_release(sd_outfile *f)
-{
-    free(f->tmp);
-    free(f->final);
-    free(f);
-}
 
 int sd_outfile_commit(sd_outfile *f, char *err, size_t errlen)
 {
