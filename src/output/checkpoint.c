@@ -663,25 +663,12 @@ int sd_checkpoint_sweep_rows(const sd_checkpoint *ck, sd_sweep_result **out, cha
         size_t ni, nd;
         sd_checkpoint_record(ck, keys[j].rec, &iv, &ni, &dv, &nd);
         sd_sweep_row *w = &r->rows[r->nrows++];
-        *w = (sd_sweep_row){
-            .value = dv[0],
-            .direction = (int)iv[3],
-            .impact = (int)iv[4],
-            .period = (int)iv[5],
-            .tle = dv[1],
-            .x_min = dv[2],
-            .x_max = dv[3],
-            .x_rms = dv[4],
-            .F_max = dv[5],
-            .disengaged_fraction = dv[6],
-            .back_contact = (int)iv[6],
-            .x_end = dv[7],
-            .v_end = dv[8],
-            .tle_error = dv[9],
-            .motion = (int)iv[8],
-            .poincare_first = r->npoincare,
-            .poincare_count = (size_t)iv[7],
-        };
+        /* the fields in the order of sd_checkpoint_put_sweep_row's iv and head */
+        *w = (sd_sweep_row){.direction = (int)iv[3], .impact = (int)iv[4], .period = (int)iv[5],
+                            .back_contact = (int)iv[6], .poincare_count = (size_t)iv[7], .motion = (int)iv[8],
+                            .value = dv[0], .tle = dv[1], .x_min = dv[2], .x_max = dv[3], .x_rms = dv[4],
+                            .F_max = dv[5], .disengaged_fraction = dv[6], .x_end = dv[7], .v_end = dv[8],
+                            .tle_error = dv[9], .poincare_first = r->npoincare};
         if (w->poincare_count)
             memcpy(r->poincare + 2 * r->npoincare, dv + SW_ND, 2 * w->poincare_count * sizeof *dv);
         r->npoincare += w->poincare_count;
@@ -714,44 +701,32 @@ int sd_checkpoint_map_points(const sd_checkpoint *ck, size_t total, unsigned cha
     *done = calloc(total ? total : 1, 1);
     *points = calloc(total ? total : 1, sizeof **points);
     *ndone = 0;
-    if (!*done || !*points) {
-        free(*done);
-        free(*points);
-        *done = NULL;
-        *points = NULL;
-        return nomem(err, errlen);
-    }
-    for (size_t i = 0; i < ck->nrec; ++i) {
+    int rc = !*done || !*points ? nomem(err, errlen) : 0;
+    for (size_t i = 0; i < ck->nrec && !rc; ++i) {
         const long *iv;
         const double *dv;
         size_t ni, nd;
         sd_checkpoint_record(ck, i, &iv, &ni, &dv, &nd);
         if (ni != MP_NI || nd != MP_ND || iv[0] != TAG_MAP || iv[1] < 0 || (size_t)iv[1] >= total) {
-            free(*done);
-            free(*points);
-            *done = NULL;
-            *points = NULL;
-            return wrong_kind(ck, i, err, errlen);
+            rc = wrong_kind(ck, i, err, errlen);
+            break;
         }
         size_t k = (size_t)iv[1];
         if ((*done)[k]) continue;
         (*done)[k] = 1;
-        (*points)[k] = (sd_map_point){
-            .x_value = dv[0],
-            .y_value = dv[1],
-            .period = (int)iv[2],
-            .tle = dv[2],
-            .x_min = dv[3],
-            .x_max = dv[4],
-            .disengaged_fraction = dv[5],
-            .back_contact = (int)iv[3],
-            .impact = (int)iv[4],
-            .tle_error = dv[6],
-            .motion = (int)iv[5],
-        };
+        (*points)[k] = (sd_map_point){.period = (int)iv[2], .back_contact = (int)iv[3], .impact = (int)iv[4],
+                                      .motion = (int)iv[5], .x_value = dv[0], .y_value = dv[1], .tle = dv[2],
+                                      .x_min = dv[3], .x_max = dv[4], .disengaged_fraction = dv[5],
+                                      .tle_error = dv[6]};
         ++*ndone;
     }
-    return 0;
+    if (rc) {
+        free(*done);
+        free(*points);
+        *done = NULL;
+        *points = NULL;
+    }
+    return rc;
 }
 
 /* ----- basins -------------------------------------------------------------------- */
