@@ -36,6 +36,12 @@ void sd_write_provenance(FILE *out, const char *command, const char *config_text
 
 /* Writes s as a JSON string literal (quotes included). */
 void sd_json_string(FILE *out, const char *s);
+/* Writes v as a JSON number with that many significant digits, or null
+ * when it is not finite (JSON has no NaN or infinity). */
+void sd_json_number(FILE *out, double v, int digits);
+
+/* A monotonic clock in seconds: wall times of runs, sync intervals. */
+double sd_monotonic_seconds(void);
 
 /* Creates directory dir (and parents) if missing; error if a path
  * component exists and is not a directory (SD_ERR_IO, err names it). */

@@ -14,8 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
+
+#include "spurdyn/output.h"
 
 typedef struct {
     size_t io, ni, dof, nd;   /* offsets and counts in the pools */
@@ -54,13 +55,6 @@ static uint32_t crc32_update(uint32_t crc, const char *p, size_t n)
         for (int b = 0; b < 8; ++b) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
     }
     return ~crc;
-}
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static char *join_path(const char *dir, const char *name)
@@ -448,7 +442,7 @@ int sd_checkpoint_open(const char *dir, const char *kind, const char *identity, 
         return nomem(err, errlen);
     }
     ck->sync_interval = sync_interval;
-    ck->last_sync = now_seconds();
+    ck->last_sync = sd_monotonic_seconds();
     int rc = resume ? load_existing(ck, kind, identity, err, errlen) : 1;
     if (rc == 1) rc = create_new(ck, dir, kind, identity, err, errlen);
     if (rc) {
@@ -526,7 +520,7 @@ static int append_locked(sd_checkpoint *ck, const long *ints, size_t ni, const d
     ck->dirty = 1;
     if (ck->keep && push_record(ck, ints, ni, reals, nd)) return nomem(err, errlen);
     if (ck->sync_interval >= 0) {
-        double t = ck->sync_interval > 0 ? now_seconds() : 0.0;
+        double t = ck->sync_interval > 0 ? sd_monotonic_seconds() : 0.0;
         if (ck->sync_interval == 0 || t - ck->last_sync >= ck->sync_interval) {
             if (fdatasync(ck->fd)) {
                 snprintf(err, errlen, "%s: sync failed: %s", ck->path, strerror(errno));

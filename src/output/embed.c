@@ -9,7 +9,6 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "embed_result.h"
 #include "spurdyn/classify.h"
@@ -85,19 +84,6 @@ static const char *levels(char *buf, size_t n, const char *(*name)(int), int cou
 }
 
 static const char *motion_name(int m) { return sd_motion_name((sd_motion)m); }
-
-static void json_number(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, "%.17g", v);
-    else fputs("null", f);
-}
-
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ----- info ---------------------------------------------------------------- */
 
@@ -197,9 +183,9 @@ int sd_embed_simulate(const sd_config *c, sd_embed_result **out, char *err, size
                         .on_spectrum = on_spectrum,
                         .ctx = &s};
     sd_sim_summary sum;
-    double t0 = wall_now();
+    double t0 = sd_monotonic_seconds();
     int status = sd_simulate(m, &so, &sink, &sum);
-    double wall = wall_now() - t0;
+    double wall = sd_monotonic_seconds() - t0;
     FILE *f = s.nomem ? NULL : sd_embed_json_open(*out);
     if (f) {
         sd_write_summary_json(f, &sum, p, c, cfg, wall);
@@ -482,18 +468,18 @@ int sd_embed_lyapunov(const sd_config *c, const char *method, int nexp, sd_embed
         fprintf(f, "{\"method\": \"%s\", \"exponents\": [", two ? "two-trajectory" : "variational");
         for (int i = 0; i < lr.n; ++i) {
             if (i) fputs(", ", f);
-            json_number(f, lr.exponent[i]);
+            sd_json_number(f, lr.exponent[i], 17);
         }
         fputs("], \"top_error\": ", f);
-        json_number(f, lr.top_error);
+        sd_json_number(f, lr.top_error, 17);
         fputs(", \"exponent_sum\": ", f);
-        json_number(f, !two && lr.n == 2 ? lr.exponent_sum : NAN);
+        sd_json_number(f, !two && lr.n == 2 ? lr.exponent_sum : NAN, 17);
         fprintf(f, ", \"events\": %lu, \"time\": ", lr.events);
-        json_number(f, lr.time);
+        sd_json_number(f, lr.time, 17);
         fputs(", \"start\": [", f);
-        json_number(f, sum.y_end[0]);
+        sd_json_number(f, sum.y_end[0], 17);
         fputs(", ", f);
-        json_number(f, sum.y_end[1]);
+        sd_json_number(f, sum.y_end[1], 17);
         fputs("], \"config\": ", f);
         sd_json_string(f, cfg);
         fputs("}\n", f);

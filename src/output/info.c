@@ -12,12 +12,6 @@
 #include "spurdyn/tca.h"
 #include "spurdyn/version.h"
 
-static void json_number(FILE *out, double v)
-{
-    if (isfinite(v)) fprintf(out, "%.12g", v);
-    else fputs("null", out);
-}
-
 /* Extremes of the physical stiffness in the double and single zones:
  * sampled, because a table or harmonic stiffness has no closed form. */
 static void zone_extremes(const sd_stiffness *k, double eps, double out[4])
@@ -163,7 +157,7 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
     fprintf(out, "  \"effective\": {");
     for (size_t i = 0; i < n; ++i) {
         fprintf(out, "%s\"%s\": ", i ? ", " : "", r[i].key);
-        json_number(out, r[i].dimless);
+        sd_json_number(out, r[i].dimless, 12);
     }
     fprintf(out, "},\n  \"effective_from\": {");
     for (size_t i = 0; i < n; ++i) fprintf(out, "%s\"%s\": \"%s\"", i ? ", " : "", r[i].key,
@@ -171,16 +165,16 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
     fprintf(out, "},\n  \"operating\": {");
     for (size_t i = 0; i < n; ++i) {
         fprintf(out, "%s\"%s\": ", i ? ", " : "", r[i].phys_key);
-        json_number(out, r[i].phys);
+        sd_json_number(out, r[i].phys, 12);
     }
     static const char *const given[] = {"operating.torque", "operating.speed", "operating.backlash", "operating.ste",
                                         "operating.damping_ratio"};
     fprintf(out, ", \"mesh_frequency_hz\": ");
-    json_number(out, sd_scales_mesh_frequency_hz(sc, op->omega));
+    sd_json_number(out, sd_scales_mesh_frequency_hz(sc, op->omega), 12);
     fprintf(out, ", \"mean_force_N\": ");
-    json_number(out, sd_scales_mean_force(sc, op->load));
+    sd_json_number(out, sd_scales_mean_force(sc, op->load), 12);
     fprintf(out, ", \"ehl_speed_rpm\": ");
-    json_number(out, op->ehl_speed_rpm);
+    sd_json_number(out, op->ehl_speed_rpm, 12);
     fprintf(out, ", \"given\": [");
     int first = 1;
     for (size_t i = 0; i < sizeof given / sizeof *given; ++i)
@@ -190,7 +184,7 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
         const char *who = i ? "gear" : "pinion";
         int from = op->inertia_from[i];
         fprintf(out, "%s\"%s_kg_m2\": ", i ? ", " : "", who);
-        json_number(out, op->inertia[i]);
+        sd_json_number(out, op->inertia[i], 12);
         fprintf(out, ", \"%s_from\": \"%s\"", who, sd_info_source_text(from, "given", "blank"));
         if (from == SD_FROM_DERIVED)
             fprintf(out, ", \"%s_blank\": {\"density_kg_m3\": %.10g, \"bore_mm\": %.10g, \"rim_mm\": %.10g, \"web_mm\": %.10g}",
@@ -198,11 +192,11 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
     }
     fprintf(out, "},\n");
     fprintf(out, "  \"resonance_speeds_rpm\": {\"omega_1\": ");
-    json_number(out, sd_scales_rpm_at_omega(sc, 1.0));
+    sd_json_number(out, sd_scales_rpm_at_omega(sc, 1.0), 12);
     fprintf(out, ", \"omega_0.5\": ");
-    json_number(out, sd_scales_rpm_at_omega(sc, 0.5));
+    sd_json_number(out, sd_scales_rpm_at_omega(sc, 0.5), 12);
     fprintf(out, ", \"omega_2\": ");
-    json_number(out, sd_scales_rpm_at_omega(sc, 2.0));
+    sd_json_number(out, sd_scales_rpm_at_omega(sc, 2.0), 12);
     fprintf(out, "},\n");
 }
 
@@ -215,7 +209,7 @@ int sd_info_write_json(const sd_config *c, const sd_pair *p, FILE *out)
     fprintf(out, "{\n  \"version\": \"%s\",\n", SPURDYN_VERSION);
     for (size_t i = 0; i < n; ++i) {
         fprintf(out, "  \"%s\": ", rows[i].key);
-        json_number(out, rows[i].value);
+        sd_json_number(out, rows[i].value, 12);
         fputs(",\n", out);
     }
     operating_json(out, c, sd_pair_get_operating(p), sd_pair_get_scales(p));

@@ -3,9 +3,11 @@
 #include "spurdyn/output.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "spurdyn/version.h"
@@ -118,6 +120,19 @@ void sd_json_string(FILE *out, const char *s)
         else fputc(ch, out);
     }
     fputc('"', out);
+}
+
+void sd_json_number(FILE *out, double v, int digits)
+{
+    if (isfinite(v)) fprintf(out, "%.*g", digits, v);
+    else fputs("null", out);
+}
+
+double sd_monotonic_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 int sd_make_dir(const char *dir, char *err, size_t errlen)

@@ -8,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "spurdyn/output.h"
@@ -92,12 +91,6 @@ static void progress(void *ctx, double f)
     if (s->o && s->o->on_progress) s->o->on_progress(s->o->ctx, f);
 }
 
-static void json_number(FILE *out, double v)
-{
-    if (isfinite(v)) fprintf(out, "%.12g", v);
-    else fputs("null", out);
-}
-
 /* The "physical" object: the run's forces, DTE and speed in N, um, Hz,
  * rpm (MODEL.md 5.6). Means need the samples; without them they are null. */
 static void write_physical(FILE *f, const sd_sim_summary *s, const sd_pair *p, const sinks *k)
@@ -132,7 +125,7 @@ static void write_physical(FILE *f, const sd_sim_summary *s, const sd_pair *p, c
     fprintf(f, "  \"physical\": {");
     for (size_t i = 0; i < sizeof nums / sizeof nums[0]; ++i) {
         fprintf(f, "%s\"%s\": ", i ? ", " : "", nums[i].name);
-        json_number(f, nums[i].v);
+        sd_json_number(f, nums[i].v, 12);
     }
     /* F_max counts the Hertz peaks of boundary impacts (MODEL.md 7.2). */
     fprintf(f, "},\n");
@@ -161,7 +154,7 @@ static void write_summary(FILE *f, const sd_sim_summary *s, const sd_pair *p, co
                 {"min_gap_drive", s->min_gap_drive}};
     for (size_t i = 0; i < sizeof nums / sizeof nums[0]; ++i) {
         fprintf(f, "  \"%s\": ", nums[i].name);
-        json_number(f, nums[i].v);
+        sd_json_number(f, nums[i].v, 12);
         fprintf(f, ",\n");
     }
     /* Which force the extremes are: a boundary impact's peak or the mesh force. */
@@ -200,13 +193,6 @@ void sd_write_summary_json(FILE *f, const sd_sim_summary *s, const sd_pair *p, c
                            double wall)
 {
     write_summary(f, s, p, c, cfg, wall, NULL); /* without the samples: dte_rms_um, x_mean_um null */
-}
-
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 int sd_simulate_to_dir(const sd_config *c, const sd_pair *p, const char *dir, const sd_simout_options *o,
@@ -256,9 +242,9 @@ int sd_simulate_to_dir(const sd_config *c, const sd_pair *p, const char *dir, co
                         .on_spectrum = spectrum,
                         .on_progress = progress,
                         .ctx = &s};
-    double t0 = wall_now();
+    double t0 = sd_monotonic_seconds();
     int status = sd_simulate(m, &so, &sink, &sum);
-    double wall = wall_now() - t0;
+    double wall = sd_monotonic_seconds() - t0;
     if (status != SD_OK) {
         for (int k = 0; k < 4; ++k)
             if (fs[k]) fprintf(fs[k], "# INCOMPLETE: %s at tau = %.15g\n", sd_status_string(status), sum.tau_end);
