@@ -514,6 +514,33 @@ typedef struct {
     int nlabels;
 } csv_layout;
 
+/* Splits a data row of L into v (numbers) and iv (their integer parts, or
+ * the code of a label); nonzero when a column is missing or malformed.
+ * Fields past the layout's columns are ignored. */
+static int parse_row(const csv_layout *L, char *p, double *v, long long *iv)
+{
+    for (size_t j = 0; j < L->ncols; ++j) {
+        char *q = strchr(p, ',');
+        if (q) *q = '\0';
+        else if (j + 1 < L->ncols) return 1;
+        if ((int)j == L->label_col) {
+            int code = -1;
+            for (int k = 0; k < L->nlabels; ++k)
+                if (!strcmp(L->label(k), p)) code = k;
+            if (code < 0) return 1;
+            iv[j] = code;
+        } else {
+            char *end;
+            v[j] = strtod(p, &end);
+            if (end == p || *end) return 1;
+            iv[j] = (long long)v[j];
+        }
+        if (!q) return 0;
+        p = q + 1;
+    }
+    return 0;
+}
+
 /* Streams DIR/FILE into the group; returns 0, 2 (malformed or missing) or 1. */
 static int convert(h5file *h, const char *dir, const char *group, const csv_layout *L, int required, char *status,
                    size_t statuslen, char *err, size_t errlen)
@@ -556,32 +583,7 @@ static int convert(h5file *h, const char *dir, const char *group, const csv_layo
             seen_header = 1;
             continue;
         }
-        char *p = line;
-        size_t j = 0;
-        for (; j < L->ncols; ++j) {
-            char *q = strchr(p, ',');
-            if (q) *q = '\0';
-            else if (j + 1 < L->ncols) break;
-            if ((int)j == L->label_col) {
-                int code = -1;
-                for (int k = 0; k < L->nlabels; ++k)
-                    if (!strcmp(L->label(k), p)) code = k;
-                if (code < 0) break;
-                iv[j] = code;
-            } else {
-                char *end;
-                double x = strtod(p, &end);
-                if (end == p || *end) break;
-                v[j] = x;
-                iv[j] = (long long)x;
-            }
-            if (!q) {
-                ++j;
-                break;
-            }
-            p = q + 1;
-        }
-        if (j != L->ncols) {
+        if (parse_row(L, line, v, iv)) {
             snprintf(err, errlen, "%s:%ld: malformed row (expected %s)", path, lineno, L->header);
             rc = 2;
             break;
