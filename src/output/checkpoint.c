@@ -624,7 +624,8 @@ int sd_checkpoint_sweep_rows(const sd_checkpoint *ck, sd_sweep_result **out, cha
     sweep_key *keys = malloc(ck->nrec * sizeof *keys);
     sd_sweep_result *r = calloc(1, sizeof *r);
     size_t npts = 0;
-    if (!keys || !r) goto nomem;
+    int rc = SD_CKPT_ERR_NOMEM;
+    if (!keys || !r) goto fail;
     for (size_t i = 0; i < ck->nrec; ++i) {
         const long *iv;
         const double *dv;
@@ -632,9 +633,8 @@ int sd_checkpoint_sweep_rows(const sd_checkpoint *ck, sd_sweep_result **out, cha
         sd_checkpoint_record(ck, i, &iv, &ni, &dv, &nd);
         if (ni != SW_NI || iv[0] != TAG_SWEEP || iv[1] < 0 || iv[2] < 0 || iv[7] < 0 ||
             nd != SW_ND + 2 * (size_t)iv[7]) {
-            free(keys);
-            sd_sweep_result_free(r);
-            return wrong_kind(ck, i, err, errlen);
+            rc = wrong_kind(ck, i, err, errlen);
+            goto fail;
         }
         keys[i] = (sweep_key){iv[1], iv[2], i};
         npts += (size_t)iv[7];
@@ -642,7 +642,7 @@ int sd_checkpoint_sweep_rows(const sd_checkpoint *ck, sd_sweep_result **out, cha
     qsort(keys, ck->nrec, sizeof *keys, cmp_sweep_key);
     r->rows = malloc(ck->nrec * sizeof *r->rows);
     r->poincare = malloc(2 * (npts ? npts : 1) * sizeof *r->poincare);
-    if (!r->rows || !r->poincare) goto nomem;
+    if (!r->rows || !r->poincare) goto fail;
     long seg = -1, next = 0;
     for (size_t j = 0; j < ck->nrec; ++j) {
         if (keys[j].segment != seg) {
@@ -671,10 +671,10 @@ int sd_checkpoint_sweep_rows(const sd_checkpoint *ck, sd_sweep_result **out, cha
     r->status = 0;
     *out = r;
     return 0;
-nomem:
+fail:
     free(keys);
     sd_sweep_result_free(r);
-    return nomem(err, errlen);
+    return rc == SD_CKPT_ERR_NOMEM ? nomem(err, errlen) : rc;
 }
 
 /* ----- maps -------------------------------------------------------------------- */
