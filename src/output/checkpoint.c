@@ -200,7 +200,8 @@ static int parse_record(sd_checkpoint *ck, const char *line, size_t len, long **
     unsigned long long nd = strtoull(p, &end, 10);
     if (end == p || errno || ni > (1u << 20) || nd > (1ull << 32)) return 1;
     p = end;
-    if (grow(iv, icap, (size_t)ni, sizeof **iv, (size_t)ni) || grow(dv, dcap, (size_t)nd, sizeof **dv, (size_t)nd))
+    if (grow(iv, icap, (size_t)ni, sizeof **iv, (size_t)ni) ||
+        grow(dv, dcap, (size_t)nd, sizeof **dv, (size_t)nd))
         return -1;
     for (size_t i = 0; i < ni; ++i) {
         if (p >= stop || *p != ' ') return 1;

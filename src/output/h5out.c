@@ -514,9 +514,8 @@ typedef struct {
     int nlabels;
 } csv_layout;
 
-/* Splits a data row of L into v (numbers) and iv (their integer parts, or
- * the code of a label); nonzero when a column is missing or malformed.
- * Fields past the layout's columns are ignored. */
+/* A data row of L into v (numbers) and iv (integer parts, label codes);
+ * nonzero when a column is missing or malformed (extra fields are ignored). */
 static int parse_row(const csv_layout *L, char *p, double *v, long long *iv)
 {
     for (size_t j = 0; j < L->ncols; ++j) {
@@ -690,7 +689,8 @@ int sd_h5_write_timeseries(const char *dir, const char *config_text, char *err, 
 static void map_attrs(h5file *h, const char *x_key, const char *y_key, const char *xu, const char *yu,
                       const char *args, const char *fault, size_t nx, size_t ny, size_t total)
 {
-    const char *kv[] = {"x_key", x_key, "y_key", y_key, "x_unit", xu, "y_unit", yu, "map_args", args, "fault", fault};
+    const char *kv[] = {"x_key", x_key, "y_key", y_key, "x_unit", xu, "y_unit", yu,
+                        "map_args", args, "fault", fault};
     attr_strings(h, kv, sizeof kv / sizeof kv[0]);
     attr_long(h, "nx", (long long)nx);
     attr_long(h, "ny", (long long)ny);
@@ -944,7 +944,8 @@ static void fill_codim2(const void *ctx, size_t i, double *d, long long *iv)
 {
     const sd_codim2_point *s = &((const sd_curve_result *)((const orbit_ctx *)ctx)->r)->special[i];
     iv[0] = s->type, iv[1] = s->at.curve, iv[4] = s->at.orbit.period;
-    d[2] = s->at.p, d[3] = s->at.p2, d[5] = s->at.orbit.u[0], d[6] = second_coord(&s->at.orbit), d[7] = s->bracket;
+    d[2] = s->at.p, d[3] = s->at.p2, d[5] = s->at.orbit.u[0], d[6] = second_coord(&s->at.orbit);
+    d[7] = s->bracket;
 }
 
 int sd_h5_write_curves(const char *dir, const sd_curve_result *r, const char *key, const char *key2, const char *args,
@@ -1096,29 +1097,24 @@ int sd_h5_write_family_sweep(const sd_family *f, const sd_family_sweep_options *
     spec[nc++] = (colspec){"impact", "", "always 0: a user system has no impact switch (the CSV's none)", COL_I8, -1};
     spec[nc++] = (colspec){"variant", "", "0: the family, i: variant i", COL_U64, -1};
     nc += family_stat_specs(f, &o->run, w, mot_t, spec + nc, names, tle_unit, sizeof tle_unit);
-    size_t nstat_names = 2 + f->nextra;
-    for (size_t j = 0; j < dim; ++j) {
-        char sb[64];
-        snprintf(names[nstat_names + j], sizeof names[0], "%s_end",
-                 sd_family_output_state_name(f, w, j, sb, sizeof sb));
-        spec[nc++] = (colspec){names[nstat_names + j], unit_of(w->state_units, j),
-                               "final state (the next value's start)", COL_F64, -1};
-    }
-    spec[nc++] = (colspec){"poincare_first", "", "index of the row's first point in /bifurcation", COL_U64, -1};
-    spec[nc++] = (colspec){"poincare_count", "", "number of the row's points in /bifurcation", COL_U64, -1};
-    family_sweep_ctx x = {r, f->nextra, dim, malloc((r->npoincare ? r->npoincare : 1) * sizeof(size_t))};
-    if (!x.row_of) h.failed = 1;
-    fixed_table(&h, "/rows", spec, nc, r->nrows, fill_family_row, &x);
     /* /bifurcation: the rows of bifurcation.csv, in its order */
     colspec pts[5 + SD_FAMILY_MAX_DIM];
     char pnames[SD_FAMILY_MAX_DIM][64];
     memcpy(pts, spec, 4 * sizeof *pts);
     pts[4] = (colspec){"row", "", "index of the point's row in /rows", COL_U64, -1};
     for (size_t j = 0; j < dim; ++j) {
+        const char *su = unit_of(w->state_units, j);
+        char *end_name = names[2 + f->nextra + j];
         sd_family_output_state_name(f, w, j, pnames[j], sizeof pnames[j]);
-        pts[5 + j] = (colspec){pnames[j], unit_of(w->state_units, j), "Poincaré point (state at a whole period)",
-                               COL_F64, -1};
+        snprintf(end_name, sizeof names[0], "%s_end", pnames[j]);
+        spec[nc++] = (colspec){end_name, su, "final state (the next value's start)", COL_F64, -1};
+        pts[5 + j] = (colspec){pnames[j], su, "Poincaré point (state at a whole period)", COL_F64, -1};
     }
+    spec[nc++] = (colspec){"poincare_first", "", "index of the row's first point in /bifurcation", COL_U64, -1};
+    spec[nc++] = (colspec){"poincare_count", "", "number of the row's points in /bifurcation", COL_U64, -1};
+    family_sweep_ctx x = {r, f->nextra, dim, malloc((r->npoincare ? r->npoincare : 1) * sizeof(size_t))};
+    if (!x.row_of) h.failed = 1;
+    fixed_table(&h, "/rows", spec, nc, r->nrows, fill_family_row, &x);
     size_t np = 0;
     for (size_t i = 0; x.row_of && i < r->nrows; ++i)
         for (size_t p = 0; p < r->rows[i].poincare_count && r->rows[i].poincare_first + p < r->npoincare; ++p)

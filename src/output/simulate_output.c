@@ -271,14 +271,16 @@ int sd_simulate_to_dir(const sd_config *c, const sd_pair *p, const char *dir, co
                 s.step, so.spectrum_periods < so.record_periods ? so.spectrum_periods : so.record_periods);
         sd_write_period_unit(f, c);
         fputs("order,amp_x,amp_F\n", f);
-        for (size_t k = 0; k < s.nspec; ++k) fprintf(f, "%.10g,%.12g,%.12g\n", (double)k * s.step, s.ax[k], s.aF[k]);
+        for (size_t k = 0; k < s.nspec; ++k)
+            fprintf(f, "%.10g,%.12g,%.12g\n", (double)k * s.step, s.ax[k], s.aF[k]);
     }
     if (!werr && s.nspec) werr = !out || sd_outfile_commit(out, err, errlen);
     if ((out = werr ? NULL : sd_outfile_open(dir, "summary.json", err, errlen)))
         write_summary(sd_outfile_stream(out), &sum, p, c, cfg ? cfg : "", wall, &s);
     werr = werr || !out || sd_outfile_commit(out, err, errlen);
     if ((out = werr ? NULL : sd_outfile_open(dir, "config.ini", err, errlen))) {
-        fprintf(sd_outfile_stream(out), "# spurdyn %s %s: the full effective configuration\n", SPURDYN_VERSION, label);
+        fprintf(sd_outfile_stream(out), "# spurdyn %s %s: the full effective configuration\n", SPURDYN_VERSION,
+                label);
         sd_config_write(c, sd_outfile_stream(out), 1);
     }
     werr = werr || !out || sd_outfile_commit(out, err, errlen);
