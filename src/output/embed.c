@@ -21,12 +21,9 @@
 #include "spurdyn/simulate_output.h"
 #include "spurdyn/sweep.h"
 
-static void say(char *err, size_t errlen, const char *fmt, ...)
 #if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
+__attribute__((format(printf, 3, 4)))
 #endif
-    ;
-
 static void say(char *err, size_t errlen, const char *fmt, ...)
 {
     if (!err || !errlen) return;

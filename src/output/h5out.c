@@ -217,8 +217,6 @@ typedef struct {
     int extendable;
 } table;
 
-static size_t kind_size(int kind) { return kind == COL_I8 ? 1 : 8; }
-
 /* The memory (file 0) or file (file 1) type of a column: its enum, or
  * by kind (COL_F64, COL_I64, COL_I8, COL_U64). */
 static hid_t col_type(const colspec *c, int file)
@@ -280,7 +278,7 @@ static int table_open(h5file *h, table *t, const char *group, const colspec *spe
         attr_string(h, t->ds[j], "units", spec[j].units);
         attr_string(h, t->ds[j], "unit", spec[j].units && *spec[j].units ? spec[j].units : "dimensionless");
         attr_string(h, t->ds[j], "description", spec[j].description);
-        if (extendable && !(t->buf[j] = malloc(CHUNK_ROWS * kind_size(spec[j].kind)))) return h->failed = 1, 1;
+        if (extendable && !(t->buf[j] = malloc(CHUNK_ROWS * (spec[j].kind == COL_I8 ? 1 : 8)))) return h->failed = 1, 1;
     }
     return 0;
 }
