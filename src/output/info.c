@@ -150,31 +150,29 @@ size_t sd_info_effective(const sd_operating_point *op, sd_info_effective_row *r)
     return sizeof rows / sizeof rows[0];
 }
 
+/* "name": v in a JSON object, after ", " unless it is the first member */
+static void json_field(FILE *out, int first, const char *name, double v)
+{
+    fprintf(out, "%s\"%s\": ", first ? "" : ", ", name);
+    sd_json_number(out, v, 12);
+}
+
 static void operating_json(FILE *out, const sd_config *c, const sd_operating_point *op, const sd_scales *sc)
 {
     sd_info_effective_row r[SD_INFO_EFFECTIVE_ROWS];
     size_t n = sd_info_effective(op, r);
     fprintf(out, "  \"effective\": {");
-    for (size_t i = 0; i < n; ++i) {
-        fprintf(out, "%s\"%s\": ", i ? ", " : "", r[i].key);
-        sd_json_number(out, r[i].dimless, 12);
-    }
+    for (size_t i = 0; i < n; ++i) json_field(out, !i, r[i].key, r[i].dimless);
     fprintf(out, "},\n  \"effective_from\": {");
     for (size_t i = 0; i < n; ++i) fprintf(out, "%s\"%s\": \"%s\"", i ? ", " : "", r[i].key,
                                           sd_info_source_text(r[i].from, "given", r[i].derived));
     fprintf(out, "},\n  \"operating\": {");
-    for (size_t i = 0; i < n; ++i) {
-        fprintf(out, "%s\"%s\": ", i ? ", " : "", r[i].phys_key);
-        sd_json_number(out, r[i].phys, 12);
-    }
+    for (size_t i = 0; i < n; ++i) json_field(out, !i, r[i].phys_key, r[i].phys);
     static const char *const given[] = {"operating.torque", "operating.speed", "operating.backlash", "operating.ste",
                                         "operating.damping_ratio"};
-    fprintf(out, ", \"mesh_frequency_hz\": ");
-    sd_json_number(out, sd_scales_mesh_frequency_hz(sc, op->omega), 12);
-    fprintf(out, ", \"mean_force_N\": ");
-    sd_json_number(out, sd_scales_mean_force(sc, op->load), 12);
-    fprintf(out, ", \"ehl_speed_rpm\": ");
-    sd_json_number(out, op->ehl_speed_rpm, 12);
+    json_field(out, 0, "mesh_frequency_hz", sd_scales_mesh_frequency_hz(sc, op->omega));
+    json_field(out, 0, "mean_force_N", sd_scales_mean_force(sc, op->load));
+    json_field(out, 0, "ehl_speed_rpm", op->ehl_speed_rpm);
     fprintf(out, ", \"given\": [");
     int first = 1;
     for (size_t i = 0; i < sizeof given / sizeof *given; ++i)
@@ -191,12 +189,10 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
                    who, op->blank[i].density, op->blank[i].bore * 1e3, op->blank[i].rim * 1e3, op->blank[i].web * 1e3);
     }
     fprintf(out, "},\n");
-    fprintf(out, "  \"resonance_speeds_rpm\": {\"omega_1\": ");
-    sd_json_number(out, sd_scales_rpm_at_omega(sc, 1.0), 12);
-    fprintf(out, ", \"omega_0.5\": ");
-    sd_json_number(out, sd_scales_rpm_at_omega(sc, 0.5), 12);
-    fprintf(out, ", \"omega_2\": ");
-    sd_json_number(out, sd_scales_rpm_at_omega(sc, 2.0), 12);
+    fprintf(out, "  \"resonance_speeds_rpm\": {");
+    json_field(out, 1, "omega_1", sd_scales_rpm_at_omega(sc, 1.0));
+    json_field(out, 0, "omega_0.5", sd_scales_rpm_at_omega(sc, 0.5));
+    json_field(out, 0, "omega_2", sd_scales_rpm_at_omega(sc, 2.0));
     fprintf(out, "},\n");
 }
 
