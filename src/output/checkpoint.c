@@ -144,12 +144,8 @@ static char *header_text(const char *kind, const char *identity, size_t *len)
         if (!nl) break;
         p = nl + 1;
     }
-    if (b.nomem) {
-        free(b.s);
-        return NULL;
-    }
     char crc[32];
-    snprintf(crc, sizeof crc, "= %08" PRIx32 "\n", crc32_update(0, b.s, b.n));
+    snprintf(crc, sizeof crc, "= %08" PRIx32 "\n", b.nomem ? 0u : crc32_update(0, b.s, b.n));
     sb_str(&b, crc);
     if (b.nomem) {
         free(b.s);
