@@ -249,15 +249,10 @@ static int load_rows(const sd_checkpoint *ck, const sd_family *f, sd_family_swee
         sd_checkpoint_record(ck, key[j].rec, &iv, &ni, &dv, &nd);
         if (ni != 7 || iv[6] < 0 || nd != m0 + dim * (size_t)(iv[6] + 1)) continue; /* not a row of this run */
         sd_family_row *w = &r->rows[r->nrows];
-        w->value = dv[0];
-        w->direction = (int)iv[2];
-        w->family = (size_t)iv[3];
-        w->r.period = (int)iv[4];
-        w->r.motion = (sd_motion)iv[5];
-        w->r.npoincare = iv[6];
+        *w = (sd_family_row){.value = dv[0], .direction = (int)iv[2], .family = (size_t)iv[3],
+                             .r = {.period = (int)iv[4], .motion = (sd_motion)iv[5], .npoincare = iv[6]},
+                             .poincare_first = r->npoincare, .poincare_count = (size_t)iv[6]};
         unpack_result(dv + 1, f->nextra, &w->r);
-        w->poincare_first = r->npoincare;
-        w->poincare_count = (size_t)iv[6];
         memcpy(r->end + r->nrows * dim, dv + m0, dim * sizeof(double));
         memcpy(r->poincare + r->npoincare * dim, dv + m0 + dim, w->poincare_count * dim * sizeof(double));
         r->npoincare += w->poincare_count;
