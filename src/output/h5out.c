@@ -617,7 +617,6 @@ static char *read_all(const char *path)
 
 int sd_h5_write_timeseries(const char *dir, const char *config_text, char *err, size_t errlen)
 {
-    err[0] = '\0';
     char *own = NULL;
     if (!config_text) {
         char p[4200];
