@@ -131,7 +131,6 @@ const char *sd_info_source_text(int from, const char *given, const char *derived
     return from == SD_FROM_DERIVED ? derived : from == SD_FROM_GIVEN ? given : "default";
 }
 
-
 size_t sd_info_effective(const sd_operating_point *op, sd_info_effective_row *r)
 {
     const sd_info_effective_row rows[] = {
@@ -151,10 +150,11 @@ size_t sd_info_effective(const sd_operating_point *op, sd_info_effective_row *r)
     return sizeof rows / sizeof rows[0];
 }
 
-static void json_number(FILE *out, double v)
+/* "name": v in a JSON object, after ", " unless it is the first member */
+static void json_field(FILE *out, int first, const char *name, double v)
 {
-    if (isfinite(v)) fprintf(out, "%.12g", v);
-    else fputs("null", out);
+    fprintf(out, "%s\"%s\": ", first ? "" : ", ", name);
+    sd_json_number(out, v, 12);
 }
 
 static void operating_json(FILE *out, const sd_config *c, const sd_operating_point *op, const sd_scales *sc)
@@ -162,26 +162,17 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
     sd_info_effective_row r[SD_INFO_EFFECTIVE_ROWS];
     size_t n = sd_info_effective(op, r);
     fprintf(out, "  \"effective\": {");
-    for (size_t i = 0; i < n; ++i) {
-        fprintf(out, "%s\"%s\": ", i ? ", " : "", r[i].key);
-        json_number(out, r[i].dimless);
-    }
+    for (size_t i = 0; i < n; ++i) json_field(out, !i, r[i].key, r[i].dimless);
     fprintf(out, "},\n  \"effective_from\": {");
     for (size_t i = 0; i < n; ++i) fprintf(out, "%s\"%s\": \"%s\"", i ? ", " : "", r[i].key,
                                           sd_info_source_text(r[i].from, "given", r[i].derived));
     fprintf(out, "},\n  \"operating\": {");
-    for (size_t i = 0; i < n; ++i) {
-        fprintf(out, "%s\"%s\": ", i ? ", " : "", r[i].phys_key);
-        json_number(out, r[i].phys);
-    }
+    for (size_t i = 0; i < n; ++i) json_field(out, !i, r[i].phys_key, r[i].phys);
     static const char *const given[] = {"operating.torque", "operating.speed", "operating.backlash", "operating.ste",
                                         "operating.damping_ratio"};
-    fprintf(out, ", \"mesh_frequency_hz\": ");
-    json_number(out, sd_scales_mesh_frequency_hz(sc, op->omega));
-    fprintf(out, ", \"mean_force_N\": ");
-    json_number(out, sd_scales_mean_force(sc, op->load));
-    fprintf(out, ", \"ehl_speed_rpm\": ");
-    json_number(out, op->ehl_speed_rpm);
+    json_field(out, 0, "mesh_frequency_hz", sd_scales_mesh_frequency_hz(sc, op->omega));
+    json_field(out, 0, "mean_force_N", sd_scales_mean_force(sc, op->load));
+    json_field(out, 0, "ehl_speed_rpm", op->ehl_speed_rpm);
     fprintf(out, ", \"given\": [");
     int first = 1;
     for (size_t i = 0; i < sizeof given / sizeof *given; ++i)
@@ -191,22 +182,19 @@ static void operating_json(FILE *out, const sd_config *c, const sd_operating_poi
         const char *who = i ? "gear" : "pinion";
         int from = op->inertia_from[i];
         fprintf(out, "%s\"%s_kg_m2\": ", i ? ", " : "", who);
-        json_number(out, op->inertia[i]);
-        fprintf(out, ", \"%s_from\": \"%s\"", who, from == SD_FROM_DERIVED ? "blank" : from == SD_FROM_GIVEN ? "given" : "default");
+        sd_json_number(out, op->inertia[i], 12);
+        fprintf(out, ", \"%s_from\": \"%s\"", who, sd_info_source_text(from, "given", "blank"));
         if (from == SD_FROM_DERIVED)
             fprintf(out, ", \"%s_blank\": {\"density_kg_m3\": %.10g, \"bore_mm\": %.10g, \"rim_mm\": %.10g, \"web_mm\": %.10g}",
                    who, op->blank[i].density, op->blank[i].bore * 1e3, op->blank[i].rim * 1e3, op->blank[i].web * 1e3);
     }
     fprintf(out, "},\n");
-    fprintf(out, "  \"resonance_speeds_rpm\": {\"omega_1\": ");
-    json_number(out, sd_scales_rpm_at_omega(sc, 1.0));
-    fprintf(out, ", \"omega_0.5\": ");
-    json_number(out, sd_scales_rpm_at_omega(sc, 0.5));
-    fprintf(out, ", \"omega_2\": ");
-    json_number(out, sd_scales_rpm_at_omega(sc, 2.0));
+    fprintf(out, "  \"resonance_speeds_rpm\": {");
+    json_field(out, 1, "omega_1", sd_scales_rpm_at_omega(sc, 1.0));
+    json_field(out, 0, "omega_0.5", sd_scales_rpm_at_omega(sc, 0.5));
+    json_field(out, 0, "omega_2", sd_scales_rpm_at_omega(sc, 2.0));
     fprintf(out, "},\n");
 }
-
 
 int sd_info_write_json(const sd_config *c, const sd_pair *p, FILE *out)
 {
@@ -217,8 +205,7 @@ int sd_info_write_json(const sd_config *c, const sd_pair *p, FILE *out)
     fprintf(out, "{\n  \"version\": \"%s\",\n", SPURDYN_VERSION);
     for (size_t i = 0; i < n; ++i) {
         fprintf(out, "  \"%s\": ", rows[i].key);
-        if (isfinite(rows[i].value)) fprintf(out, "%.12g", rows[i].value);
-        else fputs("null", out);
+        sd_json_number(out, rows[i].value, 12);
         fputs(",\n", out);
     }
     operating_json(out, c, sd_pair_get_operating(p), sd_pair_get_scales(p));

@@ -3,9 +3,11 @@
 #include "spurdyn/output.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "spurdyn/version.h"
@@ -15,15 +17,20 @@ struct sd_outfile {
     char *tmp, *final;
 };
 
+static void outfile_release(sd_outfile *f)
+{
+    if (!f) return;
+    free(f->tmp);
+    free(f->final);
+    free(f);
+}
+
 sd_outfile *sd_outfile_open(const char *dir, const char *name, char *err, size_t errlen)
 {
     sd_outfile *f = calloc(1, sizeof *f);
     size_t n = strlen(dir) + strlen(name) + 32;
     if (!f || !(f->tmp = malloc(n)) || !(f->final = malloc(n))) {
-        if (f) {
-            free(f->tmp);
-            free(f);
-        }
+        outfile_release(f);
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
@@ -42,22 +49,13 @@ sd_outfile *sd_outfile_open(const char *dir, const char *name, char *err, size_t
             close(fd);
             unlink(f->tmp);
         }
-        free(f->tmp);
-        free(f->final);
-        free(f);
+        outfile_release(f);
         return NULL;
     }
     return f;
 }
 
 FILE *sd_outfile_stream(sd_outfile *f) { return f->fp; }
-
-static void outfile_release(sd_outfile *f)
-{
-    free(f->tmp);
-    free(f->final);
-    free(f);
-}
 
 int sd_outfile_commit(sd_outfile *f, char *err, size_t errlen)
 {
@@ -122,6 +120,19 @@ void sd_json_string(FILE *out, const char *s)
         else fputc(ch, out);
     }
     fputc('"', out);
+}
+
+void sd_json_number(FILE *out, double v, int digits)
+{
+    if (isfinite(v)) fprintf(out, "%.*g", digits, v);
+    else fputs("null", out);
+}
+
+double sd_monotonic_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 int sd_make_dir(const char *dir, char *err, size_t errlen)

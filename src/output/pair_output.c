@@ -18,27 +18,22 @@
 /* the samples of the mesh cycle and of a revolution (per mesh cycle) */
 enum { CYCLE_POINTS = 1201, REV_PER_CYCLE = 240 };
 
-/* v with 17 digits, or an empty field when it is not finite */
-static void field(FILE *f, double v, int first)
-{
-    if (!first) fputc(',', f);
-    if (isfinite(v)) fprintf(f, "%.17g", v);
-}
-
-/* field() through the texts of the last few values: most of the mesh
- * cycle's fields repeat one printed shortly before (the constant k and
- * friction factors, the back flank's shares), and a %.17g costs more than
- * the rest of a row. Bitwise equality: -0 and 0 print differently. */
+/* The printed texts of the last few values: most of the mesh cycle's
+ * fields repeat one printed shortly before (the constant k and friction
+ * factors, the back flank's shares), and a %.17g costs more than the rest
+ * of a row. Bitwise equality: -0 and 0 print differently. */
 typedef struct {
     double v[8];
     char s[8][32];
     int n, next;
 } field_memo;
 
-static void field_m(FILE *f, double v, field_memo *m)
+static void print_value(FILE *f, double v, field_memo *m)
 {
-    fputc(',', f);
-    if (!isfinite(v)) return;
+    if (!m) {
+        fprintf(f, "%.17g", v);
+        return;
+    }
     for (int i = 0; i < m->n; ++i)
         if (!memcmp(&m->v[i], &v, sizeof v)) {
             fputs(m->s[i], f);
@@ -50,6 +45,18 @@ static void field_m(FILE *f, double v, field_memo *m)
     m->v[j] = v;
     snprintf(m->s[j], sizeof m->s[j], "%.17g", v);
     fputs(m->s[j], f);
+}
+
+/* A CSV row of n values with 17 digits, empty fields where not finite,
+ * after a leading field lead (NULL: none); m (NULL: none) remembers texts. */
+static void row(FILE *f, const char *lead, const double *v, size_t n, field_memo *m)
+{
+    if (lead) fputs(lead, f);
+    for (size_t i = 0; i < n; ++i) {
+        if (i || lead) fputc(',', f);
+        if (isfinite(v[i])) print_value(f, v[i], m);
+    }
+    fputc('\n', f);
 }
 
 static void write_scales(FILE *f, const sd_config *c, const sd_pair *p)
@@ -71,23 +78,14 @@ static void write_scales(FILE *f, const sd_config *c, const sd_pair *p)
           "eta_T_at_zero_load,eta_T_per_load,eta_T_critical,contact_ratio,k_mean_N_per_m,tca_load_N,"
           "revolution_cycles,revolution_k_mean_N_per_m\n",
           f);
-    field(f, sc->length, 1);
-    field(f, sc->force, 0);
-    field(f, sc->omega_n, 0);
-    field(f, op->backlash, 0);
-    field(f, op->omega, 0);
-    field(f, sd_scales_rpm_at_omega(sc, 1.0), 0);
-    field(f, sd_scales_mesh_frequency_hz(sc, op->omega), 0);
-    field(f, sd_scales_torque_at_load(sc, 1.0), 0);
-    field(f, e0, 0);
-    field(f, e1 - e0, 0);
-    field(f, eta ? sc->eta_T_critical : NAN, 0);
-    field(f, g->contact_ratio, 0);
-    field(f, sd_stiffness_mean(sd_pair_get_stiffness(p)), 0);
-    field(f, tca ? sd_tca_cycle_load(tca) : NAN, 0);
-    fprintf(f, ",%d", rev ? sd_revolution_cycles(rev) : 0);
-    field(f, rev ? sd_revolution_healthy_mean(rev) : NAN, 0);
-    fputc('\n', f);
+    /* revolution_cycles is an integer (0 without a faulty gear): %.17g prints it as %d */
+    const double v[] = {sc->length, sc->force, sc->omega_n, op->backlash, op->omega,
+                        sd_scales_rpm_at_omega(sc, 1.0), sd_scales_mesh_frequency_hz(sc, op->omega),
+                        sd_scales_torque_at_load(sc, 1.0), e0, e1 - e0, eta ? sc->eta_T_critical : NAN,
+                        g->contact_ratio, sd_stiffness_mean(sd_pair_get_stiffness(p)),
+                        tca ? sd_tca_cycle_load(tca) : NAN, rev ? sd_revolution_cycles(rev) : 0,
+                        rev ? sd_revolution_healthy_mean(rev) : NAN};
+    row(f, NULL, v, sizeof v / sizeof v[0], NULL);
 }
 
 static void write_cycle(FILE *f, const sd_pair *p)
@@ -112,18 +110,13 @@ static void write_cycle(FILE *f, const sd_pair *p)
         sd_pair_friction d[2], b[2];
         sd_mesh_friction_pairs(mf, SD_FLANK_DRIVE, si, d);
         sd_mesh_friction_pairs(mf, SD_FLANK_BACK, si, b);
-        field(f, s, 1);
-        field_m(f, kmean * sd_stiffness_eval(k, si) / 1e6, &m);
-        field_m(f, tca ? sd_tca_cycle_stiffness(tca, si) / 1e6 : NAN, &m);
-        field_m(f, have ? tp.share[0] : NAN, &m);
-        field_m(f, have && tp.npairs == 2 ? tp.share[1] : NAN, &m);
-        field_m(f, d[0].in_contact ? d[0].L : NAN, &m);
-        field_m(f, d[1].in_contact ? d[1].L : NAN, &m);
-        field_m(f, b[0].in_contact ? b[0].L : NAN, &m);
-        field_m(f, b[1].in_contact ? b[1].L : NAN, &m);
-        field_m(f, sd_mesh_friction_factor(mf, SD_FLANK_DRIVE, si), &m);
-        field_m(f, sd_mesh_friction_factor(mf, SD_FLANK_BACK, si), &m);
-        fputc('\n', f);
+        const double v[] = {s, kmean * sd_stiffness_eval(k, si) / 1e6,
+                            tca ? sd_tca_cycle_stiffness(tca, si) / 1e6 : NAN, have ? tp.share[0] : NAN,
+                            have && tp.npairs == 2 ? tp.share[1] : NAN, d[0].in_contact ? d[0].L : NAN,
+                            d[1].in_contact ? d[1].L : NAN, b[0].in_contact ? b[0].L : NAN,
+                            b[1].in_contact ? b[1].L : NAN, sd_mesh_friction_factor(mf, SD_FLANK_DRIVE, si),
+                            sd_mesh_friction_factor(mf, SD_FLANK_BACK, si)};
+        row(f, NULL, v, sizeof v / sizeof v[0], &m);
     }
 }
 
@@ -136,21 +129,13 @@ static void write_revolution(FILE *f, const sd_revolution *rev)
           "and a close-up s in [-1, 3]; k in N/um\n",
           f);
     fputs("part,s,k_faulty_N_per_um,k_healthy_N_per_um\n", f);
-    for (size_t i = 0; i < n; ++i) {
-        double s = (double)N * (double)i / (double)(n - 1), si = i == n - 1 ? N - 1e-12 : s;
-        fputs("revolution", f);
-        field(f, s, 0);
-        field(f, kmean * sd_revolution_eval(rev, si) / 1e6, 0);
-        field(f, kmean * sd_revolution_eval_healthy(rev, si) / 1e6, 0);
-        fputc('\n', f);
-    }
-    for (size_t i = 0; i < nz; ++i) {
-        double s = -1.0 + 4.0 * (double)i / (double)(nz - 1);
-        fputs("closeup", f);
-        field(f, s, 0);
-        field(f, kmean * sd_revolution_eval(rev, s) / 1e6, 0);
-        field(f, kmean * sd_revolution_eval_healthy(rev, s) / 1e6, 0);
-        fputc('\n', f);
+    for (size_t i = 0; i < n + nz; ++i) {
+        int whole = i < n;
+        double s = whole ? (double)N * (double)i / (double)(n - 1) : -1.0 + 4.0 * (double)(i - n) / (double)(nz - 1);
+        double si = i == n - 1 ? N - 1e-12 : s; /* the revolution's last row just inside it */
+        const double v[] = {s, kmean * sd_revolution_eval(rev, si) / 1e6,
+                            kmean * sd_revolution_eval_healthy(rev, si) / 1e6};
+        row(f, whole ? "revolution" : "closeup", v, 3, NULL);
     }
 }
 
