@@ -47,10 +47,11 @@ settle() { for _ in $(seq 1 300); do pgrep -f "spurdyn .* -o $1\$" >/dev/null ||
 # "(... computed per rank: a b)": both counts positive
 shared() { grep -Eq 'computed per rank: [1-9][0-9]* [1-9][0-9]*\)' "$1"; }
 
-# Run lengths sized for the work to be shared (rank 1 starts late on a loaded
-# machine); with solver.method = auto (dop853) a period costs ~2.5x less than
-# with dopri5, for which these were first chosen (60 and 12000 periods).
-FAST=(--set solver.transient=150 --set solver.periods=60)
+# Run lengths sized for the work to be shared: rank 1 starts late on a loaded
+# machine, and rank 0 alone finished the 150-period transients of before
+# once dop853's event handling and the static HDF5 made a run ~2x cheaper
+# (map, 30 points: 0.5 s serial).
+FAST=(--set solver.transient=1500 --set solver.periods=60)
 MAP=(map --x model.omega:0.8:1.6:10 --y model.load:0.06:0.14:3 --tle "${FAST[@]}")
 SWEEP=(sweep --param model.omega --from 0.9 --to 1.5 --points 12 --direction both --impact both --tle "${FAST[@]}")
 BASINS=(basins --x0 -1.5:1.5:7 --v0 -1:1:4 "${FAST[@]}")
