@@ -48,6 +48,13 @@ typedef struct {
 
 /* ----- the augmented system -------------------------------------------------- */
 
+static sd_orbit_options period_options(const cont *c, int period)
+{
+    sd_orbit_options oo = c->o->orbit;
+    oo.period = period;
+    return oo;
+}
+
 /* G = P^n(u) - u and J = [M - I | dG/dp] (n x (n + 1)) at z = (u, p); orb
  * gets the orbit data of the map (extremes, events, monodromy). dG/dp by
  * central differences (a one-sided one straddles a grazing within h of the
@@ -55,8 +62,7 @@ typedef struct {
 static int eval(cont *c, int period, const double *z, double *G, double *J, sd_orbit *orb)
 {
     size_t n = c->n;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     double p = z[n], Pu[SD_ORBIT_MAX_DIM], Pp[SD_ORBIT_MAX_DIM], Pm[SD_ORBIT_MAX_DIM];
     c->param[c->ip] = p;
     memset(orb, 0, sizeof *orb);
@@ -71,11 +77,7 @@ static int eval(cont *c, int period, const double *z, double *G, double *J, sd_o
         for (size_t j = 0; j < n; ++j) J[i * (n + 1) + j] = orb->M[i * n + j] - (i == j);
         J[i * (n + 1) + n] = (Pp[i] - Pm[i]) / (2.0 * h);
     }
-    orb->p = p;
-    orb->period = period;
-    orb->dim = n;
-    memcpy(orb->u, z, n * sizeof(double));
-    orb->residual = sd_orbit_inf_norm_(G, n);
+    sd_orbit_set_point_(orb, p, period, n, z, Pu);
     return sd_orbit_multipliers(orb->M, n, orb);
 }
 
@@ -83,30 +85,12 @@ static int eval(cont *c, int period, const double *z, double *G, double *J, sd_o
 static int eval_map(cont *c, int period, const double *z, double *G)
 {
     size_t n = c->n;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     double Pu[SD_ORBIT_MAX_DIM];
     c->param[c->ip] = z[n];
     int rc = sd_orbit_map_(c->f, c->param, z, &oo, Pu, NULL, NULL, 0, c->why, sizeof c->why);
     for (size_t i = 0; !rc && i < n; ++i) G[i] = Pu[i] - z[i];
     return rc;
-}
-
-/* The unit tangent: [J; t_prev^T] t = (0, .., 0, 1), normalised, oriented
- * along t_prev. */
-static int tangent(const double *J, const double *tprev, size_t n, double *t)
-{
-    double A[NMAX * NMAX];
-    for (size_t i = 0; i < n; ++i)
-        for (size_t j = 0; j <= n; ++j) A[i * (n + 1) + j] = J[i * (n + 1) + j];
-    for (size_t j = 0; j <= n; ++j) A[n * (n + 1) + j] = tprev[j], t[j] = 0.0;
-    t[n] = 1.0;
-    if (sd_orbit_solve_(A, t, n + 1)) return SD_ERR_BADARG;
-    double norm = 0.0, dot = 0.0;
-    for (size_t j = 0; j <= n; ++j) norm += t[j] * t[j], dot += t[j] * tprev[j];
-    norm = sqrt(norm) * (dot < 0 ? -1.0 : 1.0);
-    for (size_t j = 0; j <= n; ++j) t[j] /= norm;
-    return 0;
 }
 
 /* Corrector: chord iterations on {G(z) = 0, t . (z - zp) = 0} from zp
@@ -118,7 +102,7 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
                    double *Jn, sd_orbit *orb, int *iters)
 {
     size_t n = c->n;
-    double G[SD_ORBIT_MAX_DIM], J[SD_ORBIT_MAX_DIM * NMAX], A[NMAX * NMAX], b[NMAX], prev = INFINITY;
+    double G[SD_ORBIT_MAX_DIM], J[SD_ORBIT_MAX_DIM * NMAX], b[NMAX], prev = INFINITY;
     memcpy(z, zp, (n + 1) * sizeof(double));
     memcpy(J, J0, n * (n + 1) * sizeof(double));
     const sd_orbit_options *oo = &c->o->orbit;
@@ -137,13 +121,7 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
             ++refreshed;
         }
         prev = res;
-        for (size_t i = 0; i < n; ++i) {
-            for (size_t j = 0; j <= n; ++j) A[i * (n + 1) + j] = J[i * (n + 1) + j];
-            b[i] = -G[i];
-        }
-        for (size_t j = 0; j <= n; ++j) A[n * (n + 1) + j] = t[j];
-        b[n] = -s;
-        if ((rc = sd_orbit_solve_(A, b, n + 1))) {
+        if ((rc = sd_orbit_bordered_solve_(J, t, G, s, n + 1, b))) {
             snprintf(c->why, sizeof c->why, "continuation: singular augmented Jacobian");
             return rc;
         }
@@ -159,19 +137,13 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
              * orbit data stay those of the evaluation, 1e-10 away. */
             s = 0.0;
             for (size_t j = 0; j <= n; ++j) s += t[j] * (z[j] - zp[j]);
-            for (size_t i = 0; i < n; ++i) {
-                for (size_t j = 0; j <= n; ++j) A[i * (n + 1) + j] = Jn[i * (n + 1) + j];
-                b[i] = -G[i];
-            }
-            for (size_t j = 0; j <= n; ++j) A[n * (n + 1) + j] = t[j];
-            b[n] = -s;
-            if (!sd_orbit_solve_(A, b, n + 1) && sd_orbit_inf_norm_(b, n + 1) <= 10.0 * oo->newton_tol * scale) {
+            if (!sd_orbit_bordered_solve_(Jn, t, G, s, n + 1, b) && sd_orbit_inf_norm_(b, n + 1) <= 10.0 * oo->newton_tol * scale) {
                 for (size_t j = 0; j <= n; ++j) z[j] += b[j];
                 memcpy(orb->u, z, n * sizeof(double));
                 orb->p = z[n];
             }
             orb->iterations = it;
-            return tangent(Jn, t, n, tn);
+            return sd_orbit_tangent_(Jn, t, n + 1, tn);
         }
     }
     snprintf(c->why, sizeof c->why, "continuation: corrector did not converge in %d iterations", 2 * oo->newton_max);
@@ -229,12 +201,9 @@ static double test_value(int which, const sd_orbit *o)
 static int push_point(cont *c, int branch, const sd_orbit *o)
 {
     sd_continuation_result *r = c->res;
-    if (r->npoints == c->pcap) {
-        size_t cap = c->pcap ? 2 * c->pcap : 256;
-        sd_branch_point *np = realloc(r->points, cap * sizeof *np);
-        if (!np) return SD_ERR_NOMEM;
-        r->points = np, c->pcap = cap;
-    }
+    sd_branch_point *np = sd_orbit_grow_(r->points, &c->pcap, r->npoints, sizeof *np, 256);
+    if (!np) return SD_ERR_NOMEM;
+    r->points = np;
     r->points[r->npoints].branch = branch;
     r->points[r->npoints++].orbit = *o;
     return 0;
@@ -243,12 +212,9 @@ static int push_point(cont *c, int branch, const sd_orbit *o)
 static int push_bif(cont *c, const sd_bifurcation *b)
 {
     sd_continuation_result *r = c->res;
-    if (r->nbifs == c->bcap) {
-        size_t cap = c->bcap ? 2 * c->bcap : 32;
-        sd_bifurcation *nb = realloc(r->bifs, cap * sizeof *nb);
-        if (!nb) return SD_ERR_NOMEM;
-        r->bifs = nb, c->bcap = cap;
-    }
+    sd_bifurcation *nb = sd_orbit_grow_(r->bifs, &c->bcap, r->nbifs, sizeof *nb, 32);
+    if (!nb) return SD_ERR_NOMEM;
+    r->bifs = nb;
     r->bifs[r->nbifs++] = *b;
     return 0;
 }
@@ -320,8 +286,7 @@ static int locate_events(cont *c, int period, unsigned long long code_a, const s
                          sd_orbit *out_lo, sd_orbit *out_hi, double *bracket)
 {
     size_t n = c->n;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     double u[SD_ORBIT_MAX_DIM];
     char why[512];
     sd_orbit os;
@@ -393,8 +358,7 @@ static int switch_branch(cont *c, int period, const sd_orbit *pd, int depth, int
     size_t n = c->n;
     double v[SD_ORBIT_MAX_DIM];
     pd_vector(pd, v);
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = 2 * period;
+    sd_orbit_options oo = period_options(c, 2 * period);
     for (int attempt = 0; attempt < 8; ++attempt) {
         /* Both sides of p*, growing offsets: the doubled orbit lives on one
          * side, with an amplitude ~ sqrt(|p - p*|). */
@@ -408,8 +372,7 @@ static int switch_branch(cont *c, int period, const sd_orbit *pd, int depth, int
         char why[512];
         if (sd_orbit_shoot(c->f, c->param, c->ip, u, &oo, &o2, why, sizeof why)) continue;
         /* A genuine period-2n orbit: not a fixed point of P^n. */
-        sd_orbit_options o1 = c->o->orbit;
-        o1.period = period;
+        sd_orbit_options o1 = period_options(c, period);
         double Pu[SD_ORBIT_MAX_DIM], d[SD_ORBIT_MAX_DIM];
         if (sd_orbit_map(c->f, c->param, o2.u, &o1, Pu, NULL, NULL, why, sizeof why)) continue;
         for (size_t i = 0; i < n; ++i) d[i] = Pu[i] - o2.u[i];
@@ -420,7 +383,7 @@ static int switch_branch(cont *c, int period, const sd_orbit *pd, int depth, int
         z[n] = o2.p;
         tp[n] = dp > 0 ? 1.0 : -1.0;
         sd_orbit oe;
-        if (eval(c, 2 * period, z, G, J, &oe) || tangent(J, tp, n, t)) continue;
+        if (eval(c, 2 * period, z, G, J, &oe) || sd_orbit_tangent_(J, tp, n + 1, t)) continue;
         *child = c->res->nbranches++;
         return run_branch(c, *child, 2 * period, z, t, J, &oe, depth - 1);
     }
@@ -440,11 +403,8 @@ static int record_bif(cont *c, int type, int branch, const sd_orbit *o, double b
     /* The critical multiplier: the one nearest +1, -1 or the circle. */
     double best = INFINITY;
     for (size_t i = 0; type <= SD_BIF_NEIMARK_SACKER && i < o->dim; ++i) {
-        double re = o->mu_re[i], im = o->mu_im[i];
-        double d = type == SD_BIF_FOLD ? hypot(re - 1.0, im)
-                   : type == SD_BIF_PERIOD_DOUBLING ? hypot(re + 1.0, im)
-                   : im != 0.0 ? fabs(hypot(re, im) - 1.0) : INFINITY;
-        if (d < best) best = d, b.mu_re = re, b.mu_im = fabs(im);
+        double d = sd_orbit_critical_distance_(type, o->mu_re[i], o->mu_im[i]);
+        if (d < best) best = d, b.mu_re = o->mu_re[i], b.mu_im = fabs(o->mu_im[i]);
     }
     size_t k = c->res->nbifs;
     int rc = push_bif(c, &b);
@@ -476,11 +436,8 @@ static int detect(cont *c, int branch, int period, const double *z, const double
          * and the jump is an event change (recorded below if the sequence
          * changed, else here). */
         double crit = INFINITY;
-        for (size_t i = 0; i < loc.dim; ++i) {
-            double re = loc.mu_re[i], im = loc.mu_im[i];
-            crit = fmin(crit, w == T_FOLD ? hypot(re - 1.0, im) : w == T_PD ? hypot(re + 1.0, im)
-                                          : im != 0.0 ? fabs(hypot(re, im) - 1.0) : INFINITY);
-        }
+        for (size_t i = 0; i < loc.dim; ++i)
+            crit = fmin(crit, sd_orbit_critical_distance_(type_of[w], loc.mu_re[i], loc.mu_im[i]));
         int rc;
         if (crit <= 1e-6) rc = record_bif(c, type_of[w], branch, &loc, bracket, period, depth);
         else if (oz->event_code == o1->event_code) rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &loc, bracket, period, 0);
@@ -526,8 +483,7 @@ static void locate_graze_end(cont *c, int period, const double *z, const double 
      * secant may step beyond b until a trial fails there. */
     double a = 0.0, fa = oz->approach, b = sigma_fail, u[SD_ORBIT_MAX_DIM];
     int b_known = 0;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     sd_orbit os;
     char why[512];
     *lo = *oz;
@@ -566,8 +522,7 @@ static int jump_across(cont *c, int period, const sd_orbit *g, const double *t, 
     /* At a grazing the orbit beyond has the new sequence; at a kink without
      * one it may keep the old one, but then it must lie beyond in p. */
     size_t n = c->n;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     double dir = t[n] >= 0 ? 1.0 : -1.0;
     for (double d = 1e-7; d <= 1.1e-3; d *= 10.0) {
         c->param[c->ip] = g->p + dir * d * (1.0 + fabs(g->p));
@@ -579,7 +534,7 @@ static int jump_across(cont *c, int period, const sd_orbit *g, const double *t, 
         double G[SD_ORBIT_MAX_DIM];
         memcpy(z1, os.u, n * sizeof(double));
         z1[n] = os.p;
-        if (eval(c, period, z1, G, J1, o1) || tangent(J1, t, n, t1)) continue;
+        if (eval(c, period, z1, G, J1, o1) || sd_orbit_tangent_(J1, t, n + 1, t1)) continue;
         if ((t1[n] >= 0) != (dir > 0)) {
             for (size_t j = 0; j <= n; ++j) t1[j] = -t1[j];
         }
@@ -725,7 +680,7 @@ int sd_orbit_continue(const sd_family *f, const double *base, const double *u0, 
     tp[n] = o->to > o->from ? 1.0 : -1.0;
     sd_orbit oe;
     int rc = eval(&c, o->orbit.period, z, G, J, &oe);
-    if (!rc) rc = tangent(J, tp, n, t);
+    if (!rc) rc = sd_orbit_tangent_(J, tp, n + 1, t);
     if (rc) {
         snprintf(err, errlen, "no tangent at the start (p = %.10g): %s", o->from, c.why);
         sd_continuation_result_free(c.res);

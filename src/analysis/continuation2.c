@@ -207,13 +207,7 @@ static void orbit_point(c2 *c, const double *z, const double *Pu, double test, c
 {
     size_t n = c->n;
     sd_orbit *o = &pt->p.orbit;
-    o->p = z[c->N - 2];
-    o->period = c->period;
-    o->dim = n;
-    memcpy(o->u, z, n * sizeof(double));
-    double r[SD_ORBIT_MAX_DIM];
-    for (size_t i = 0; i < n; ++i) r[i] = Pu[i] - z[i];
-    o->residual = sd_orbit_inf_norm_(r, n);
+    sd_orbit_set_point_(o, z[c->N - 2], c->period, n, z, Pu);
     sd_orbit_multipliers(o->M, n, o);
     pt->p.curve = c->curve;
     pt->p.type = c->type;
@@ -222,9 +216,9 @@ static void orbit_point(c2 *c, const double *z, const double *Pu, double test, c
     pt->p.mu_re = pt->p.mu_im = NAN;
     pt->p.guard = -1;
     pt->p.t_graze = NAN;
-    double best = INFINITY, target = c->type == SD_BIF_FOLD ? 1.0 : -1.0;
+    double best = INFINITY;
     for (size_t i = 0; c->type != SD_BIF_GRAZING && i < n; ++i) {
-        double d = hypot(o->mu_re[i] - target, o->mu_im[i]);
+        double d = sd_orbit_critical_distance_(c->type, o->mu_re[i], o->mu_im[i]);
         if (d < best) best = d, pt->p.mu_re = o->mu_re[i], pt->p.mu_im = fabs(o->mu_im[i]);
     }
 }
@@ -321,22 +315,6 @@ static int jacobian(c2 *c, const double *z, double *J)
     return 0;
 }
 
-/* The unit tangent: [J; tprev] t = e_N, oriented along tprev. */
-static int tangent(const c2 *c, const double *J, const double *tprev, double *t)
-{
-    size_t N = c->N;
-    double A[ZMAX * ZMAX];
-    memcpy(A, J, (N - 1) * N * sizeof(double));
-    for (size_t j = 0; j < N; ++j) A[(N - 1) * N + j] = tprev[j], t[j] = 0.0;
-    t[N - 1] = 1.0;
-    if (sd_orbit_solve_(A, t, N)) return SD_ERR_BADARG;
-    double nn = norm2(t, N), dot = 0.0;
-    for (size_t j = 0; j < N; ++j) dot += t[j] * tprev[j];
-    if (dot < 0) nn = -nn;
-    for (size_t j = 0; j < N; ++j) t[j] /= nn;
-    return 0;
-}
-
 /* Chord Newton on {H = 0, crow . (z - zp) = 0} from zp with the matrix J0
  * (refreshed once when slow). z, with J1 = DH(z) when J1 != NULL, and the
  * point data. */
@@ -344,7 +322,7 @@ static int correct(c2 *c, const double *zp, const double *crow, const double *J0
                    int *iters)
 {
     size_t N = c->N;
-    double J[ZMAX * ZMAX], A[ZMAX * ZMAX], b[ZMAX], H[ZMAX];
+    double J[ZMAX * ZMAX], b[ZMAX], H[ZMAX];
     memcpy(J, J0, (N - 1) * N * sizeof(double));
     memcpy(z, zp, N * sizeof(double));
     const double tol = c->o->orbit.newton_tol;
@@ -352,12 +330,9 @@ static int correct(c2 *c, const double *zp, const double *crow, const double *J0
     int it, refreshed = 0, rc = 0;
     for (it = 1; it <= imax; ++it) {
         if ((rc = resid(c, z, H, NULL))) return rc;
-        memcpy(A, J, (N - 1) * N * sizeof(double));
         double s = 0.0;
-        for (size_t j = 0; j < N; ++j) A[(N - 1) * N + j] = crow[j], s += crow[j] * (z[j] - zp[j]);
-        for (size_t i = 0; i + 1 < N; ++i) b[i] = -H[i];
-        b[N - 1] = -s;
-        if (sd_orbit_solve_(A, b, N)) {
+        for (size_t j = 0; j < N; ++j) s += crow[j] * (z[j] - zp[j]);
+        if (sd_orbit_bordered_solve_(J, crow, H, s, N, b)) {
             snprintf(c->why, sizeof c->why, "singular extended Jacobian");
             return SD_ERR_BADARG;
         }
@@ -387,27 +362,28 @@ static int correct(c2 *c, const double *zp, const double *crow, const double *J0
 
 /* ----- results -------------------------------------------------------------------- */
 
-static int push_point(sd_curve_point **v, size_t *n, size_t *cap, const sd_curve_point *p)
+/* The points of one direction of a curve. */
+typedef struct {
+    sd_curve_point *v;
+    size_t n, cap;
+    int closed;
+} run;
+
+static int push_point(run *out, const sd_curve_point *p)
 {
-    if (*n == *cap) {
-        size_t nc = *cap ? 2 * *cap : 128;
-        sd_curve_point *np = realloc(*v, nc * sizeof *np);
-        if (!np) return SD_ERR_NOMEM;
-        *v = np, *cap = nc;
-    }
-    (*v)[(*n)++] = *p;
+    sd_curve_point *np = sd_orbit_grow_(out->v, &out->cap, out->n, sizeof *np, 128);
+    if (!np) return SD_ERR_NOMEM;
+    out->v = np;
+    out->v[out->n++] = *p;
     return 0;
 }
 
 static int push_special(c2 *c, int type, double bracket, const cpt *at)
 {
     sd_curve_result *r = c->res;
-    if (r->nspecial == c->scap) {
-        size_t nc = c->scap ? 2 * c->scap : 16;
-        sd_codim2_point *ns = realloc(r->special, nc * sizeof *ns);
-        if (!ns) return SD_ERR_NOMEM;
-        r->special = ns, c->scap = nc;
-    }
+    sd_codim2_point *ns = sd_orbit_grow_(r->special, &c->scap, r->nspecial, sizeof *ns, 16);
+    if (!ns) return SD_ERR_NOMEM;
+    r->special = ns;
     r->special[r->nspecial].type = type;
     r->special[r->nspecial].bracket = bracket;
     r->special[r->nspecial++].at = at->p;
@@ -462,7 +438,7 @@ static int at_sigma(c2 *c, const double *z, const double *t, const double *J, do
     double zp[ZMAX], J1[ZMAX * ZMAX];
     for (size_t j = 0; j < c->N; ++j) zp[j] = z[j] + sigma * t[j];
     int iters, rc = correct(c, zp, t, J, zs, tan ? J1 : NULL, ps, &iters);
-    if (!rc && tan) rc = tangent(c, J1, t, tan);
+    if (!rc && tan) rc = sd_orbit_tangent_(J1, t, c->N, tan);
     return rc;
 }
 
@@ -540,12 +516,6 @@ static void locate_graze_end(c2 *c, const double *z, const double *t, const doub
 
 /* ----- one curve -------------------------------------------------------------------------- */
 
-typedef struct {
-    sd_curve_point *v;
-    size_t n, cap;
-    int closed;
-} run;
-
 static int in_box(const c2 *c, const double *z)
 {
     const sd_curve_options *o = c->o;
@@ -592,7 +562,7 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
         for (size_t j = 0; j < N; ++j) zp[j] = z[j] + ds * t[j];
         int iters = 0, rc = correct(c, zp, t, J, z1, J1, &p1, &iters);
         double dot = 0.0;
-        if (!rc) rc = tangent(c, J1, t, t1);
+        if (!rc) rc = sd_orbit_tangent_(J1, t, c->N, t1);
         for (size_t j = 0; !rc && j < N; ++j) dot += t[j] * t1[j];
         if (rc || dot < 0.9) {
             if (!isfinite(first_fail)) first_fail = ds;
@@ -609,7 +579,7 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
                 if (fabs(lo.p.orbit.approach) < c->o->graze_tol) {
                     int type = c->type == SD_BIF_FOLD ? SD_CODIM2_FOLD_GRAZING : SD_CODIM2_FLIP_GRAZING;
                     if ((rc = push_special(c, type, bracket, &lo))) return rc;
-                    return push_point(&out->v, &out->n, &out->cap, &lo.p);
+                    return push_point(out, &lo.p);
                 }
             }
             if (!rc) snprintf(c->why, sizeof c->why, "the curve turns too sharply (step below ds_min)");
@@ -629,7 +599,7 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
                 double lo = j == N - 2 ? c->o->lo : c->o->lo2, hi = j == N - 2 ? c->o->hi : c->o->hi2;
                 leaving |= (z[j] == lo && gap[j] < 0) || (z[j] == hi && gap[j] > 0);
             }
-            if (!leaving && !edge_point(c, z, z1, J, &pe)) return push_point(&out->v, &out->n, &out->cap, &pe.p);
+            if (!leaving && !edge_point(c, z, z1, J, &pe)) return push_point(out, &pe.p);
             return 0;
         }
         /* Codimension-two points between pz and p1. */
@@ -643,7 +613,7 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
             double bracket;
             if (locate_smooth(c, z, t, J, ds, w, va[w], vb[w], &loc, &bracket)) continue;
             if ((rc = push_special(c, types[w], bracket, &loc))) return rc;
-            if (types[w] == SD_CODIM2_DOUBLE_GRAZING) return push_point(&out->v, &out->n, &out->cap, &loc.p);
+            if (types[w] == SD_CODIM2_DOUBLE_GRAZING) return push_point(out, &loc.p);
         }
         if (p1.p.orbit.event_code != pz.p.orbit.event_code) {
             cpt lo, hi;
@@ -657,16 +627,16 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
                 if (graze) type = c->type == SD_BIF_FOLD ? SD_CODIM2_FOLD_GRAZING : SD_CODIM2_FLIP_GRAZING;
             }
             if ((rc = push_special(c, type, bracket, &lo))) return rc;
-            return push_point(&out->v, &out->n, &out->cap, &lo.p);
+            return push_point(out, &lo.p);
         }
-        if ((rc = push_point(&out->v, &out->n, &out->cap, &p1.p))) return rc;
+        if ((rc = push_point(out, &p1.p))) return rc;
         ++k;
         /* Closed: back at the start, heading the same way. */
         double back[ZMAX], dt = 0.0;
         for (size_t j = 0; j < N; ++j) back[j] = z1[j] - z0[j], dt += t1[j] * t0[j];
         if (k > 3 && norm2(back, N) < ds && dt > 0) {
             out->closed = 1;
-            return push_point(&out->v, &out->n, &out->cap, &p0->p);
+            return push_point(out, &p0->p);
         }
         memcpy(z, z1, N * sizeof(double));
         memcpy(t, t1, N * sizeof(double));
@@ -756,9 +726,9 @@ static int follow(c2 *c, const sd_bifurcation *b, const double *base)
     int iters, rc = jacobian(c, z0, J);
     if (!rc) rc = correct(c, z0, crow, J, z, J, &p0, &iters);
     e2[N - 1] = 1.0;
-    if (!rc && tangent(c, J, e2, t)) {
+    if (!rc && sd_orbit_tangent_(J, e2, c->N, t)) {
         e2[N - 1] = 0.0, e2[N - 2] = 1.0;
-        rc = tangent(c, J, e2, t);
+        rc = sd_orbit_tangent_(J, e2, c->N, t);
     }
     if (rc) return rc;
     run fw = {0}, bw = {0};

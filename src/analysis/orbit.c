@@ -369,6 +369,58 @@ double sd_orbit_inf_norm_(const double *v, size_t n)
     return m;
 }
 
+#define BMAX (SD_ORBIT_MAX_DIM + 3)
+
+int sd_orbit_bordered_solve_(const double *J, const double *row, const double *G, double s, size_t N, double *b)
+{
+    double A[BMAX * BMAX];
+    memcpy(A, J, (N - 1) * N * sizeof(double));
+    memcpy(A + (N - 1) * N, row, N * sizeof(double));
+    for (size_t i = 0; i + 1 < N; ++i) b[i] = -G[i];
+    b[N - 1] = -s;
+    return sd_orbit_solve_(A, b, N);
+}
+
+int sd_orbit_tangent_(const double *J, const double *tprev, size_t N, double *t)
+{
+    double A[BMAX * BMAX], dot = 0.0, norm = 0.0;
+    memcpy(A, J, (N - 1) * N * sizeof(double));
+    for (size_t j = 0; j < N; ++j) A[(N - 1) * N + j] = tprev[j], t[j] = 0.0;
+    t[N - 1] = 1.0;
+    if (sd_orbit_solve_(A, t, N)) return SD_ERR_BADARG;
+    for (size_t j = 0; j < N; ++j) norm += t[j] * t[j], dot += t[j] * tprev[j];
+    norm = sqrt(norm) * (dot < 0 ? -1.0 : 1.0);
+    for (size_t j = 0; j < N; ++j) t[j] /= norm;
+    return 0;
+}
+
+double sd_orbit_critical_distance_(int type, double re, double im)
+{
+    if (type == SD_BIF_FOLD) return hypot(re - 1.0, im);
+    if (type == SD_BIF_PERIOD_DOUBLING) return hypot(re + 1.0, im);
+    return im != 0.0 ? fabs(hypot(re, im) - 1.0) : INFINITY;
+}
+
+void *sd_orbit_grow_(void *v, size_t *cap, size_t n, size_t size, size_t first)
+{
+    if (n < *cap) return v;
+    size_t nc = *cap ? 2 * *cap : first;
+    void *nv = realloc(v, nc * size);
+    if (nv) *cap = nc;
+    return nv;
+}
+
+void sd_orbit_set_point_(sd_orbit *orb, double p, int period, size_t n, const double *u, const double *Pu)
+{
+    double r[SD_ORBIT_MAX_DIM];
+    for (size_t i = 0; i < n; ++i) r[i] = Pu[i] - u[i];
+    orb->p = p;
+    orb->period = period;
+    orb->dim = n;
+    memcpy(orb->u, u, n * sizeof(double));
+    orb->residual = sd_orbit_inf_norm_(r, n);
+}
+
 /* ----- shooting -------------------------------------------------------------- */
 
 int sd_orbit_check_(const sd_family *f, const sd_orbit_options *o, char *err, size_t errlen)
@@ -440,13 +492,7 @@ int sd_orbit_complete_(const sd_family *f, const double *param, size_t ip, const
     double Pu[SD_ORBIT_MAX_DIM];
     int rc = sd_orbit_map(f, param, u, o, Pu, out->M, out, err, errlen);
     if (rc) return rc;
-    out->p = param[ip];
-    out->period = o->period;
-    out->dim = n;
-    memcpy(out->u, u, n * sizeof(double));
-    double r[SD_ORBIT_MAX_DIM];
-    for (size_t i = 0; i < n; ++i) r[i] = Pu[i] - u[i];
-    out->residual = sd_orbit_inf_norm_(r, n);
+    sd_orbit_set_point_(out, param[ip], o->period, n, u, Pu);
     return sd_orbit_multipliers(out->M, n, out);
 }
 

@@ -1,5 +1,5 @@
-/* orbit_internal.h — internal: the pieces of orbit.c that the continuation
- * (continuation.c) builds on. */
+/* orbit_internal.h — internal: the pieces of orbit.c that the continuations
+ * (continuation.c, continuation2.c) build on. */
 #ifndef SPURDYN_ANALYSIS_ORBIT_INTERNAL_H
 #define SPURDYN_ANALYSIS_ORBIT_INTERNAL_H
 
@@ -12,6 +12,20 @@ int sd_orbit_check_(const sd_family *f, const sd_orbit_options *o, char *err, si
 /* Solves A x = b (A n x n row-major, destroyed) in place of b. */
 int sd_orbit_solve_(double *A, double *b, size_t n);
 double sd_orbit_inf_norm_(const double *v, size_t n);
+/* The bordered system [J; row^T] b = -(G, s), J (N - 1) x N row-major. */
+int sd_orbit_bordered_solve_(const double *J, const double *row, const double *G, double s, size_t N, double *b);
+/* The unit tangent of the curve with Jacobian J ((N - 1) x N): [J; tprev^T]
+ * t = e_N, oriented along tprev. */
+int sd_orbit_tangent_(const double *J, const double *tprev, size_t N, double *t);
+/* The distance of the multiplier re + i im from where a bifurcation of
+ * type puts it: +1 (fold), -1 (period doubling), else the unit circle
+ * (a complex multiplier; INFINITY for a real one). */
+double sd_orbit_critical_distance_(int type, double re, double im);
+/* v (capacity *cap elements of size bytes) with room for n + 1: doubled,
+ * from first; NULL (v untouched) when out of memory. */
+void *sd_orbit_grow_(void *v, size_t *cap, size_t n, size_t size, size_t first);
+/* orb's point data: p, period, dim, u and the residual |Pu - u|. */
+void sd_orbit_set_point_(sd_orbit *orb, double p, int period, size_t n, const double *u, const double *Pu);
 /* out: the orbit through the converged u at param (map, monodromy, trace,
  * multipliers); keeps out->iterations. */
 int sd_orbit_complete_(const sd_family *f, const double *param, size_t ip, const double *u, const sd_orbit_options *o,
