@@ -28,8 +28,6 @@ sd_family_run_options sd_family_run_options_default(void)
     return o;
 }
 
-#define FAIL(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); return SD_FAMILY_ERR_ARG; } while (0)
-
 const char *sd_family_param_name_(const sd_family *f, size_t i, char *buf, size_t n)
 {
     if (f->param_names && f->param_names[i]) snprintf(buf, n, "%s", f->param_names[i]);
@@ -87,6 +85,30 @@ int sd_family_check_vector_(const double *v, size_t n, const char *what, char *e
     return 0;
 }
 
+int sd_family_stop_(sd_family_hooks *h, int (*should_stop)(void *), void *hook_ctx, int hooked)
+{
+    if (!should_stop && !hooked) return 0;
+    pthread_mutex_lock(&h->lock);
+    if (!h->stop && should_stop && should_stop(hook_ctx)) h->stop = 1;
+    int stop = h->stop;
+    pthread_mutex_unlock(&h->lock);
+    return stop;
+}
+
+void sd_family_progress_(void *ctx, double f)
+{
+    sd_family_progress *p = ctx;
+    sd_map_partial(p->pool, p->worker, (p->done + f) / p->n);
+}
+
+int sd_family_end_(int stopped, int nomem, const char *fault, char *err, size_t errlen)
+{
+    if (stopped) return snprintf(err, errlen, "stopped by the caller"), SD_FAMILY_STOPPED;
+    if (nomem) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
+    if (fault) return snprintf(err, errlen, "%s", fault), SD_FAMILY_ERR_FAULT;
+    return SD_FAMILY_OK;
+}
+
 /* ----- instances ------------------------------------------------------------ */
 
 int sd_family_instance_make_(const sd_family *f, const double *param, const double *y0,
@@ -111,9 +133,7 @@ int sd_family_instance_make_(const sd_family *f, const double *param, const doub
     else if (o->tle && !it->in.tan.jacobian) bad = "run.tle: the system has no Jacobian (tan.jacobian NULL)";
     if (bad) {
         snprintf(err, errlen, "%s", bad);
-        if (f->release) f->release(f->ctx, it->storage);
-        free(it->storage);
-        it->storage = NULL;
+        sd_family_instance_free_(f, it);
         return SD_ERR_BADARG;
     }
     return 0;

@@ -4,15 +4,11 @@
  * Poincaré set and numbered by first appearance with the shared matching
  * of src/analysis/attractor.h; resume, per-cell hooks and stopping. */
 #include <math.h>
-#include <pthread.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "attractor.h"
 #include "family_internal.h"
-#include "spurdyn/family.h"
-#include "spurdyn/pool.h"
 #include "spurdyn/grid.h"
 
 sd_family_basins_options sd_family_basins_options_default(void)
@@ -25,8 +21,6 @@ sd_family_basins_options sd_family_basins_options_default(void)
     o.run.tle = 2;
     return o;
 }
-
-#define FAIL(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); return SD_FAMILY_ERR_ARG; } while (0)
 
 int sd_family_basins_check(const sd_family *f, const sd_family_basins_options *o, char *err, size_t errlen)
 {
@@ -59,38 +53,15 @@ typedef struct {
     const sd_family *f;
     const sd_family_basins_options *o;
     cell_data *cells;        /* NULL with a source: cells only reported */
-    pthread_mutex_t hook_lock; /* serialises on_cell and should_stop; guards stop */
-    int stop;
+    sd_family_hooks hooks;
 } basins_ctx;
 
 /* The item status of a cell not run because the caller asked to stop. */
 enum { CELL_STOPPED = 1 };
 
-static int stop_requested(basins_ctx *c)
-{
-    const sd_family_basins_options *o = c->o;
-    if (!o->should_stop && !o->on_cell) return 0;
-    pthread_mutex_lock(&c->hook_lock);
-    if (!c->stop && o->should_stop && o->should_stop(o->hook_ctx)) c->stop = 1;
-    int stop = c->stop;
-    pthread_mutex_unlock(&c->hook_lock);
-    return stop;
-}
-
 static int kind_of(const sd_family_basins_options *o, int period, double tle, sd_motion motion)
 {
     return o->match == SD_FAMILY_MATCH_TLE_SIGN ? period == 0 && tle > 0.0 : (int)motion;
-}
-
-typedef struct {
-    sd_map_pool *pool;
-    int worker;
-} cell_progress;
-
-static void run_progress(void *ctx, double f)
-{
-    cell_progress *p = ctx;
-    sd_map_partial(p->pool, p->worker, f);
 }
 
 static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *err, size_t errlen)
@@ -123,7 +94,7 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
         d->a.kind = kind_of(o, q->period, q->tle, q->motion);
         return 0;
     }
-    if (stop_requested(c)) {
+    if (sd_family_stop_(&c->hooks, o->should_stop, o->hook_ctx, o->on_cell != NULL)) {
         snprintf(err, errlen, "stopped by the caller");
         return CELL_STOPPED;
     }
@@ -133,8 +104,8 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
         return SD_ERR_NOMEM;
     }
     sd_family_steady_result r;
-    cell_progress cp = {pool, worker};
-    sd_family_trace t = {.poincare = poincare, .progress = run_progress, .progress_ctx = &cp};
+    sd_family_progress cp = {pool, worker, 0.0, 1.0};
+    sd_family_trace t = {.poincare = poincare, .progress = sd_family_progress_, .progress_ctx = &cp};
     int rc = sd_family_run_(f, o->param, y, &o->run, &t, &r, why, sizeof why);
     if (rc == SD_OK) {
         rc = sd_attr_describe(poincare, (size_t)r.npoincare, dim, r.period, &d->a);
@@ -151,9 +122,9 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
     d->a.kind = kind_of(o, r.period, r.tle, r.motion);
     if (o->on_cell) {
         sd_family_cell_state st = {d->a.period, d->motion, d->tle, d->a.box, d->a.npts, d->a.pts};
-        pthread_mutex_lock(&c->hook_lock);
-        if (o->on_cell(o->hook_ctx, i, &st)) c->stop = 1;
-        pthread_mutex_unlock(&c->hook_lock);
+        pthread_mutex_lock(&c->hooks.lock);
+        if (o->on_cell(o->hook_ctx, i, &st)) c->hooks.stop = 1;
+        pthread_mutex_unlock(&c->hooks.lock);
     }
     sd_attr_clear(&local.a);
     return 0;
@@ -238,7 +209,7 @@ int sd_family_basins_run(const sd_family *f, const sd_family_basins_options *o, 
     }
     int nomem = !r || !r->cells || !cells, stopped = 0;
     if (!nomem) {
-        basins_ctx c = {f, o, o->source ? NULL : cells, PTHREAD_MUTEX_INITIALIZER, 0};
+        basins_ctx c = {f, o, o->source ? NULL : cells, {PTHREAD_MUTEX_INITIALIZER, 0}};
         r->ncells = sd_map_parallel_from(o->source, r->total, o->threads, run_cell, &c, o->on_progress, o->ctx,
                                          &r->status, r->fault, sizeof r->fault);
         stopped = r->ncells < r->total && r->status == CELL_STOPPED;
@@ -250,20 +221,8 @@ int sd_family_basins_run(const sd_family *f, const sd_family_basins_options *o, 
     if (cells)
         for (size_t i = 0; i < (o->source ? 1 : r->total); ++i) sd_attr_clear(&cells[i].a);
     free(cells);
-    if (stopped) {
-        sd_family_basins_result_free(r);
-        snprintf(err, errlen, "stopped by the caller");
-        return SD_FAMILY_STOPPED;
-    }
-    if (nomem) {
-        sd_family_basins_result_free(r);
-        snprintf(err, errlen, "out of memory");
-        return SD_FAMILY_ERR_NOMEM;
-    }
-    *out = r;
-    if (r->status) {
-        snprintf(err, errlen, "%s", r->fault);
-        return SD_FAMILY_ERR_FAULT;
-    }
-    return SD_FAMILY_OK;
+    rc = sd_family_end_(stopped, nomem, r && r->status ? r->fault : NULL, err, errlen);
+    if (stopped || nomem) sd_family_basins_result_free(r);
+    else *out = r;
+    return rc;
 }

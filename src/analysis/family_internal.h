@@ -3,9 +3,15 @@
 #ifndef SPURDYN_ANALYSIS_FAMILY_INTERNAL_H
 #define SPURDYN_ANALYSIS_FAMILY_INTERNAL_H
 
+#include <pthread.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "spurdyn/family.h"
+#include "spurdyn/pool.h"
+
+/* One line into err (when there is room for it) and SD_FAMILY_ERR_ARG. */
+#define FAIL(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); return SD_FAMILY_ERR_ARG; } while (0)
 
 /* The family itself and the run options (make not called). */
 int sd_family_check_basic_(const sd_family *f, const sd_family_run_options *o, char *err, size_t errlen);
@@ -47,6 +53,29 @@ typedef struct {
 int sd_family_instance_make_(const sd_family *f, const double *param, const double *y0,
                              const sd_family_run_options *o, sd_family_held *it, char *err, size_t errlen);
 void sd_family_instance_free_(const sd_family *f, sd_family_held *it);
+
+/* The caller's per-item hook and stop poll, serialised across workers
+ * (neither need be thread-safe); stop is set once either asks to stop. */
+typedef struct {
+    pthread_mutex_t lock;
+    int stop;
+} sd_family_hooks;
+
+/* Polls should_stop (if any) unless a stop is already asked; hooked: the
+ * driver has a per-item hook that may have asked. */
+int sd_family_stop_(sd_family_hooks *h, int (*should_stop)(void *), void *hook_ctx, int hooked);
+
+/* Progress of a pool item made of n runs of which done are complete: the
+ * running one's fraction f reported as (done + f) / n. */
+typedef struct {
+    sd_map_pool *pool;
+    int worker;
+    double done, n;
+} sd_family_progress;
+void sd_family_progress_(void *ctx, double f);
+
+/* The drivers' return: stopped, out of memory, a fault (err: fault) or OK. */
+int sd_family_end_(int stopped, int nomem, const char *fault, char *err, size_t errlen);
 
 /* Most points of a map or cells of a basins grid. */
 #define SD_FAMILY_MAX_CELLS 100000000.0

@@ -3,14 +3,10 @@
  * pool (threads, or MPI ranks through a work source) and stored by index;
  * resume, per-point hooks and stopping for checkpointed runs. */
 #include <math.h>
-#include <pthread.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "family_internal.h"
-#include "spurdyn/family.h"
-#include "spurdyn/pool.h"
 #include "spurdyn/grid.h"
 
 sd_family_map_options sd_family_map_options_default(void)
@@ -22,8 +18,6 @@ sd_family_map_options sd_family_map_options_default(void)
     o.run = sd_family_run_options_default();
     return o;
 }
-
-#define FAIL(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); return SD_FAMILY_ERR_ARG; } while (0)
 
 int sd_family_map_check(const sd_family *f, const sd_family_map_options *o, char *err, size_t errlen)
 {
@@ -52,35 +46,12 @@ typedef struct {
     const sd_family *f;
     const sd_family_map_options *o;
     sd_family_map_point *pts;     /* NULL with a source: points only reported */
-    pthread_mutex_t hook_lock;    /* serialises on_point and should_stop; guards stop */
-    int stop;
+    sd_family_hooks hooks;
 } map_ctx;
 
 /* The item status of a point not run because the map was stopped (the
  * pool's statuses are otherwise 0 or negative sd_status codes). */
 enum { POINT_STOPPED = 1 };
-
-static int stop_requested(map_ctx *c)
-{
-    const sd_family_map_options *o = c->o;
-    if (!o->should_stop && !o->on_point) return 0;
-    pthread_mutex_lock(&c->hook_lock);
-    if (!c->stop && o->should_stop && o->should_stop(o->hook_ctx)) c->stop = 1;
-    int stop = c->stop;
-    pthread_mutex_unlock(&c->hook_lock);
-    return stop;
-}
-
-typedef struct {
-    sd_map_pool *pool;
-    int worker;
-} point_progress;
-
-static void run_progress(void *ctx, double f)
-{
-    point_progress *p = ctx;
-    sd_map_partial(p->pool, p->worker, f);
-}
 
 static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *err, size_t errlen)
 {
@@ -106,7 +77,7 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
         *q = *r;
         return 0;
     }
-    if (stop_requested(c)) {
+    if (sd_family_stop_(&c->hooks, o->should_stop, o->hook_ctx, o->on_point != NULL)) {
         snprintf(err, errlen, "stopped by the caller");
         return POINT_STOPPED;
     }
@@ -117,8 +88,8 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
         snprintf(err, errlen, "%s: out of memory", where);
         return SD_ERR_NOMEM;
     }
-    point_progress pp = {pool, worker};
-    sd_family_trace t = {.poincare = poincare, .progress = run_progress, .progress_ctx = &pp};
+    sd_family_progress pp = {pool, worker, 0.0, 1.0};
+    sd_family_trace t = {.poincare = poincare, .progress = sd_family_progress_, .progress_ctx = &pp};
     int rc = sd_family_run_(f, p, o->y0, &o->run, &t, &q->r, why, sizeof why);
     free(poincare);
     if (rc) {
@@ -126,9 +97,9 @@ static int run_point(void *ctx, sd_map_pool *pool, size_t i, int worker, char *e
         return rc;
     }
     if (o->on_point) {
-        pthread_mutex_lock(&c->hook_lock);
-        if (o->on_point(o->hook_ctx, i, q)) c->stop = 1;
-        pthread_mutex_unlock(&c->hook_lock);
+        pthread_mutex_lock(&c->hooks.lock);
+        if (o->on_point(o->hook_ctx, i, q)) c->hooks.stop = 1;
+        pthread_mutex_unlock(&c->hooks.lock);
     }
     return 0;
 }
@@ -155,23 +126,15 @@ int sd_family_map_run(const sd_family *f, const sd_family_map_options *o, sd_fam
     }
     if (!r || !r->points) {
         sd_family_map_result_free(r);
-        snprintf(err, errlen, "out of memory");
-        return SD_FAMILY_ERR_NOMEM;
+        return sd_family_end_(0, 1, NULL, err, errlen);
     }
-    map_ctx c = {f, o, o->source ? NULL : r->points, PTHREAD_MUTEX_INITIALIZER, 0};
+    map_ctx c = {f, o, o->source ? NULL : r->points, {PTHREAD_MUTEX_INITIALIZER, 0}};
     r->npoints = sd_map_parallel_from(o->source, r->total, o->threads, run_point, &c, o->on_progress, o->ctx,
                                       &r->status, r->fault, sizeof r->fault);
-    if (r->npoints < r->total && r->status == POINT_STOPPED) {
-        sd_family_map_result_free(r);
-        snprintf(err, errlen, "stopped by the caller");
-        return SD_FAMILY_STOPPED;
-    }
     int faulted = r->npoints < r->total;
+    rc = sd_family_end_(faulted && r->status == POINT_STOPPED, 0, faulted ? r->fault : NULL, err, errlen);
     if (o->source) r->npoints = 0;
-    *out = r;
-    if (faulted) {
-        snprintf(err, errlen, "%s", r->fault);
-        return SD_FAMILY_ERR_FAULT;
-    }
-    return SD_FAMILY_OK;
+    if (rc == SD_FAMILY_STOPPED) sd_family_map_result_free(r);
+    else *out = r;
+    return rc;
 }

@@ -4,14 +4,10 @@
  * them alike), each writing only its own rows, then joined in fixed order;
  * resume, per-value hooks and stopping for checkpointed runs. */
 #include <math.h>
-#include <pthread.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "family_internal.h"
-#include "spurdyn/family.h"
-#include "spurdyn/pool.h"
 #include "spurdyn/grid.h"
 
 sd_family_sweep_options sd_family_sweep_options_default(void)
@@ -22,8 +18,6 @@ sd_family_sweep_options sd_family_sweep_options_default(void)
     o.run = sd_family_run_options_default();
     return o;
 }
-
-#define FAIL(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); return SD_FAMILY_ERR_ARG; } while (0)
 
 static int ndir(int d) { return (d & SD_FAMILY_UP ? 1 : 0) + (d & SD_FAMILY_DOWN ? 1 : 0); }
 
@@ -90,37 +84,13 @@ typedef struct {
     const sd_family *f;
     const sd_family_sweep_options *o;
     unit *u;
-    pthread_mutex_t hook_lock;   /* serialises on_value and should_stop; guards stop */
-    int stop;
+    sd_family_hooks hooks;
 } sweep_ctx;
 
 static double value_at(const sd_family_sweep_options *o, int direction, long k)
 {
     long i = direction == SD_FAMILY_UP ? k : o->param.points - 1 - k;
     return sd_sweep_value(o->param.from, o->param.to, o->param.points, i);
-}
-
-static int stop_now(sweep_ctx *c)
-{
-    const sd_family_sweep_options *o = c->o;
-    if (!o->should_stop && !o->on_value) return 0;
-    pthread_mutex_lock(&c->hook_lock);
-    if (!c->stop && o->should_stop && o->should_stop(o->hook_ctx)) c->stop = 1;
-    int stop = c->stop;
-    pthread_mutex_unlock(&c->hook_lock);
-    return stop;
-}
-
-typedef struct {
-    sd_map_pool *pool;
-    int worker;
-    double done, n;
-} unit_progress;
-
-static void value_progress(void *ctx, double f)
-{
-    unit_progress *p = ctx;
-    sd_map_partial(p->pool, p->worker, (p->done + f) / p->n);
 }
 
 static int run_unit(void *ctx, sd_map_pool *pool, size_t ui, int worker, char *err, size_t errlen)
@@ -143,9 +113,9 @@ static int run_unit(void *ctx, sd_map_pool *pool, size_t ui, int worker, char *e
         snprintf(u->fault, sizeof u->fault, "out of memory");
         return 0;
     }
-    unit_progress up = {pool, worker, (double)u->nrows, (double)(u->k1 - u->k0)};
+    sd_family_progress up = {pool, worker, (double)u->nrows, (double)(u->k1 - u->k0)};
     for (long q = u->nrows ? k : from; q < u->k1; ++q) {
-        if (stop_now(c)) {
+        if (sd_family_stop_(&c->hooks, o->should_stop, o->hook_ctx, o->on_value != NULL)) {
             u->stopped = 1;
             break;
         }
@@ -155,7 +125,7 @@ static int run_unit(void *ctx, sd_map_pool *pool, size_t ui, int worker, char *e
         sd_family_row row = {.value = v, .direction = u->direction, .family = u->fam};
         sd_family_trace t = {.poincare = record ? u->pts + u->npts * dim : warm,
                              .y_end = record ? u->ends + u->nrows * dim : scratch_end,
-                             .progress = record ? value_progress : NULL,
+                             .progress = record ? sd_family_progress_ : NULL,
                              .progress_ctx = &up};
         char why[400];
         int rc = sd_family_run_(f, p, y, &o->run, &t, &row.r, why, sizeof why);
@@ -178,11 +148,11 @@ static int run_unit(void *ctx, sd_map_pool *pool, size_t ui, int worker, char *e
         up.done = (double)u->nrows;
         sd_map_partial(pool, worker, up.done / up.n);
         if (o->on_value) {
-            pthread_mutex_lock(&c->hook_lock);
+            pthread_mutex_lock(&c->hooks.lock);
             if (o->on_value(o->hook_ctx, ui, u->nrows - 1, &row, u->pts + row.poincare_first * dim,
                             u->ends + (u->nrows - 1) * dim))
-                c->stop = 1;
-            pthread_mutex_unlock(&c->hook_lock);
+                c->hooks.stop = 1;
+            pthread_mutex_unlock(&c->hooks.lock);
         }
     }
     free(warm);
@@ -312,29 +282,16 @@ int sd_family_sweep_run(const sd_family *f, const sd_family_sweep_options *o, sd
             return rc;
         }
     }
-    sweep_ctx c = {f, o, u, PTHREAD_MUTEX_INITIALIZER, 0};
+    sweep_ctx c = {f, o, u, {PTHREAD_MUTEX_INITIALIZER, 0}};
+    int stopped = 0;
     if (!nomem) {
         int status = 0;
         char ferr[512] = "";
         sd_map_parallel_from(o->source, nu, o->threads, run_unit, &c, o->on_progress, o->ctx, &status, ferr,
                              sizeof ferr);
-        int stopped = 0;
         for (size_t i = 0; i < nu; ++i) stopped |= u[i].stopped;
-        if (stopped) {
-            free_units(u, nu);
-            snprintf(err, errlen, "stopped by the caller");
-            return SD_FAMILY_STOPPED;
-        }
-        nomem = !(*out = join(o, dim, u, nu, nseg));
+        if (!stopped) nomem = !(*out = join(o, dim, u, nu, nseg));
     }
     free_units(u, nu);
-    if (nomem) {
-        snprintf(err, errlen, "out of memory");
-        return SD_FAMILY_ERR_NOMEM;
-    }
-    if ((*out)->status) {
-        snprintf(err, errlen, "%s", (*out)->fault);
-        return SD_FAMILY_ERR_FAULT;
-    }
-    return SD_FAMILY_OK;
+    return sd_family_end_(stopped, nomem, !stopped && !nomem && (*out)->status ? (*out)->fault : NULL, err, errlen);
 }
