@@ -103,6 +103,39 @@ static void guard_gradient(extended *e, double t, const double *y, size_t which,
     *dgdt = (gp - e->gv[which]) / (2.0 * h);
 }
 
+/* Rz of an event or step-end re-classification: the system's event
+ * Jacobian, else its reset Jacobian in the top-left block, else I. */
+static void reset_matrix(extended *e, double t, const double *y)
+{
+    size_t n = e->n, nz = e->nz;
+    for (size_t i = 0; i < nz * nz; ++i) e->Rz[i] = (i % (nz + 1)) == 0 ? 1.0 : 0.0;
+    memset(e->dtau, 0, nz * sizeof(double));
+    if (e->tan->event_jacobian) {
+        e->tan->event_jacobian(t, y, e->Rz, e->dtau, e->inner->params);
+    } else if (e->tan->reset_jacobian) {
+        e->tan->reset_jacobian(e->J, e->inner->params);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t j = 0; j < n; ++j) e->Rz[i * nz + j] = e->J[i * n + j];
+    }
+}
+
+/* Maps every extended tangent vector (q in y, p in P) by S (nz x nz). */
+static void map_tangents(extended *e, const double *S, double *y)
+{
+    size_t n = e->n, np = e->np, nz = e->nz;
+    for (size_t c = 0; c < e->k; ++c) {
+        double *q = y + n * (1 + c), *pc = e->P + np * c;
+        for (size_t i = 0; i < nz; ++i) {
+            double s = 0.0;
+            for (size_t j = 0; j < n; ++j) s += S[i * nz + j] * q[j];
+            for (size_t j = 0; j < np; ++j) s += S[i * nz + n + j] * pc[j];
+            e->tmp[i] = s;
+        }
+        memcpy(q, e->tmp, n * sizeof(double));
+        if (np) memcpy(pc, e->tmp + n, np * sizeof(double));
+    }
+}
+
 /* At an event the extended tangent vectors dz = (dy, dp) are mapped by the
  * saltation matrix (solver.h): with fz = (f, 0),
  *   state event  S = Rz + (fz+ - Rz fz-) grad^T / (grad . f- + dg/dt),
@@ -112,7 +145,7 @@ static void guard_gradient(extended *e, double t, const double *y, size_t which,
 static int ext_event(double t, double *y, int which, void *params)
 {
     extended *e = params;
-    size_t n = e->n, np = e->np, nz = e->nz;
+    size_t n = e->n, nz = e->nz;
     double dgdt = 0.0;
     /* f- must be taken before the handler changes the discrete state; a
      * time event needs it only if the system may report a moving time. */
@@ -121,16 +154,7 @@ static int ext_event(double t, double *y, int which, void *params)
     if (which >= 0) guard_gradient(e, t, y, (size_t)which, e->grad, &dgdt);
     int kind = e->inner->handle_event ? e->inner->handle_event(t, y, which, e->inner->params) : 0;
     if (kind < 0) return kind;
-    for (size_t i = 0; i < nz * nz; ++i) e->Rz[i] = (i % (nz + 1)) == 0 ? 1.0 : 0.0;
-    memset(e->dtau, 0, nz * sizeof(double));
-    if (e->tan->event_jacobian) {
-        e->tan->event_jacobian(t, y, e->Rz, e->dtau, e->inner->params);
-    } else if (e->tan->reset_jacobian) {
-        /* The n x n reset Jacobian into the top-left block of Rz. */
-        e->tan->reset_jacobian(e->J, e->inner->params);
-        for (size_t i = 0; i < n; ++i)
-            for (size_t j = 0; j < n; ++j) e->Rz[i * nz + j] = e->J[i * n + j];
-    }
+    reset_matrix(e, t, y);
     memcpy(e->Sz, e->Rz, nz * nz * sizeof(double));
     int moves = 0;
     for (size_t j = 0; j < nz && which < 0; ++j) moves |= e->dtau[j] != 0.0;
@@ -152,17 +176,7 @@ static int ext_event(double t, double *y, int which, void *params)
             }
         }
     }
-    for (size_t c = 0; c < e->k; ++c) {
-        double *q = y + n * (1 + c), *pc = e->P + np * c;
-        for (size_t i = 0; i < nz; ++i) {
-            double s = 0.0;
-            for (size_t j = 0; j < n; ++j) s += e->Sz[i * nz + j] * q[j];
-            for (size_t j = 0; j < np; ++j) s += e->Sz[i * nz + n + j] * pc[j];
-            e->tmp[i] = s;
-        }
-        memcpy(q, e->tmp, n * sizeof(double));
-        if (np) memcpy(pc, e->tmp + n, np * sizeof(double));
-    }
+    map_tangents(e, e->Sz, y);
     return kind;
 }
 
@@ -175,28 +189,10 @@ static int ext_event(double t, double *y, int which, void *params)
 static int ext_sync(double t, double *y, void *params)
 {
     extended *e = params;
-    size_t n = e->n, np = e->np, nz = e->nz;
     int kind = e->inner->sync(t, y, e->inner->params);
     if (kind < 0) return kind;
-    for (size_t i = 0; i < nz * nz; ++i) e->Rz[i] = (i % (nz + 1)) == 0 ? 1.0 : 0.0;
-    if (e->tan->event_jacobian) {
-        e->tan->event_jacobian(t, y, e->Rz, e->dtau, e->inner->params);
-    } else if (e->tan->reset_jacobian) {
-        e->tan->reset_jacobian(e->J, e->inner->params);
-        for (size_t i = 0; i < n; ++i)
-            for (size_t j = 0; j < n; ++j) e->Rz[i * nz + j] = e->J[i * n + j];
-    }
-    for (size_t c = 0; c < e->k; ++c) {
-        double *q = y + n * (1 + c), *pc = e->P + np * c;
-        for (size_t i = 0; i < nz; ++i) {
-            double s = 0.0;
-            for (size_t j = 0; j < n; ++j) s += e->Rz[i * nz + j] * q[j];
-            for (size_t j = 0; j < np; ++j) s += e->Rz[i * nz + n + j] * pc[j];
-            e->tmp[i] = s;
-        }
-        memcpy(q, e->tmp, n * sizeof(double));
-        if (np) memcpy(pc, e->tmp + n, np * sizeof(double));
-    }
+    reset_matrix(e, t, y);
+    map_tangents(e, e->Rz, y);
     return kind;
 }
 
@@ -277,6 +273,16 @@ static void ext_free(extended *e, double *y)
     free(e->J);
     free(e->dir);
     free(y);
+}
+
+/* The standard error of the exponent from the 8 block sums of log
+ * growth over the total time T. */
+static double block_error(const double *block, double T)
+{
+    double bt = T / 8.0, mean = 0.0, var = 0.0;
+    for (int b = 0; b < 8; ++b) mean += block[b] / bt / 8.0;
+    for (int b = 0; b < 8; ++b) var += (block[b] / bt - mean) * (block[b] / bt - mean) / 7.0;
+    return sqrt(var / 8.0);
 }
 
 int sd_linearised_flow(const sd_system *sys, const sd_tangent_system *tan, const sd_solver_options *opt, double t0,
@@ -369,11 +375,7 @@ int sd_lyapunov_variational(const sd_system *sys, const sd_tangent_system *tan, 
         for (size_t c = 0; c < k; ++c) sum += out->exponent[c];
         out->exponent_sum = sum;
         qsort(out->exponent, k, sizeof(double), cmp_desc);
-        /* Standard error of the top exponent from 8 block means. */
-        double bt = T / 8.0, mean = 0.0, var = 0.0;
-        for (int b = 0; b < 8; ++b) mean += block[b] / bt / 8.0;
-        for (int b = 0; b < 8; ++b) var += (block[b] / bt - mean) * (block[b] / bt - mean) / 7.0;
-        out->top_error = sqrt(var / 8.0);
+        out->top_error = block_error(block, T);
         out->events = events;
     }
     sd_solver_free(s);
@@ -517,14 +519,12 @@ int sd_gear_lyapunov_two_trajectory(const sd_gear_model *m, const double *y0, co
     }
     out->status = rc;
     if (rc == SD_OK && periods > 0) {
-        double Tw = periods * T, bt = Tw / 8.0, mean = 0.0, var = 0.0;
+        double Tw = periods * T;
         out->n = 1;
         out->exponent[0] = sum / Tw;
         out->time = Tw;
         out->events = events;
-        for (int k = 0; k < 8; ++k) mean += block[k] / bt / 8.0;
-        for (int k = 0; k < 8; ++k) var += (block[k] / bt - mean) * (block[k] / bt - mean) / 7.0;
-        out->top_error = sqrt(var / 8.0);
+        out->top_error = block_error(block, Tw);
     }
     sd_solver_free(sa);
     sd_solver_free(sb);
