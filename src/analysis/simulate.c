@@ -90,6 +90,41 @@ static void track(run_ctx *c, double t, const double *y, double F)
     if (gap < s->min_gap_drive) s->min_gap_drive = gap;
 }
 
+/* A sample into the summary and the sums (F too with with_F: F_mean's
+ * samples leave out the window's end), the spectrum's ring with to_ring,
+ * and to the sink; 1 when the sink asks to stop. */
+static int sample(run_ctx *c, double ts, const double *y, double F, int with_F, int to_ring)
+{
+    const sd_sim_sink *k = c->sink;
+    track(c, ts, y, F);
+    c->x2sum += y[0] * y[0];
+    c->nx++;
+    if (with_F) {
+        c->Fsum += F;
+        c->nF++;
+    }
+    if (to_ring && c->ring_n) {
+        c->ring_x[c->ring_len % c->ring_n] = y[0];
+        c->ring_F[c->ring_len % c->ring_n] = F;
+        c->ring_len++;
+    }
+    if (k && k->on_sample && k->on_sample(k->ctx, ts, y, F, sd_gear_sim_state(c->g, ts), sd_gear_sim_in_impact(c->g)))
+        c->stopped = 1;
+    return c->stopped;
+}
+
+/* Poincaré point n at tp into the ring and to the sink; 1 on a stop. */
+static int poincare(run_ctx *c, long n, double tp, const double *y)
+{
+    const sd_sim_sink *k = c->sink;
+    long slot = c->npoints % RING;
+    c->ring[2 * slot] = y[0];
+    c->ring[2 * slot + 1] = y[1];
+    c->npoints++;
+    if (k && k->on_poincare && k->on_poincare(k->ctx, n, tp, y)) c->stopped = 1;
+    return c->stopped;
+}
+
 static int on_step(void *ctx, const sd_solver *sv, double t0, double t1)
 {
     run_ctx *c = ctx;
@@ -108,24 +143,8 @@ static int on_step(void *ctx, const sd_solver *sv, double t0, double t1)
                 if (ts > t1) break;
                 if (ts >= t0) {
                     sd_solver_dense(sv, ts, y);
-                    double F = sd_gear_sim_force(c->g, ts, y);
-                    track(c, ts, y, F);
-                    c->x2sum += y[0] * y[0];
-                    c->nx++;
-                    if (c->next_sample < c->last_sample) {
-                        c->Fsum += F;
-                        c->nF++;
-                    }
-                    if (c->ring_n) {
-                        c->ring_x[c->ring_len % c->ring_n] = y[0];
-                        c->ring_F[c->ring_len % c->ring_n] = F;
-                        c->ring_len++;
-                    }
-                    if (k && k->on_sample &&
-                        k->on_sample(k->ctx, ts, y, F, sd_gear_sim_state(c->g, ts), sd_gear_sim_in_impact(c->g))) {
-                        c->stopped = 1;
+                    if (sample(c, ts, y, sd_gear_sim_force(c->g, ts, y), c->next_sample < c->last_sample, 1))
                         return 1;
-                    }
                 }
                 c->next_sample++;
             }
@@ -137,14 +156,7 @@ static int on_step(void *ctx, const sd_solver *sv, double t0, double t1)
             if (tp > t1) break;
             if (tp >= t0) {
                 sd_solver_dense(sv, tp, y);
-                long slot = c->npoints % RING;
-                c->ring[2 * slot] = y[0];
-                c->ring[2 * slot + 1] = y[1];
-                c->npoints++;
-                if (k && k->on_poincare && k->on_poincare(k->ctx, c->next_poincare, tp, y)) {
-                    c->stopped = 1;
-                    return 1;
-                }
+                if (poincare(c, c->next_poincare, tp, y)) return 1;
             }
             c->next_poincare++;
         }
@@ -205,24 +217,19 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
         so.event_window = Tm;
     }
     sd_solver *sv = sd_solver_alloc(sd_gear_sim_system(g), &so);
-    if (sv && so.exact_linear) sd_solver_set_linear(sv, sd_gear_sim_linear);
-    if (!sv) {
-        sd_gear_sim_free(g);
-        return s->status = SD_ERR_NOMEM;
-    }
+    run_ctx *c = NULL;
     double y0[2] = {opt->x0, opt->v0};
-    sd_gear_sim_start(g, 0.0, y0);
-    if (sd_solver_reset(sv, 0.0, y0) != SD_OK) {
-        sd_solver_free(sv);
-        sd_gear_sim_free(g);
-        return s->status = SD_ERR_NONFINITE;
+    s->status = SD_ERR_NOMEM;
+    if (sv) {
+        if (so.exact_linear) sd_solver_set_linear(sv, sd_gear_sim_linear);
+        sd_gear_sim_start(g, 0.0, y0);
+        if (sd_solver_reset(sv, 0.0, y0) != SD_OK) s->status = SD_ERR_NONFINITE;
+        else c = calloc(1, sizeof *c);
     }
-
-    run_ctx *c = calloc(1, sizeof *c);
     if (!c) {
         sd_solver_free(sv);
         sd_gear_sim_free(g);
-        return s->status = SD_ERR_NOMEM;
+        return s->status;
     }
     c->m = m;
     c->g = g;
@@ -243,9 +250,9 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
     long spectrum_periods = opt->spectrum_periods < opt->record_periods ? opt->spectrum_periods : opt->record_periods;
     if (spectrum_periods > 0 && opt->samples_per_period > 0) {
         c->ring_n = (size_t)spectrum_periods * (size_t)ncyc * (size_t)opt->samples_per_period;
-        c->ring_x = malloc(c->ring_n * sizeof(double));
-        c->ring_F = malloc(c->ring_n * sizeof(double));
-        if (!c->ring_x || !c->ring_F) c->ring_n = 0;
+        c->ring_x = malloc(2 * c->ring_n * sizeof(double));
+        c->ring_F = c->ring_x ? c->ring_x + c->ring_n : NULL;
+        if (!c->ring_x) c->ring_n = 0;
     }
 
     /* Transient first, then clear the model's counters for the window. */
@@ -255,21 +262,13 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
         /* The state exactly at t_rec is Poincaré point 0 and sample 0. */
         const double *y = sd_solver_state(sv);
         double F = sd_gear_sim_force(g, c->t_rec, y);
-        track(c, c->t_rec, y, F);
         if (c->dt_sample > 0.0) {
-            c->x2sum += y[0] * y[0];
-            c->nx++;
-            c->Fsum += F;
-            c->nF++;
-            if (sink && sink->on_sample &&
-                sink->on_sample(sink->ctx, c->t_rec, y, F, sd_gear_sim_state(g, c->t_rec), sd_gear_sim_in_impact(g)))
-                c->stopped = 1;
+            sample(c, c->t_rec, y, F, 1, 0);
             c->next_sample = 1;
+        } else {
+            track(c, c->t_rec, y, F);
         }
-        c->ring[0] = y[0];
-        c->ring[1] = y[1];
-        c->npoints = 1;
-        if (sink && sink->on_poincare && sink->on_poincare(sink->ctx, 0, c->t_rec, y)) c->stopped = 1;
+        poincare(c, 0, c->t_rec, y);
         c->next_poincare = 1;
         if (!c->stopped) rc = sd_solver_advance(sv, c->t_stop, &obs);
     }
@@ -308,9 +307,9 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
      * rotation frequency (1/N mesh orders) and resolve its sidebands. */
     if (s->status == SD_OK && c->ring_n && c->ring_len >= c->ring_n && sink && sink->on_spectrum) {
         size_t n0 = c->ring_n, first = c->ring_len % n0, nb = n0 / 2 + 1;
-        double *ux = malloc(n0 * sizeof(double)), *uF = malloc(n0 * sizeof(double));
-        double *ax = malloc(nb * sizeof(double)), *aF = malloc(nb * sizeof(double));
-        if (ux && uF && ax && aF) {
+        double *ux = malloc((2 * n0 + 2 * nb) * sizeof(double));
+        if (ux) {
+            double *uF = ux + n0, *ax = uF + n0, *aF = ax + nb;
             for (size_t i = 0; i < n0; ++i) {
                 ux[i] = c->ring_x[(first + i) % n0];
                 uF[i] = c->ring_F[(first + i) % n0];
@@ -319,12 +318,8 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
                 sink->on_spectrum(sink->ctx, nb, 1.0 / (double)(spectrum_periods * ncyc), ax, aF);
         }
         free(ux);
-        free(uF);
-        free(ax);
-        free(aF);
     }
     free(c->ring_x);
-    free(c->ring_F);
     free(c);
     sd_solver_free(sv);
     sd_gear_sim_free(g);
