@@ -132,7 +132,9 @@ int sd_curve_test(const double *pts, size_t n, size_t dim, const sd_classify_opt
     double *q = NULL;
     size_t *tour = NULL;
     unsigned char *used = NULL;
-    if (!keep || !lo) goto nomem;
+    int rc = SD_ERR_NOMEM;
+    if (!keep || !lo) goto done;
+    rc = 0;
     for (size_t k = 0; k < dim; ++k) {
         double a = INFINITY, b = -INFINITY;
         for (size_t i = 0; i < m; ++i) {
@@ -161,7 +163,10 @@ int sd_curve_test(const double *pts, size_t n, size_t dim, const sd_classify_opt
     q = malloc(m * nk * sizeof *q);
     tour = malloc(2 * m * sizeof *tour);
     used = calloc(m, 1);
-    if (!q || !tour || !used) goto nomem;
+    if (!q || !tour || !used) {
+        rc = SD_ERR_NOMEM;
+        goto done;
+    }
     for (size_t i = 0; i < m; ++i)
         for (size_t j = 0; j < nk; ++j) q[i * nk + j] = (p[i * dim + keep[j]] - lo[j]) / range[j];
     double total = 0.0, longest = 0.0;
@@ -239,14 +244,7 @@ done:
     free(q);
     free(tour);
     free(used);
-    return 0;
-nomem:
-    free(keep);
-    free(lo);
-    free(q);
-    free(tour);
-    free(used);
-    return SD_ERR_NOMEM;
+    return rc;
 }
 
 /* ----- the classification ------------------------------------------------- */

@@ -575,38 +575,31 @@ static int run_branch(cont *c, int branch, int period, const double *z0, const d
             /* No step succeeds. Near a tangency of a guard that does not
              * fire (the map is singular there), this is a grazing: locate
              * it and go on with the orbit beyond, if there is one. */
-            if (isfinite(oz.approach) && fabs(oz.approach) < c->o->graze_tol) {
-                sd_orbit g;
-                double bracket;
+            /* Else a kink without a tangency: the map is not differentiable
+             * here (e.g. an impact whose velocity passes zero). The orbit
+             * beyond, if any, continues the branch; the point is kept as an
+             * event change. */
+            int graze = isfinite(oz.approach) && fabs(oz.approach) < c->o->graze_tol;
+            sd_orbit g = oz;
+            double bracket;
+            if (graze) {
                 locate_graze_end(c, period, z, t, &oz, first_fail, slope, &g, &bracket);
                 if ((rc = record_bif(c, SD_BIF_GRAZING, branch, &g, bracket, period, 0))) break;
-                if (!jump_across(c, period, &g, t, z1, t1, J1, &o1)) {
-                    if ((rc = push_point(c, branch, &o1))) break;
-                    memcpy(z, z1, sizeof z), memcpy(t, t1, sizeof t), memcpy(J, J1, sizeof J);
-                    oz = o1, ds = c->o->ds, slope = NAN, first_fail = NAN;
-                    ++k;
-                    continue;
-                }
-                snprintf(c->why, sizeof c->why, "no orbit beyond the grazing");
-            } else {
-                /* A kink without a tangency: the map is not differentiable
-                 * here (e.g. an impact whose velocity passes zero). The orbit
-                 * beyond, if any, continues the branch; the point is kept as
-                 * an event change. */
-                sd_orbit g = oz;
-                if (!jump_across(c, period, &g, t, z1, t1, J1, &o1)) {
-                    if ((rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &g, fabs(o1.p - g.p), period, 0))) break;
-                    if ((rc = push_point(c, branch, &o1))) break;
-                    memcpy(z, z1, sizeof z), memcpy(t, t1, sizeof t), memcpy(J, J1, sizeof J);
-                    oz = o1, ds = c->o->ds, slope = NAN, first_fail = NAN;
-                    ++k;
-                    continue;
-                }
-                snprintf(c->why, sizeof c->why, "%s",
-                         crc ? "no orbit beyond this point" : "the branch turns too sharply (step below ds_min)");
             }
-            fault(c, branch, z[n], crc ? crc : SD_ERR_BADARG);
-            return 0;
+            if (jump_across(c, period, &g, t, z1, t1, J1, &o1)) {
+                snprintf(c->why, sizeof c->why, "%s",
+                         graze ? "no orbit beyond the grazing"
+                         : crc ? "no orbit beyond this point"
+                               : "the branch turns too sharply (step below ds_min)");
+                fault(c, branch, z[n], crc ? crc : SD_ERR_BADARG);
+                return 0;
+            }
+            if (!graze && (rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &g, fabs(o1.p - g.p), period, 0))) break;
+            if ((rc = push_point(c, branch, &o1))) break;
+            memcpy(z, z1, sizeof z), memcpy(t, t1, sizeof t), memcpy(J, J1, sizeof J);
+            oz = o1, ds = c->o->ds, slope = NAN, first_fail = NAN;
+            ++k;
+            continue;
         }
         if (z1[n] < c->lo || z1[n] > c->hi) break;
         if ((rc = detect(c, branch, period, z, t, J, ds, &oz, &o1, depth, slope))) break;

@@ -476,40 +476,26 @@ static int locate_smooth(c2 *c, const double *z, const double *t, const double *
     return 0;
 }
 
-/* Bisection on the event sequence over sigma in [0, ds]: out the last
- * point with code_a, far the first without (or a failed trial's side). */
-static void locate_code(c2 *c, const double *z, const double *t, const double *J, double ds,
-                        unsigned long long code_a, const cpt *pa, const cpt *pb, cpt *out, cpt *far, double *bracket)
+/* Bisection over sigma in [0, b] for the last corrected point out with
+ * the event sequence of pa (with clear, also with its unfired guards clear,
+ * approach < 0: where the curve runs into a tangency and cannot be
+ * continued); far (if not NULL, from pb) the first corrected one without. */
+static void bisect(c2 *c, const double *z, const double *t, const double *J, double b, int clear, const cpt *pa,
+                   const cpt *pb, cpt *out, cpt *far, double *bracket)
 {
-    double a = 0.0, b = ds, zs[ZMAX];
+    double a = 0.0, zs[ZMAX];
     cpt ps;
-    *out = *pa, *far = *pb;
+    *out = *pa;
+    if (far) *far = *pb;
     for (int it = 0; it < 100 && b - a > c->o->locate_tol; ++it) {
         double s = 0.5 * (a + b);
         int rc = at_sigma(c, z, t, J, s, zs, &ps, NULL);
-        if (!rc && ps.p.orbit.event_code == code_a) a = s, *out = ps;
+        if (!rc && ps.p.orbit.event_code == pa->p.orbit.event_code && (!clear || ps.p.orbit.approach < 0.0))
+            a = s, *out = ps;
         else {
             b = s;
-            if (!rc) *far = ps;
+            if (!rc && far) *far = ps;
         }
-    }
-    *bracket = b - a;
-}
-
-/* Bisection over sigma in [0, sigma_fail] for the last corrected point
- * with the event sequence of pz whose unfired guards stay clear (approach
- * < 0): where the curve runs into a tangency and cannot be continued. */
-static void locate_graze_end(c2 *c, const double *z, const double *t, const double *J, double sigma_fail,
-                             const cpt *pz, cpt *out, double *bracket)
-{
-    double a = 0.0, b = sigma_fail, zs[ZMAX];
-    cpt ps;
-    *out = *pz;
-    for (int it = 0; it < 100 && b - a > c->o->locate_tol; ++it) {
-        double s = 0.5 * (a + b);
-        int rc = at_sigma(c, z, t, J, s, zs, &ps, NULL);
-        if (!rc && ps.p.orbit.event_code == pz->p.orbit.event_code && ps.p.orbit.approach < 0.0) a = s, *out = ps;
-        else b = s;
     }
     *bracket = b - a;
 }
@@ -575,7 +561,7 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
                 fabs(pz.p.orbit.approach) < sqrt(c->o->graze_tol)) {
                 cpt lo;
                 double bracket;
-                locate_graze_end(c, z, t, J, first_fail, &pz, &lo, &bracket);
+                bisect(c, z, t, J, first_fail, 1, &pz, NULL, &lo, NULL, &bracket);
                 if (fabs(lo.p.orbit.approach) < c->o->graze_tol) {
                     int type = c->type == SD_BIF_FOLD ? SD_CODIM2_FOLD_GRAZING : SD_CODIM2_FLIP_GRAZING;
                     if ((rc = push_special(c, type, bracket, &lo))) return rc;
@@ -618,7 +604,7 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
         if (p1.p.orbit.event_code != pz.p.orbit.event_code) {
             cpt lo, hi;
             double bracket, tol = c->o->graze_tol;
-            locate_code(c, z, t, J, ds, pz.p.orbit.event_code, &pz, &p1, &lo, &hi, &bracket);
+            bisect(c, z, t, J, ds, 0, &pz, &p1, &lo, &hi, &bracket);
             int type = SD_CODIM2_EVENT_CHANGE;
             if (c->type != SD_BIF_GRAZING) {
                 int graze = (isfinite(lo.p.orbit.approach) && fabs(lo.p.orbit.approach) < tol) ||
