@@ -121,10 +121,8 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
             ++refreshed;
         }
         prev = res;
-        if ((rc = sd_orbit_bordered_solve_(J, t, G, s, n + 1, b))) {
-            snprintf(c->why, sizeof c->why, "continuation: singular augmented Jacobian");
-            return rc;
-        }
+        if ((rc = sd_orbit_bordered_solve_(J, t, G, s, n + 1, b)))
+            return snprintf(c->why, sizeof c->why, "continuation: singular augmented Jacobian"), rc;
         for (size_t j = 0; j <= n; ++j) z[j] += b[j];
         if (!isfinite(sd_orbit_inf_norm_(z, n + 1))) break;
         double scale = 1.0 + sd_orbit_inf_norm_(z, n + 1);

@@ -180,10 +180,8 @@ static int guard_and_rate(c2 *c, const sd_guard_masked *m, double t, const doubl
         snprintf(c->why, sizeof c->why, "guard %zu is not armed at the tangency (t = %.10g)", k, t);
         return SD_ERR_BADARG;
     }
-    if (m->sys.rhs(t, y, f, m->sys.params)) {
-        snprintf(c->why, sizeof c->why, "rhs failed at the tangency");
-        return SD_ERR_BADARG;
-    }
+    if (m->sys.rhs(t, y, f, m->sys.params))
+        return snprintf(c->why, sizeof c->why, "rhs failed at the tangency"), SD_ERR_BADARG;
     double e = 1e-5 * T, gp, gm;
     for (size_t i = 0; i < n; ++i) yp[i] = y[i] + e * f[i];
     m->sys.guards(t + e, yp, g, dir, m->sys.params);
@@ -332,10 +330,8 @@ static int correct(c2 *c, const double *zp, const double *crow, const double *J0
         if ((rc = resid(c, z, H, NULL))) return rc;
         double s = 0.0;
         for (size_t j = 0; j < N; ++j) s += crow[j] * (z[j] - zp[j]);
-        if (sd_orbit_bordered_solve_(J, crow, H, s, N, b)) {
-            snprintf(c->why, sizeof c->why, "singular extended Jacobian");
-            return SD_ERR_BADARG;
-        }
+        if (sd_orbit_bordered_solve_(J, crow, H, s, N, b))
+            return snprintf(c->why, sizeof c->why, "singular extended Jacobian"), SD_ERR_BADARG;
         for (size_t j = 0; j < N; ++j) z[j] += b[j];
         if (!isfinite(sd_orbit_inf_norm_(z, N))) break;
         double scale = 1.0 + sd_orbit_inf_norm_(z, N);
@@ -702,10 +698,8 @@ static int follow(c2 *c, const sd_bifurcation *b, const double *base)
     }
     z0[N - 2] = b->orbit.p;
     z0[N - 1] = base[c->o->param2];
-    if (!in_box(c, z0)) {
-        snprintf(c->why, sizeof c->why, "the start lies outside the box");
-        return SD_ERR_BADARG;
-    }
+    if (!in_box(c, z0))
+        return snprintf(c->why, sizeof c->why, "the start lies outside the box"), SD_ERR_BADARG;
     /* The start: corrected at fixed p2. */
     cpt p0;
     crow[N - 1] = 1.0;

@@ -116,10 +116,7 @@ int sd_family_instance_make_(const sd_family *f, const double *param, const doub
 {
     memset(it, 0, sizeof *it);
     it->storage = calloc(1, f->storage_size ? f->storage_size : 1);
-    if (!it->storage) {
-        snprintf(err, errlen, "out of memory");
-        return SD_ERR_NOMEM;
-    }
+    if (!it->storage) return snprintf(err, errlen, "out of memory"), SD_ERR_NOMEM;
     char why[400] = "";
     int rc = f->make(f->ctx, param, y0, it->storage, &it->in, why, sizeof why);
     const sd_system *s = &it->in.sys;

@@ -227,10 +227,7 @@ static int make_instance(const sd_family *f, const double *param, const double *
     sd_family_run_options ro = sd_family_run_options_default();
     char why[450] = "";
     int rc = sd_family_instance_make_(f, param, u, &ro, it, why, sizeof why);
-    if (rc) {
-        snprintf(err, errlen, "%s", why);
-        return rc;
-    }
+    if (rc) return snprintf(err, errlen, "%s", why), rc;
     if (need_jacobian && !it->in.tan.jacobian) {
         sd_family_instance_free_(f, it);
         snprintf(err, errlen, "the system has no Jacobian (tan.jacobian NULL): no monodromy matrix");
