@@ -150,31 +150,6 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
 
 /* ----- test functions -------------------------------------------------------- */
 
-static double det(const double *M, size_t n, double shift)
-{
-    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM], d = 1.0;
-    for (size_t i = 0; i < n * n; ++i) a[i] = M[i] + ((i % (n + 1)) == 0 ? shift : 0.0);
-    for (size_t k = 0; k < n; ++k) {
-        size_t piv = k;
-        for (size_t i = k + 1; i < n; ++i)
-            if (fabs(a[i * n + k]) > fabs(a[piv * n + k])) piv = i;
-        if (a[piv * n + k] == 0.0) return 0.0;
-        if (piv != k) {
-            for (size_t j = 0; j < n; ++j) {
-                double tmp = a[k * n + j];
-                a[k * n + j] = a[piv * n + j], a[piv * n + j] = tmp;
-            }
-            d = -d;
-        }
-        d *= a[k * n + k];
-        for (size_t i = k + 1; i < n; ++i) {
-            double m = a[i * n + k] / a[k * n + k];
-            for (size_t j = k; j < n; ++j) a[i * n + j] -= m * a[k * n + j];
-        }
-    }
-    return d;
-}
-
 /* |mu|^2 - 1 of the complex pair of largest modulus; NaN without one. */
 static double ns_test(const sd_orbit *o)
 {
@@ -188,8 +163,8 @@ enum { T_FOLD, T_PD, T_NS, T_COUNT };
 static double test_value(int which, const sd_orbit *o)
 {
     switch (which) {
-    case T_FOLD: return det(o->M, o->dim, -1.0);
-    case T_PD: return det(o->M, o->dim, +1.0);
+    case T_FOLD: return sd_orbit_det_shift_(o->M, o->dim, -1.0);
+    case T_PD: return sd_orbit_det_shift_(o->M, o->dim, +1.0);
     default: return ns_test(o);
     }
 }

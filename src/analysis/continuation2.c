@@ -3,8 +3,6 @@
  * on them located (spurdyn/orbit.h, sd_orbit_continue2). The grazing
  * curves run on the family with the touched guard disarmed
  * (guard_mask.h). */
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,29 +60,6 @@ typedef struct {
 
 /* ----- small linear algebra ---------------------------------------------------- */
 
-static double det_n(const double *A, size_t n)
-{
-    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM];
-    memcpy(a, A, n * n * sizeof(double));
-    gsl_matrix_view m = gsl_matrix_view_array(a, n, n);
-    gsl_permutation *perm = gsl_permutation_alloc(n);
-    int sign = 0;
-    double d = NAN;
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
-    if (perm && !gsl_linalg_LU_decomp(&m.matrix, perm, &sign)) d = gsl_linalg_LU_det(&m.matrix, sign);
-    gsl_set_error_handler(old);
-    gsl_permutation_free(perm);
-    return d;
-}
-
-/* det(M + s I). */
-static double det_shift(const double *M, size_t n, double s)
-{
-    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM];
-    for (size_t i = 0; i < n * n; ++i) a[i] = M[i] + (i % (n + 1) == 0 ? s : 0.0);
-    return det_n(a, n);
-}
-
 /* tr adj(M + s I) = sum of the principal (n-1)-minors: zero when a second
  * multiplier sits at -s beside the one det(M + s I) = 0 puts there. */
 static double adj_trace_shift(const double *M, size_t n, double s)
@@ -96,7 +71,7 @@ static double adj_trace_shift(const double *M, size_t n, double s)
         for (size_t i = 0; i < n; ++i)
             for (size_t j = 0; i != k && j < n; ++j)
                 if (j != k) a[m++] = M[i * n + j] + (i == j ? s : 0.0);
-        sum += det_n(a, n - 1);
+        sum += sd_orbit_det_(a, n - 1);
     }
     return sum;
 }
@@ -289,7 +264,7 @@ static int resid(c2 *c, const double *z, double *H, cpt *pt)
     int rc = sd_orbit_map(c->f, c->param, z, &oo, Pu, M, pt ? &pt->p.orbit : NULL, c->why, sizeof c->why);
     if (rc) return rc;
     for (size_t i = 0; i < n; ++i) H[i] = Pu[i] - z[i];
-    H[n] = det_shift(M, n, c->type == SD_BIF_FOLD ? -1.0 : 1.0);
+    H[n] = sd_orbit_det_shift_(M, n, c->type == SD_BIF_FOLD ? -1.0 : 1.0);
     if (!isfinite(H[n])) return snprintf(c->why, sizeof c->why, "det(M -+ I) not finite"), SD_ERR_BADARG;
     if (pt) orbit_point(c, z, Pu, H[n], pt);
     return 0;
@@ -409,16 +384,16 @@ static int tests_of(const c2 *c, const cpt *pt, const double *tan, const double 
     switch (c->type) {
     case SD_BIF_FOLD:
         types[k] = SD_CODIM2_CUSP, v[k++] = tan[N - 2] * tref[N - 2] + tan[N - 1] * tref[N - 1];
-        types[k] = SD_CODIM2_FOLD_FLIP, v[k++] = det_shift(o->M, n, 1.0);
+        types[k] = SD_CODIM2_FOLD_FLIP, v[k++] = sd_orbit_det_shift_(o->M, n, 1.0);
         types[k] = SD_CODIM2_RESONANCE_1_1, v[k++] = adj_trace_shift(o->M, n, -1.0);
         break;
     case SD_BIF_PERIOD_DOUBLING:
-        types[k] = SD_CODIM2_FOLD_FLIP, v[k++] = det_shift(o->M, n, -1.0);
+        types[k] = SD_CODIM2_FOLD_FLIP, v[k++] = sd_orbit_det_shift_(o->M, n, -1.0);
         types[k] = SD_CODIM2_RESONANCE_1_2, v[k++] = adj_trace_shift(o->M, n, 1.0);
         break;
     default:
-        types[k] = SD_CODIM2_FOLD_GRAZING, v[k++] = det_shift(o->M, n, -1.0);
-        types[k] = SD_CODIM2_FLIP_GRAZING, v[k++] = det_shift(o->M, n, 1.0);
+        types[k] = SD_CODIM2_FOLD_GRAZING, v[k++] = sd_orbit_det_shift_(o->M, n, -1.0);
+        types[k] = SD_CODIM2_FLIP_GRAZING, v[k++] = sd_orbit_det_shift_(o->M, n, 1.0);
         types[k] = SD_CODIM2_DEGENERATE_GRAZING, v[k++] = pt->curv;
         types[k] = SD_CODIM2_DOUBLE_GRAZING, v[k++] = pt->other;
         break;

@@ -359,6 +359,28 @@ int sd_orbit_solve_(double *A, double *b, size_t n)
     return rc;
 }
 
+double sd_orbit_det_(const double *A, size_t n)
+{
+    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM];
+    memcpy(a, A, n * n * sizeof(double));
+    gsl_matrix_view m = gsl_matrix_view_array(a, n, n);
+    gsl_permutation *perm = gsl_permutation_alloc(n);
+    int sign = 0;
+    double d = NAN;
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    if (perm && !gsl_linalg_LU_decomp(&m.matrix, perm, &sign)) d = gsl_linalg_LU_det(&m.matrix, sign);
+    gsl_set_error_handler(old);
+    gsl_permutation_free(perm);
+    return d;
+}
+
+double sd_orbit_det_shift_(const double *M, size_t n, double s)
+{
+    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM];
+    for (size_t i = 0; i < n * n; ++i) a[i] = M[i] + (i % (n + 1) == 0 ? s : 0.0);
+    return sd_orbit_det_(a, n);
+}
+
 double sd_orbit_inf_norm_(const double *v, size_t n)
 {
     double m = 0.0;

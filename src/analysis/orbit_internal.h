@@ -12,6 +12,10 @@ int sd_orbit_check_(const sd_family *f, const sd_orbit_options *o, char *err, si
 /* Solves A x = b (A n x n row-major, destroyed) in place of b. */
 int sd_orbit_solve_(double *A, double *b, size_t n);
 double sd_orbit_inf_norm_(const double *v, size_t n);
+/* det A (n x n row-major, kept) by LU; NaN when the decomposition fails. */
+double sd_orbit_det_(const double *A, size_t n);
+/* det(M + s I). */
+double sd_orbit_det_shift_(const double *M, size_t n, double s);
 /* The bordered system [J; row^T] b = -(G, s), J (N - 1) x N row-major. */
 int sd_orbit_bordered_solve_(const double *J, const double *row, const double *G, double s, size_t N, double *b);
 /* The unit tangent of the curve with Jacobian J ((N - 1) x N): [J; tprev^T]
