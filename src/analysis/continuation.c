@@ -150,23 +150,15 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
 
 /* ----- test functions -------------------------------------------------------- */
 
-/* |mu|^2 - 1 of the complex pair of largest modulus; NaN without one. */
-static double ns_test(const sd_orbit *o)
+/* The test function of a fold, a period doubling or (the complex pair of
+ * largest modulus, |mu|^2 - 1; NaN without one) a Neimark-Sacker point. */
+static double test_value(int type, const sd_orbit *o)
 {
+    if (type != SD_BIF_NEIMARK_SACKER)
+        return sd_orbit_det_shift_(o->M, o->dim, type == SD_BIF_FOLD ? -1.0 : +1.0);
     for (size_t i = 0; i < o->dim; ++i)
         if (o->mu_im[i] != 0.0) return o->mu_re[i] * o->mu_re[i] + o->mu_im[i] * o->mu_im[i] - 1.0;
     return NAN;
-}
-
-enum { T_FOLD, T_PD, T_NS, T_COUNT };
-
-static double test_value(int which, const sd_orbit *o)
-{
-    switch (which) {
-    case T_FOLD: return sd_orbit_det_shift_(o->M, o->dim, -1.0);
-    case T_PD: return sd_orbit_det_shift_(o->M, o->dim, +1.0);
-    default: return ns_test(o);
-    }
 }
 
 /* ----- results ------------------------------------------------------------------ */
@@ -202,29 +194,21 @@ static void fault(cont *c, int branch, double p, int rc)
 
 /* ----- location on a step -------------------------------------------------------- */
 
-/* The corrected point at arclength sigma along t from z. */
-static int at(cont *c, int period, const double *z, const double *t, const double *J, double sigma, double *zs,
-              sd_orbit *os)
-{
-    double zp[NMAX], tn[NMAX], Jn[SD_ORBIT_MAX_DIM * NMAX];
-    for (size_t j = 0; j <= c->n; ++j) zp[j] = z[j] + sigma * t[j];
-    int iters = 0;
-    return correct(c, period, zp, t, J, zs, tn, Jn, os, &iters);
-}
-
 /* Illinois on a smooth test function over sigma in [0, ds]: fa at 0, fb
  * at ds, opposite signs. The located orbit into *out. */
 static int locate_smooth(cont *c, int period, int which, const double *z, const double *t, const double *J, double ds,
                          double fa, double fb, sd_orbit *out, double *bracket)
 {
-    double a = 0.0, b = ds, zs[NMAX], pa = z[c->n], pb = NAN;
+    double a = 0.0, b = ds, zs[NMAX], zp[NMAX], tn[NMAX], Jn[SD_ORBIT_MAX_DIM * NMAX], pa = z[c->n], pb = NAN;
     int side = 0;
     sd_orbit os;
     *out = (sd_orbit){0};
     for (int it = 0; it < 200 && b - a > c->o->locate_tol; ++it) {
         double s = (a * fb - b * fa) / (fb - fa);
         if (!(s > a && s < b)) s = 0.5 * (a + b);
-        int rc = at(c, period, z, t, J, s, zs, &os);
+        /* The corrected point at arclength s along t from z. */
+        for (size_t j = 0; j <= c->n; ++j) zp[j] = z[j] + s * t[j];
+        int iters = 0, rc = correct(c, period, zp, t, J, zs, tn, Jn, &os, &iters);
         if (rc) return rc;
         double fs = test_value(which, &os);
         *out = os;
@@ -244,7 +228,7 @@ static int locate_smooth(cont *c, int period, int which, const double *z, const 
         }
         /* The p bracket, once both ends are corrected points (not at a fold,
          * where p is stationary along the branch). */
-        if (which != T_FOLD && isfinite(pb) && fabs(pb - pa) <= c->o->locate_tol) break;
+        if (which != SD_BIF_FOLD && isfinite(pb) && fabs(pb - pa) <= c->o->locate_tol) break;
     }
     *bracket = isfinite(pb) ? fabs(pb - pa) : b - a;
     return 0;
@@ -396,8 +380,7 @@ static void locate_graze_end(cont *c, int period, const double *z, const double 
 static int detect(cont *c, int branch, int period, const double *z, const double *t, const double *J, double ds,
                   const sd_orbit *oz, const sd_orbit *o1, int depth, double slope)
 {
-    static const int type_of[T_COUNT] = {SD_BIF_FOLD, SD_BIF_PERIOD_DOUBLING, SD_BIF_NEIMARK_SACKER};
-    for (int w = 0; w < T_COUNT; ++w) {
+    for (int w = SD_BIF_FOLD; w <= SD_BIF_NEIMARK_SACKER; ++w) {
         double fa = test_value(w, oz), fb = test_value(w, o1);
         if (!isfinite(fa) || !isfinite(fb) || (fa > 0) == (fb > 0) || fa == 0.0) continue;
         sd_orbit loc;
@@ -410,9 +393,9 @@ static int detect(cont *c, int branch, int period, const double *z, const double
          * changed, else here). */
         double crit = INFINITY;
         for (size_t i = 0; i < loc.dim; ++i)
-            crit = fmin(crit, sd_orbit_critical_distance_(type_of[w], loc.mu_re[i], loc.mu_im[i]));
+            crit = fmin(crit, sd_orbit_critical_distance_(w, loc.mu_re[i], loc.mu_im[i]));
         int rc;
-        if (crit <= 1e-6) rc = record_bif(c, type_of[w], branch, &loc, bracket, period, depth);
+        if (crit <= 1e-6) rc = record_bif(c, w, branch, &loc, bracket, period, depth);
         else if (oz->event_code == o1->event_code) rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &loc, bracket, period, 0);
         else rc = 0;
         if (rc) return rc;
@@ -567,7 +550,8 @@ static int run_branch(cont *c, int branch, int period, const double *z0, const d
                 fault(c, branch, z[n], crc ? crc : SD_ERR_BADARG);
                 return 0;
             }
-            if (!graze && (rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &g, fabs(o1.p - g.p), period, 0))) break;
+            if (!graze && (rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &g, fabs(o1.p - g.p), period, 0)))
+                break;
             if ((rc = push_point(c, branch, &o1))) break;
             memcpy(z, z1, sizeof z), memcpy(t, t1, sizeof t), memcpy(J, J1, sizeof J);
             oz = o1, ds = c->o->ds, slope = NAN, first_fail = NAN;

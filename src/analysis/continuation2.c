@@ -451,8 +451,8 @@ static int locate_smooth(c2 *c, const double *z, const double *t, const double *
  * the event sequence of pa (with clear, also with its unfired guards clear,
  * approach < 0: where the curve runs into a tangency and cannot be
  * continued); far (if not NULL, from pb) the first corrected one without. */
-static void bisect(c2 *c, const double *z, const double *t, const double *J, double b, int clear, const cpt *pa,
-                   const cpt *pb, cpt *out, cpt *far, double *bracket)
+static void bisect(c2 *c, const double *z, const double *t, const double *J, double b, int clear,
+                   const cpt *pa, const cpt *pb, cpt *out, cpt *far, double *bracket)
 {
     double a = 0.0, zs[ZMAX];
     cpt ps;

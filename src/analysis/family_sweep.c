@@ -293,5 +293,6 @@ int sd_family_sweep_run(const sd_family *f, const sd_family_sweep_options *o, sd
         if (!stopped) nomem = !(*out = join(o, dim, u, nu, nseg));
     }
     free_units(u, nu);
-    return sd_family_end_(stopped, nomem, !stopped && !nomem && (*out)->status ? (*out)->fault : NULL, err, errlen);
+    const char *fault = !stopped && !nomem && (*out)->status ? (*out)->fault : NULL;
+    return sd_family_end_(stopped, nomem, fault, err, errlen);
 }

@@ -390,7 +390,8 @@ double sd_orbit_inf_norm_(const double *v, size_t n)
 
 #define BMAX (SD_ORBIT_MAX_DIM + 3)
 
-int sd_orbit_bordered_solve_(const double *J, const double *row, const double *G, double s, size_t N, double *b)
+int sd_orbit_bordered_solve_(const double *J, const double *row, const double *G, double s, size_t N,
+                             double *b)
 {
     double A[BMAX * BMAX];
     memcpy(A, J, (N - 1) * N * sizeof(double));

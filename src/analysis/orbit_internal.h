@@ -17,7 +17,8 @@ double sd_orbit_det_(const double *A, size_t n);
 /* det(M + s I). */
 double sd_orbit_det_shift_(const double *M, size_t n, double s);
 /* The bordered system [J; row^T] b = -(G, s), J (N - 1) x N row-major. */
-int sd_orbit_bordered_solve_(const double *J, const double *row, const double *G, double s, size_t N, double *b);
+int sd_orbit_bordered_solve_(const double *J, const double *row, const double *G, double s, size_t N,
+                             double *b);
 /* The unit tangent of the curve with Jacobian J ((N - 1) x N): [J; tprev^T]
  * t = e_N, oriented along tprev. */
 int sd_orbit_tangent_(const double *J, const double *tprev, size_t N, double *t);

@@ -108,7 +108,8 @@ static int sample(run_ctx *c, double ts, const double *y, double F, int with_F, 
         c->ring_F[c->ring_len % c->ring_n] = F;
         c->ring_len++;
     }
-    if (k && k->on_sample && k->on_sample(k->ctx, ts, y, F, sd_gear_sim_state(c->g, ts), sd_gear_sim_in_impact(c->g)))
+    if (k && k->on_sample &&
+        k->on_sample(k->ctx, ts, y, F, sd_gear_sim_state(c->g, ts), sd_gear_sim_in_impact(c->g)))
         c->stopped = 1;
     return c->stopped;
 }
