@@ -146,17 +146,14 @@ static int collect(const sd_family_basins_options *o, size_t dim, cell_data *cel
     size_t n = r->ncells ? r->ncells : 1, nrep = 0, npts = 0;
     size_t *rep = malloc(n * sizeof *rep);
     int *number = malloc(n * sizeof *number);
-    if (!rep || !number) {
-        free(rep);
-        free(number);
-        return SD_ERR_NOMEM;
+    if (rep && number) {
+        sd_attr_number(cells, sizeof *cells, r->ncells, dim, o->run.period_tol, number, rep, &nrep);
+        for (size_t a = 0; a < nrep; ++a) npts += cells[rep[a]].a.npts;
+        r->attractors = calloc(nrep ? nrep : 1, sizeof *r->attractors);
+        r->points = malloc(dim * (npts ? npts : 1) * sizeof *r->points);
+        r->boxes = malloc(2 * dim * (nrep ? nrep : 1) * sizeof *r->boxes);
     }
-    sd_attr_number(cells, sizeof *cells, r->ncells, dim, o->run.period_tol, number, rep, &nrep);
-    for (size_t a = 0; a < nrep; ++a) npts += cells[rep[a]].a.npts;
-    r->attractors = calloc(nrep ? nrep : 1, sizeof *r->attractors);
-    r->points = malloc(dim * (npts ? npts : 1) * sizeof *r->points);
-    r->boxes = malloc(2 * dim * (nrep ? nrep : 1) * sizeof *r->boxes);
-    if (!r->attractors || !r->points || !r->boxes) {
+    if (!rep || !number || !r->attractors || !r->points || !r->boxes) {
         free(rep);
         free(number);
         return SD_ERR_NOMEM;
