@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "family_internal.h"
 #include "orbit_internal.h"
 #include "spurdyn/orbit.h"
 
@@ -587,41 +588,34 @@ int sd_orbit_continue(const sd_family *f, const double *base, const double *u0, 
     *out = NULL;
     if (sd_orbit_check_(f, &o->orbit, err, errlen)) return SD_FAMILY_ERR_ARG;
     if (o->param >= f->nparams || f->nparams > SD_FAMILY_MAX_PARAMS)
-        return snprintf(err, errlen, "continuation.param = %zu (allowed: 0 .. %zu)", o->param, f->nparams - 1),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation.param = %zu (allowed: 0 .. %zu)", o->param, f->nparams - 1);
     if (!isfinite(o->from) || !isfinite(o->to) || o->from == o->to)
-        return snprintf(err, errlen, "continuation: from = %g, to = %g (allowed: finite, different)", o->from, o->to),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation: from = %g, to = %g (allowed: finite, different)", o->from, o->to);
     if (!(o->ds_min > 0) || !(o->ds >= o->ds_min) || !(o->ds_max >= o->ds) || !isfinite(o->ds_max))
-        return snprintf(err, errlen, "continuation: ds_min = %g, ds = %g, ds_max = %g (allowed: 0 < ds_min <= ds <= ds_max)",
-                        o->ds_min, o->ds, o->ds_max),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation: ds_min = %g, ds = %g, ds_max = %g (allowed: 0 < ds_min <= ds <= ds_max)",
+             o->ds_min, o->ds, o->ds_max);
     if (o->max_points < 2 || o->max_points > 10000000L)
-        return snprintf(err, errlen, "continuation.max_points = %ld (allowed: integer in [2, 10000000])", o->max_points),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation.max_points = %ld (allowed: integer in [2, 10000000])", o->max_points);
     if (o->pd_depth < 0 || o->pd_depth > 12 || o->max_branches < 1)
-        return snprintf(err, errlen, "continuation: pd_depth = %d (allowed 0 .. 12), max_branches = %d (allowed >= 1)",
-                        o->pd_depth, o->max_branches),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation: pd_depth = %d (allowed 0 .. 12), max_branches = %d (allowed >= 1)", o->pd_depth,
+             o->max_branches);
     if (!(o->locate_tol > 0) || !(o->graze_tol > 0))
-        return snprintf(err, errlen, "continuation: locate_tol and graze_tol must be > 0"), SD_FAMILY_ERR_ARG;
+        FAIL("continuation: locate_tol and graze_tol must be > 0");
     cont c;
     memset(&c, 0, sizeof c);
     c.f = f, c.o = o, c.n = f->dim, c.ip = o->param;
     c.lo = fmin(o->from, o->to), c.hi = fmax(o->from, o->to);
     if (o->lo != o->hi) {
         if (!(o->lo < o->hi) || o->from < o->lo || o->from > o->hi)
-            return snprintf(err, errlen, "continuation: [lo, hi] = [%g, %g] must contain from = %g", o->lo, o->hi, o->from),
-                   SD_FAMILY_ERR_ARG;
+            FAIL("continuation: [lo, hi] = [%g, %g] must contain from = %g", o->lo, o->hi, o->from);
         c.lo = o->lo, c.hi = o->hi;
     }
     memcpy(c.param, base, f->nparams * sizeof(double));
     c.param[c.ip] = o->from;
     sd_orbit o0;
     if (sd_orbit_shoot(f, c.param, c.ip, u0, &o->orbit, &o0, c.why, sizeof c.why))
-        return snprintf(err, errlen, "no period-%d orbit found from the start state at p = %.10g: %s", o->orbit.period,
-                        o->from, c.why),
-               SD_FAMILY_ERR_ARG;
+        FAIL("no period-%d orbit found from the start state at p = %.10g: %s", o->orbit.period, o->from,
+             c.why);
     if (!(c.res = calloc(1, sizeof *c.res))) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
     size_t n = c.n;
     double z[NMAX], t[NMAX], tp[NMAX] = {0}, G[SD_ORBIT_MAX_DIM], J[SD_ORBIT_MAX_DIM * NMAX];

@@ -712,26 +712,19 @@ static int check(const sd_family *f, const double *base, const sd_curve_options 
     if (sd_orbit_check_(f, &o->orbit, err, errlen)) return 1;
     if (f->nparams < 2 || f->nparams > SD_FAMILY_MAX_PARAMS || o->param >= f->nparams || o->param2 >= f->nparams ||
         o->param == o->param2)
-        return snprintf(err, errlen, "curve: param = %zu, param2 = %zu (allowed: different, < %zu)", o->param, o->param2,
-                        f->nparams),
-               1;
+        FAIL("curve: param = %zu, param2 = %zu (allowed: different, < %zu)", o->param, o->param2, f->nparams);
     if (!(o->lo < o->hi) || !(o->lo2 < o->hi2) || !isfinite(o->hi - o->lo) || !isfinite(o->hi2 - o->lo2))
-        return snprintf(err, errlen, "curve: box [%g, %g] x [%g, %g] (allowed: finite, lo < hi)", o->lo, o->hi, o->lo2,
-                        o->hi2),
-               1;
+        FAIL("curve: box [%g, %g] x [%g, %g] (allowed: finite, lo < hi)", o->lo, o->hi, o->lo2, o->hi2);
     if (!base || !(base[o->param2] >= o->lo2 && base[o->param2] <= o->hi2))
-        return snprintf(err, errlen, "curve: base[param2] = %g outside [lo2, hi2] = [%g, %g]", base ? base[o->param2] : NAN,
-                        o->lo2, o->hi2),
-               1;
+        FAIL("curve: base[param2] = %g outside [lo2, hi2] = [%g, %g]", base ? base[o->param2] : NAN, o->lo2,
+             o->hi2);
     if (!(o->ds_min > 0) || !(o->ds >= o->ds_min) || !(o->ds_max >= o->ds) || !isfinite(o->ds_max))
-        return snprintf(err, errlen, "curve: ds_min = %g, ds = %g, ds_max = %g (allowed: 0 < ds_min <= ds <= ds_max)",
-                        o->ds_min, o->ds, o->ds_max),
-               1;
+        FAIL("curve: ds_min = %g, ds = %g, ds_max = %g (allowed: 0 < ds_min <= ds <= ds_max)", o->ds_min,
+             o->ds, o->ds_max);
     if (o->max_points < 1 || o->max_points > 10000000L)
-        return snprintf(err, errlen, "curve.max_points = %ld (allowed: integer in [1, 10000000])", o->max_points), 1;
+        FAIL("curve.max_points = %ld (allowed: integer in [1, 10000000])", o->max_points);
     if (!(o->locate_tol > 0) || !(o->graze_tol > 0))
-        return snprintf(err, errlen, "curve: locate_tol = %g, graze_tol = %g (allowed: > 0)", o->locate_tol, o->graze_tol),
-               1;
+        FAIL("curve: locate_tol = %g, graze_tol = %g (allowed: > 0)", o->locate_tol, o->graze_tol);
     return 0;
 }
 
