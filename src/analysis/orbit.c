@@ -445,24 +445,20 @@ void sd_orbit_set_point_(sd_orbit *orb, double p, int period, size_t n, const do
 
 int sd_orbit_check_(const sd_family *f, const sd_orbit_options *o, char *err, size_t errlen)
 {
-    if (!f || !f->make) return snprintf(err, errlen, "family: no make function"), SD_ERR_BADARG;
+    if (!f || !f->make) FAIL("family: no make function");
     if (f->dim < 1 || f->dim > SD_ORBIT_MAX_DIM)
-        return snprintf(err, errlen, "family.dim = %zu (allowed for orbits: 1 .. %d)", f->dim, SD_ORBIT_MAX_DIM),
-               SD_ERR_BADARG;
+        FAIL("family.dim = %zu (allowed for orbits: 1 .. %d)", f->dim, SD_ORBIT_MAX_DIM);
     if (o->period < 1 || o->period > 100000)
-        return snprintf(err, errlen, "orbit.period = %d (allowed: integer in [1, 100000])", o->period), SD_ERR_BADARG;
+        FAIL("orbit.period = %d (allowed: integer in [1, 100000])", o->period);
     if (!(o->newton_tol > 0) || !(o->newton_tol < 1e-2))
-        return snprintf(err, errlen, "orbit.newton_tol = %g (allowed: (0, 0.01))", o->newton_tol), SD_ERR_BADARG;
+        FAIL("orbit.newton_tol = %g (allowed: (0, 0.01))", o->newton_tol);
     if (o->newton_max < 1 || o->newton_max > 1000)
-        return snprintf(err, errlen, "orbit.newton_max = %d (allowed: integer in [1, 1000])", o->newton_max),
-               SD_ERR_BADARG;
-    if (!(o->fd_step > 0) || !(o->fd_step < 1e-1))
-        return snprintf(err, errlen, "orbit.fd_step = %g (allowed: (0, 0.1))", o->fd_step), SD_ERR_BADARG;
+        FAIL("orbit.newton_max = %d (allowed: integer in [1, 1000])", o->newton_max);
+    if (!(o->fd_step > 0) || !(o->fd_step < 1e-1)) FAIL("orbit.fd_step = %g (allowed: (0, 0.1))", o->fd_step);
     if (o->coord < 0 || (size_t)o->coord >= f->dim)
-        return snprintf(err, errlen, "orbit.coord = %d (allowed: 0 .. %zu)", o->coord, f->dim - 1), SD_ERR_BADARG;
+        FAIL("orbit.coord = %d (allowed: 0 .. %zu)", o->coord, f->dim - 1);
     if (o->dense_checks < 0 || o->dense_checks > 1000)
-        return snprintf(err, errlen, "orbit.dense_checks = %d (allowed: integer in [0, 1000])", o->dense_checks),
-               SD_ERR_BADARG;
+        FAIL("orbit.dense_checks = %d (allowed: integer in [0, 1000])", o->dense_checks);
     return 0;
 }
 

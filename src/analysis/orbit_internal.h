@@ -7,7 +7,7 @@
 
 #include "spurdyn/orbit.h"
 
-/* The orbit options against the family; SD_ERR_BADARG with one line. */
+/* The orbit options against the family; nonzero with one line in err. */
 int sd_orbit_check_(const sd_family *f, const sd_orbit_options *o, char *err, size_t errlen);
 /* Solves A x = b (A n x n row-major, destroyed) in place of b. */
 int sd_orbit_solve_(double *A, double *b, size_t n);
