@@ -157,14 +157,14 @@ static int guard_and_rate(c2 *c, const sd_guard_masked *m, double t, const doubl
     }
     if (m->sys.rhs(t, y, f, m->sys.params))
         return snprintf(c->why, sizeof c->why, "rhs failed at the tangency"), SD_ERR_BADARG;
-    double e = 1e-5 * T, gp, gm;
-    for (size_t i = 0; i < n; ++i) yp[i] = y[i] + e * f[i];
-    m->sys.guards(t + e, yp, g, dir, m->sys.params);
-    gp = g[k];
-    for (size_t i = 0; i < n; ++i) yp[i] = y[i] - e * f[i];
-    m->sys.guards(t - e, yp, g, dir, m->sys.params);
-    gm = g[k];
-    *rate = armed * (gp - gm) / (2.0 * e);
+    double e = 1e-5 * T, gpm[2];
+    for (int side = 0; side < 2; ++side) {
+        double h = side ? -e : e;
+        for (size_t i = 0; i < n; ++i) yp[i] = y[i] + h * f[i];
+        m->sys.guards(t + h, yp, g, dir, m->sys.params);
+        gpm[side] = g[k];
+    }
+    *rate = armed * (gpm[0] - gpm[1]) / (2.0 * e);
     return 0;
 }
 

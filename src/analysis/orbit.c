@@ -145,16 +145,15 @@ static int trace_event(void *ctx, double t, int which, int kind, const double *y
          * not switch, e.g. a position whose derivative is the velocity). */
         size_t n = tr->dim;
         if (tr->sys->rhs(t, yb, tr->f, tr->sys->params) == 0) {
-            double fn = 0.0, gp, gm;
+            double fn = 0.0, gpm[2];
             for (size_t k = 0; k < n; ++k) fn = fmax(fn, fabs(tr->f[k]));
             double e = 1e-7 / (fn > 0 ? fn : 1.0);
-            for (size_t k = 0; k < n; ++k) tr->yt[k] = yb[k] + e * tr->f[k];
-            tr->sys->guards(t, tr->yt, tr->g, tr->dir, tr->sys->params);
-            gp = tr->g[which];
-            for (size_t k = 0; k < n; ++k) tr->yt[k] = yb[k] - e * tr->f[k];
-            tr->sys->guards(t, tr->yt, tr->g, tr->dir, tr->sys->params);
-            gm = tr->g[which];
-            double speed = fabs(gp - gm) / (2.0 * e);
+            for (int side = 0; side < 2; ++side) {
+                for (size_t k = 0; k < n; ++k) tr->yt[k] = yb[k] + (side ? -e : e) * tr->f[k];
+                tr->sys->guards(t, tr->yt, tr->g, tr->dir, tr->sys->params);
+                gpm[side] = tr->g[which];
+            }
+            double speed = fabs(gpm[0] - gpm[1]) / (2.0 * e);
             if (speed < tr->min_speed) tr->min_speed = speed;
         }
     }

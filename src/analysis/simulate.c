@@ -76,10 +76,9 @@ static void track_force(run_ctx *c, double F, int from_impact)
     if (from_impact && fabs(F) > s->F_impact_max) s->F_impact_max = fabs(F);
 }
 
-static void track(run_ctx *c, double t, const double *y, double F)
+static void track(run_ctx *c, const double *y, double F)
 {
     sd_sim_summary *s = c->sum;
-    (void)t;
     track_force(c, F, sd_gear_sim_in_boundary_impact(c->g));
     if (y[0] < s->x_min) s->x_min = y[0];
     if (y[0] > s->x_max) s->x_max = y[0];
@@ -96,7 +95,7 @@ static void track(run_ctx *c, double t, const double *y, double F)
 static int sample(run_ctx *c, double ts, const double *y, double F, int with_F, int to_ring)
 {
     const sd_sim_sink *k = c->sink;
-    track(c, ts, y, F);
+    track(c, y, F);
     c->x2sum += y[0] * y[0];
     c->nx++;
     if (with_F) {
@@ -178,8 +177,8 @@ static int on_event(void *ctx, double t, int which, int kind, const double *yb, 
     (void)which;
     if (t <= c->t_rec) return 0; /* events at t_rec belong to the transient */
     if (kind > SD_EV_NONE && kind < SD_EV_KIND_COUNT) c->sum->events[kind]++;
-    track(c, t, ya, sd_gear_sim_force(c->g, t, ya));
-    track(c, t, yb, sd_gear_sim_force(c->g, t, yb));
+    track(c, ya, sd_gear_sim_force(c->g, t, ya));
+    track(c, yb, sd_gear_sim_force(c->g, t, yb));
     /* An instantaneous boundary impact's force is no sample of F: its Hertz
      * peak and its impulse come from the model. */
     double peak, impulse;
@@ -267,7 +266,7 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
             sample(c, c->t_rec, y, F, 1, 0);
             c->next_sample = 1;
         } else {
-            track(c, c->t_rec, y, F);
+            track(c, y, F);
         }
         poincare(c, 0, c->t_rec, y);
         c->next_poincare = 1;
