@@ -89,19 +89,11 @@ static int m_make(void *ctx, const double *param, const double *y0, void *storag
     m->tan = inner.tan;
     m->guard = c->guard;
     const sd_system *s = &inner.sys;
-    in->sys = (sd_system){s->dim,
-                          m_rhs,
-                          s->nguards,
-                          m_guards,
-                          s->next_time_event ? m_next : NULL,
-                          s->handle_event ? m_handle : NULL,
-                          s->sync ? m_sync : NULL,
-                          m};
+    in->sys = (sd_system){s->dim, m_rhs, s->nguards, m_guards, s->next_time_event ? m_next : NULL,
+                          s->handle_event ? m_handle : NULL, s->sync ? m_sync : NULL, m};
     const sd_tangent_system *t = &inner.tan;
-    in->tan = (sd_tangent_system){t->jacobian ? m_jac : NULL,
-                                  t->reset_jacobian ? m_reset_jac : NULL,
-                                  t->guard_gradient ? m_guard_grad : NULL,
-                                  t->nparam,
+    in->tan = (sd_tangent_system){t->jacobian ? m_jac : NULL, t->reset_jacobian ? m_reset_jac : NULL,
+                                  t->guard_gradient ? m_guard_grad : NULL, t->nparam,
                                   t->param_jacobian ? m_param_jac : NULL,
                                   t->event_jacobian ? m_event_jac : NULL};
     in->period = inner.period;
