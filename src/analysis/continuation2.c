@@ -549,12 +549,11 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
             /* The last point on the edge, unless the step starts there (a
              * start on the edge, heading out). */
             cpt pe;
-            double gap[ZMAX];
-            for (size_t j = 0; j < N; ++j) gap[j] = z1[j] - z[j];
             int leaving = 0;
             for (size_t j = N - 2; j < N; ++j) {
                 double lo = j == N - 2 ? c->o->lo : c->o->lo2, hi = j == N - 2 ? c->o->hi : c->o->hi2;
-                leaving |= (z[j] == lo && gap[j] < 0) || (z[j] == hi && gap[j] > 0);
+                double gap = z1[j] - z[j];
+                leaving |= (z[j] == lo && gap < 0) || (z[j] == hi && gap > 0);
             }
             if (!leaving && !edge_point(c, z, z1, J, &pe)) return push_point(out, &pe.p);
             return 0;

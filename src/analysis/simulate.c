@@ -134,31 +134,25 @@ static int on_step(void *ctx, const sd_solver *sv, double t0, double t1)
         /* Time in each meshing state (constant within a step). */
         double a = t0 > c->t_rec ? t0 : c->t_rec;
         c->sum->time_fraction[sd_gear_sim_state(c->g, 0.5 * (a + t1))] += t1 - a;
-        /* Uniform samples in (t0, t1]. */
-        if (c->dt_sample > 0.0) {
-            for (;;) {
-                if (c->next_sample > c->last_sample) break;
-                /* The last sample is t_stop itself, whatever the rounding. */
-                double ts = c->next_sample == c->last_sample ? c->t_stop : c->t_rec + c->next_sample * c->dt_sample;
-                if (ts > t1) break;
-                if (ts >= t0) {
-                    sd_solver_dense(sv, ts, y);
-                    if (sample(c, ts, y, sd_gear_sim_force(c->g, ts, y), c->next_sample < c->last_sample, 1))
-                        return 1;
-                }
-                c->next_sample++;
+        /* Uniform samples in (t0, t1]; the last is t_stop itself, whatever
+         * the rounding. */
+        for (; c->dt_sample > 0.0 && c->next_sample <= c->last_sample; c->next_sample++) {
+            double ts = c->next_sample == c->last_sample ? c->t_stop : c->t_rec + c->next_sample * c->dt_sample;
+            if (ts > t1) break;
+            if (ts >= t0) {
+                sd_solver_dense(sv, ts, y);
+                if (sample(c, ts, y, sd_gear_sim_force(c->g, ts, y), c->next_sample < c->last_sample, 1))
+                    return 1;
             }
         }
         /* Poincaré section times t_rec + n T in (t0, t1]. */
-        for (;;) {
-            if (c->next_poincare > c->last_poincare) break;
+        for (; c->next_poincare <= c->last_poincare; c->next_poincare++) {
             double tp = c->next_poincare == c->last_poincare ? c->t_stop : c->t_rec + c->next_poincare * c->T;
             if (tp > t1) break;
             if (tp >= t0) {
                 sd_solver_dense(sv, tp, y);
                 if (poincare(c, c->next_poincare, tp, y)) return 1;
             }
-            c->next_poincare++;
         }
     }
     if (k && k->on_progress) {
