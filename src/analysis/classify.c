@@ -13,18 +13,9 @@
 
 sd_classify_options sd_classify_options_default(void)
 {
-    sd_classify_options o;
-    memset(&o, 0, sizeof o);
-    o.k_sigma = 3.0;
-    o.tle_floor = 2e-3;
-    o.min_points = 64;
-    o.dup_tol = 1e-6;
-    o.dup_fraction = 0.01;
-    o.gap_factor = 8.0;
-    o.max_crossings = 0;
-    o.plane[0] = 0;
-    o.plane[1] = 1;
-    return o;
+    return (sd_classify_options){.k_sigma = 3.0, .tle_floor = 2e-3, .min_points = 64,
+                                 .dup_tol = 1e-6, .dup_fraction = 0.01, .gap_factor = 8.0,
+                                 .max_crossings = 0, .plane = {0, 1}};
 }
 
 int sd_classify_check(const sd_classify_options *o, size_t dim, char *err, size_t errlen)

@@ -22,18 +22,10 @@ const char *sd_bifurcation_name(int type)
 
 sd_continuation_options sd_continuation_options_default(void)
 {
-    sd_continuation_options o;
-    memset(&o, 0, sizeof o);
-    o.ds = 0.01;
-    o.ds_min = 1e-7;
-    o.ds_max = 0.05;
-    o.max_points = 2000;
-    o.pd_depth = 0;
-    o.max_branches = 16;
-    o.locate_tol = 1e-10;
-    o.graze_tol = 1e-5;
-    o.orbit = sd_orbit_options_default();
-    return o;
+    return (sd_continuation_options){.ds = 0.01, .ds_min = 1e-7, .ds_max = 0.05,
+                                     .max_points = 2000, .pd_depth = 0, .max_branches = 16,
+                                     .locate_tol = 1e-10, .graze_tol = 1e-5,
+                                     .orbit = sd_orbit_options_default()};
 }
 
 typedef struct {
@@ -350,14 +342,8 @@ static int switch_branch(cont *c, int period, const sd_orbit *pd, int depth, int
 
 static int record_bif(cont *c, int type, int branch, const sd_orbit *o, double bracket, int period, int depth)
 {
-    sd_bifurcation b;
-    memset(&b, 0, sizeof b);
-    b.type = type;
-    b.branch = branch;
-    b.orbit = *o;
-    b.bracket = bracket;
-    b.child = -1;
-    b.mu_re = b.mu_im = NAN;
+    sd_bifurcation b = {.type = type, .branch = branch, .orbit = *o, .bracket = bracket, .child = -1,
+                        .mu_re = NAN, .mu_im = NAN};
     /* The critical multiplier: the one nearest +1, -1 or the circle. */
     double best = INFINITY;
     for (size_t i = 0; type <= SD_BIF_NEIMARK_SACKER && i < o->dim; ++i) {
@@ -601,10 +587,8 @@ int sd_orbit_continue(const sd_family *f, const double *base, const double *u0, 
              o->max_branches);
     if (!(o->locate_tol > 0) || !(o->graze_tol > 0))
         FAIL("continuation: locate_tol and graze_tol must be > 0");
-    cont c;
-    memset(&c, 0, sizeof c);
-    c.f = f, c.o = o, c.n = f->dim, c.ip = o->param;
-    c.lo = fmin(o->from, o->to), c.hi = fmax(o->from, o->to);
+    cont c = {.f = f, .o = o, .n = f->dim, .ip = o->param,
+              .lo = fmin(o->from, o->to), .hi = fmax(o->from, o->to)};
     if (o->lo != o->hi) {
         if (!(o->lo < o->hi) || o->from < o->lo || o->from > o->hi)
             FAIL("continuation: [lo, hi] = [%g, %g] must contain from = %g", o->lo, o->hi, o->from);

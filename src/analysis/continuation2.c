@@ -27,15 +27,10 @@ const char *sd_codim2_name(int type)
 
 sd_curve_options sd_curve_options_default(void)
 {
-    sd_curve_options o;
-    memset(&o, 0, sizeof o);
-    o.param = 0, o.param2 = 1;
-    o.ds = 0.01, o.ds_min = 1e-6, o.ds_max = 0.05;
-    o.max_points = 1000;
-    o.locate_tol = 1e-9;
-    o.graze_tol = 1e-5;
-    o.orbit = sd_orbit_options_default();
-    return o;
+    return (sd_curve_options){.param = 0, .param2 = 1,
+                              .ds = 0.01, .ds_min = 1e-6, .ds_max = 0.05,
+                              .max_points = 1000, .locate_tol = 1e-9, .graze_tol = 1e-5,
+                              .orbit = sd_orbit_options_default()};
 }
 
 /* A point with what the codim-2 tests need beside the public record. */
@@ -125,13 +120,9 @@ static int guard_max(c2 *c, const double *u, double tg, double window, double *b
     sd_family_held it;
     int rc = sd_family_instance_make_(&c->mf, c->param, u, &ro, &it, c->why, sizeof c->why);
     if (rc) return rc;
-    sampler sp;
-    memset(&sp, 0, sizeof sp);
-    sp.m = it.storage;
-    sp.k = (size_t)c->guard;
-    sp.T = (double)c->period * it.in.period;
-    sp.tg = tg, sp.window = window * sp.T;
-    sp.best = -INFINITY, sp.t_best = NAN;
+    double T = (double)c->period * it.in.period;
+    sampler sp = {.m = it.storage, .k = (size_t)c->guard, .tg = tg, .T = T, .window = window * T,
+                  .best = -INFINITY, .t_best = NAN};
     sd_observer obs = {sample_step, NULL, &sp};
     sd_solver *s = it.in.sys.nguards <= NG_MAX ? sd_solver_alloc(&it.in.sys, &c->o->orbit.solver) : NULL;
     rc = s ? sd_solver_reset(s, 0.0, u) : SD_ERR_NOMEM;
@@ -732,9 +723,7 @@ int sd_orbit_continue2(const sd_family *f, const double *base, const sd_bifurcat
 {
     *out = NULL;
     if (check(f, base, o, err, errlen)) return SD_FAMILY_ERR_ARG;
-    c2 c;
-    memset(&c, 0, sizeof c);
-    c.f = f, c.o = o, c.n = f->dim;
+    c2 c = {.f = f, .o = o, .n = f->dim};
     if (!(c.res = calloc(1, sizeof *c.res))) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
     int rc = 0;
     for (size_t i = 0; i < nstarts && rc != SD_ERR_NOMEM; ++i) {

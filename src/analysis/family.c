@@ -14,18 +14,11 @@
 
 sd_family_run_options sd_family_run_options_default(void)
 {
-    sd_family_run_options o;
-    memset(&o, 0, sizeof o);
-    o.solver = sd_solver_options_default();
-    o.transient = 200;
-    o.periods = 200;
-    o.max_period = 64;
-    o.period_tol = 1e-6;
-    o.coord = 0;
-    o.guard = -1;
-    o.dense_checks = 4;
-    o.classify = sd_classify_options_default();
-    return o;
+    return (sd_family_run_options){.solver = sd_solver_options_default(),
+                                   .transient = 200, .periods = 200,
+                                   .max_period = 64, .period_tol = 1e-6,
+                                   .coord = 0, .guard = -1, .dense_checks = 4,
+                                   .classify = sd_classify_options_default()};
 }
 
 const char *sd_family_param_name_(const sd_family *f, size_t i, char *buf, size_t n)

@@ -79,8 +79,7 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
     else snprintf(xn, sizeof xn, "y[%zu]", o->x.index), snprintf(yn, sizeof yn, "y[%zu]", o->y.index);
     snprintf(where, sizeof where, "%s = %s, %s = %s", xn, sd_sweep_format(y[o->x.index], xb, sizeof xb), yn,
              sd_sweep_format(y[o->y.index], yb, sizeof yb));
-    cell_data local;
-    memset(&local, 0, sizeof local);
+    cell_data local = {0};
     cell_data *d = c->cells ? &c->cells[i] : &local;
     if (o->resume_done && o->resume_done[i]) {
         const sd_family_cell_state *q = &o->resume_cells[i];

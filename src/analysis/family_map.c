@@ -11,12 +11,8 @@
 
 sd_family_map_options sd_family_map_options_default(void)
 {
-    sd_family_map_options o;
-    memset(&o, 0, sizeof o);
-    o.x.points = o.y.points = 1;
-    o.y.index = 1;
-    o.run = sd_family_run_options_default();
-    return o;
+    return (sd_family_map_options){.x = {.points = 1}, .y = {.points = 1, .index = 1},
+                                   .run = sd_family_run_options_default()};
 }
 
 int sd_family_map_check(const sd_family *f, const sd_family_map_options *o, char *err, size_t errlen)

@@ -12,11 +12,7 @@
 
 sd_family_sweep_options sd_family_sweep_options_default(void)
 {
-    sd_family_sweep_options o;
-    memset(&o, 0, sizeof o);
-    o.directions = SD_FAMILY_UP;
-    o.run = sd_family_run_options_default();
-    return o;
+    return (sd_family_sweep_options){.directions = SD_FAMILY_UP, .run = sd_family_run_options_default()};
 }
 
 static int ndir(int d) { return (d & SD_FAMILY_UP ? 1 : 0) + (d & SD_FAMILY_DOWN ? 1 : 0); }

@@ -17,15 +17,9 @@
 
 sd_lyap_options sd_lyap_options_default(void)
 {
-    sd_lyap_options o;
-    memset(&o, 0, sizeof o);
-    o.transient_periods = 200;
-    o.periods = 1000;
-    o.nexp = 1;
-    o.saltation = 1;
-    o.d0 = 1e-8;
-    o.solver = sd_solver_options_default();
-    return o;
+    return (sd_lyap_options){.transient_periods = 200, .periods = 1000,
+                             .nexp = 1, .saltation = 1, .d0 = 1e-8,
+                             .solver = sd_solver_options_default()};
 }
 
 /* The parameter tangents dp (tan->nparam per vector) are constant between

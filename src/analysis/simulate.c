@@ -22,17 +22,11 @@
 
 sd_sim_options sd_sim_options_default(void)
 {
-    sd_sim_options o;
-    memset(&o, 0, sizeof o);
-    o.solver = sd_solver_options_default();
-    o.transient_periods = 500;
-    o.record_periods = 200;
-    o.samples_per_period = 200;
-    o.max_period = SD_MAX_PERIOD;
-    o.period_tol = 1e-6;
-    o.max_events_per_period = 1000;
-    o.spectrum_periods = 64;
-    return o;
+    return (sd_sim_options){.solver = sd_solver_options_default(),
+                            .transient_periods = 500, .record_periods = 200,
+                            .samples_per_period = 200, .max_period = SD_MAX_PERIOD,
+                            .period_tol = 1e-6, .max_events_per_period = 1000,
+                            .spectrum_periods = 64};
 }
 
 /* The one period detector (spurdyn/classify.h) for (x, v) points. */
