@@ -13,11 +13,8 @@
 
 sd_family_basins_options sd_family_basins_options_default(void)
 {
-    sd_family_basins_options o;
-    memset(&o, 0, sizeof o);
-    o.x.points = o.y.points = 1;
-    o.y.index = 1;
-    o.run = sd_family_run_options_default();
+    sd_family_basins_options o = {.x = {.points = 1}, .y = {.points = 1, .index = 1},
+                                  .run = sd_family_run_options_default()};
     o.run.tle = 2;
     return o;
 }
@@ -158,24 +155,16 @@ static int collect(const sd_family_basins_options *o, size_t dim, cell_data *cel
         return SD_ERR_NOMEM;
     }
     size_t nx = (size_t)o->x.points;
-    for (size_t i = 0; i < r->ncells; ++i) {
-        sd_family_cell *q = &r->cells[i];
-        q->x0 = sd_sweep_value(o->x.from, o->x.to, o->x.points, (long)(i % nx));
-        q->y0 = sd_sweep_value(o->y.from, o->y.to, o->y.points, (long)(i / nx));
-        q->attractor = number[i];
-        q->period = cells[i].a.period;
-        q->motion = cells[i].motion;
-    }
+    for (size_t i = 0; i < r->ncells; ++i)
+        r->cells[i] = (sd_family_cell){.x0 = sd_sweep_value(o->x.from, o->x.to, o->x.points, (long)(i % nx)),
+                                       .y0 = sd_sweep_value(o->y.from, o->y.to, o->y.points, (long)(i / nx)),
+                                       .attractor = number[i], .period = cells[i].a.period,
+                                       .motion = cells[i].motion};
     for (size_t a = 0; a < nrep; ++a) {
         const cell_data *d = &cells[rep[a]];
-        sd_family_attractor *t = &r->attractors[a];
-        t->period = d->a.period;
-        t->motion = d->motion;
-        t->tle = d->tle;
-        t->tle_error = d->tle_error;
-        t->first_cell = rep[a];
-        t->point_first = r->npoints;
-        t->point_count = d->a.npts;
+        r->attractors[a] = (sd_family_attractor){.period = d->a.period, .motion = d->motion, .tle = d->tle,
+                                                 .tle_error = d->tle_error, .first_cell = rep[a],
+                                                 .point_first = r->npoints, .point_count = d->a.npts};
         memcpy(r->points + dim * r->npoints, d->a.pts, dim * d->a.npts * sizeof(double));
         memcpy(r->boxes + 2 * dim * a, d->a.box, 2 * dim * sizeof(double));
         r->npoints += d->a.npts;

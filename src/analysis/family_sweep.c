@@ -263,11 +263,8 @@ int sd_family_sweep_run(const sd_family *f, const sd_family_sweep_options *o, sd
     int nomem = !u;
     for (size_t i = 0; !nomem && i < nu; ++i) {
         size_t seg = i / nchunk, ch = i % nchunk;
-        u[i].seg = seg;
-        u[i].fam = seg / (size_t)nd;
-        u[i].direction = dirs[seg % (size_t)nd];
-        u[i].k0 = (long)(ch * n / nchunk);
-        u[i].k1 = (long)((ch + 1) * n / nchunk);
+        u[i] = (unit){.seg = seg, .fam = seg / (size_t)nd, .direction = dirs[seg % (size_t)nd],
+                      .k0 = (long)(ch * n / nchunk), .k1 = (long)((ch + 1) * n / nchunk)};
         size_t len = (size_t)(u[i].k1 - u[i].k0);
         u[i].rows = calloc(len, sizeof *u[i].rows);
         u[i].pts = malloc(len * room * sizeof *u[i].pts);

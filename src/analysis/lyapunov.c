@@ -222,16 +222,9 @@ static void orthonormalise(double *q, double *p, size_t n, size_t np, size_t k, 
 static double *ext_init(extended *e, sd_system *ext, const sd_system *sys, const sd_tangent_system *tan, size_t k,
                         int saltation, const double *y0)
 {
-    memset(e, 0, sizeof *e);
     size_t n = sys->dim, np = tan->nparam, nz = n + np;
-    e->inner = sys;
-    e->tan = tan;
-    e->n = n;
-    e->k = k;
-    e->np = np;
-    e->nz = nz;
-    e->saltation = saltation;
-    e->eps_fd = 1e-7;
+    *e = (extended){.inner = sys, .tan = tan, .n = n, .k = k, .np = np, .nz = nz, .saltation = saltation,
+                    .eps_fd = 1e-7};
     size_t ng = sys->nguards ? sys->nguards : 1;
     double *work = calloc(n * n + n * np + 2 * nz * nz + 2 * nz + 3 * n + ng + k * np + 1, sizeof(double));
     int *dir = calloc(ng, sizeof(int));

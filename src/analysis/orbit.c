@@ -18,16 +18,10 @@
 
 sd_orbit_options sd_orbit_options_default(void)
 {
-    sd_orbit_options o;
-    memset(&o, 0, sizeof o);
-    o.period = 1;
-    o.solver = sd_solver_options_default();
+    sd_orbit_options o = {.period = 1, .solver = sd_solver_options_default(),
+                          .newton_tol = 1e-10, .newton_max = 20, .fd_step = 1e-6,
+                          .coord = 0, .dense_checks = 8};
     o.solver.rtol = o.solver.atol = 1e-12;
-    o.newton_tol = 1e-10;
-    o.newton_max = 20;
-    o.fd_step = 1e-6;
-    o.coord = 0;
-    o.dense_checks = 8;
     return o;
 }
 
@@ -55,16 +49,11 @@ typedef struct {
 
 static void trace_init(trace *tr, const sd_system *sys, const sd_orbit_options *o, double *buf)
 {
-    memset(tr, 0, sizeof *tr);
-    tr->sys = sys;
-    tr->dim = sys->dim;
-    tr->ng = sys->nguards < MAX_GUARDS ? sys->nguards : MAX_GUARDS;
-    tr->coord = o->coord;
-    tr->checks = o->dense_checks;
-    tr->buf = buf;
+    *tr = (trace){.sys = sys, .dim = sys->dim, .ng = sys->nguards < MAX_GUARDS ? sys->nguards : MAX_GUARDS,
+                  .coord = o->coord, .checks = o->dense_checks, .buf = buf,
+                  .cmin = INFINITY, .cmax = -INFINITY, .min_speed = INFINITY,
+                  .code = 1469598103934665603ULL}; /* FNV-1a offset basis */
     for (size_t i = 0; i < MAX_GUARDS; ++i) tr->approach[i] = -INFINITY;
-    tr->cmin = INFINITY, tr->cmax = -INFINITY, tr->min_speed = INFINITY;
-    tr->code = 1469598103934665603ULL; /* FNV-1a offset basis */
 }
 
 static void see_state(trace *tr, const double *y)
