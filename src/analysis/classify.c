@@ -106,9 +106,7 @@ static int crosses(const double *a, const double *b, const double *c, const doub
 
 int sd_curve_test(const double *pts, size_t n, size_t dim, const sd_classify_options *o, sd_curve_stats *st)
 {
-    memset(st, 0, sizeof *st);
-    st->gap_ratio = NAN;
-    st->reason = "not tested";
+    *st = (sd_curve_stats){.gap_ratio = NAN, .reason = "not tested"};
     if (sd_classify_check(o, dim, NULL, 0)) return SD_ERR_BADARG;
     size_t m = n < SD_CURVE_MAX_POINTS ? n : SD_CURVE_MAX_POINTS;
     const double *p = pts + (n - m) * dim;
@@ -243,10 +241,7 @@ done:
 int sd_classify(int period, double tle, double tle_error, const double *pts, size_t n, size_t dim,
                 const sd_classify_options *o, sd_classify_result *out)
 {
-    memset(out, 0, sizeof *out);
-    out->curve.gap_ratio = NAN;
-    out->curve.reason = "not tested";
-    out->band = NAN;
+    *out = (sd_classify_result){.curve = {.gap_ratio = NAN, .reason = "not tested"}, .band = NAN};
     if (sd_classify_check(o, dim, NULL, 0)) return SD_ERR_BADARG;
     if (period > 0) {
         out->motion = SD_MOTION_PERIODIC;

@@ -8,7 +8,6 @@
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "spurdyn/pool.h"
 #include "spurdyn/grid.h"
@@ -163,15 +162,9 @@ size_t sd_map_parallel(size_t n, int threads, sd_map_item_fn fn, void *ctx, void
 size_t sd_map_parallel_from(const sd_work_source *src, size_t n, int threads, sd_map_item_fn fn, void *ctx,
                             void (*on_progress)(void *, double), void *pctx, int *status, char *err, size_t errlen)
 {
-    sd_map_pool p;
-    memset(&p, 0, sizeof p);
-    p.n = n;
-    p.fn = fn;
-    p.ctx = ctx;
-    p.src = src;
+    sd_map_pool p = {.n = n, .fn = fn, .ctx = ctx, .src = src, .fail_index = n};
     atomic_init(&p.next, 0);
     atomic_init(&p.limit, n);
-    p.fail_index = n;
     int nw = sd_sweep_threads(threads);
     if ((size_t)nw > n) nw = n ? (int)n : 1;
     double partial1 = 0.0;
