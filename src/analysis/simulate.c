@@ -219,21 +219,15 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
         sd_gear_sim_free(g);
         return s->status;
     }
-    c->m = m;
-    c->g = g;
-    c->sink = sink;
-    c->sum = s;
-    c->T = T;
-    c->D = p->backlash;
-    /* In whole mesh periods times Tm, as the model times its breakpoints
-     * ((cycle + N) Tm): the run then ends exactly on one, not an ulp off
-     * it, whatever N. For N = 1 this is the same product. */
-    c->t_rec = (double)(opt->transient_periods * ncyc) * Tm;
-    c->t_stop = (double)((opt->transient_periods + opt->record_periods) * ncyc) * Tm;
-    c->dt_sample = opt->samples_per_period > 0 ? Tm / opt->samples_per_period : 0.0;
-    c->last_sample = opt->record_periods * ncyc * (long)opt->samples_per_period;
-    c->last_poincare = opt->record_periods;
-    c->last_progress = -1.0;
+    /* t_rec and t_stop in whole mesh periods times Tm, as the model times
+     * its breakpoints ((cycle + N) Tm): the run then ends exactly on one,
+     * not an ulp off it, whatever N. For N = 1 this is the same product. */
+    *c = (run_ctx){.m = m, .g = g, .sink = sink, .sum = s, .T = T, .D = p->backlash,
+                   .t_rec = (double)(opt->transient_periods * ncyc) * Tm,
+                   .t_stop = (double)((opt->transient_periods + opt->record_periods) * ncyc) * Tm,
+                   .dt_sample = opt->samples_per_period > 0 ? Tm / opt->samples_per_period : 0.0,
+                   .last_sample = opt->record_periods * ncyc * (long)opt->samples_per_period,
+                   .last_poincare = opt->record_periods, .last_progress = -1.0};
     sd_observer obs = {on_step, on_event, c};
     long spectrum_periods = opt->spectrum_periods < opt->record_periods ? opt->spectrum_periods : opt->record_periods;
     if (spectrum_periods > 0 && opt->samples_per_period > 0) {
