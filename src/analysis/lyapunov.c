@@ -400,19 +400,14 @@ static double start_discrete(sd_gear_sim *g, const sd_lyap_options *opt, const d
 
 int sd_gear_lyapunov(const sd_gear_model *m, const double *y0, const sd_lyap_options *opt, sd_lyap_result *out)
 {
+    memset(out, 0, sizeof *out);
     /* The compliant boundary impact's damping depends on the arrival
      * speed, a parameter the tangent data do not carry: unsupported. */
-    if (sd_gear_model_params(m)->boundary == SD_BOUNDARY_COMPLIANT) {
-        memset(out, 0, sizeof *out);
-        return out->status = SD_ERR_BADARG;
-    }
+    if (sd_gear_model_params(m)->boundary == SD_BOUNDARY_COMPLIANT) return out->status = SD_ERR_BADARG;
     sd_lyap_options o = *opt;
     o.solver = gear_solver_options(m, opt);
     sd_gear_sim *g = sd_gear_sim_alloc(m, o.solver.method == SD_METHOD_RK4_PAPER);
-    if (!g) {
-        memset(out, 0, sizeof *out);
-        return out->status = SD_ERR_NOMEM;
-    }
+    if (!g) return out->status = SD_ERR_NOMEM;
     double t0 = start_discrete(g, opt, y0);
     sd_tangent_system tan = sd_gear_sim_tangent();
     if (o.nexp > 2) o.nexp = 2;
