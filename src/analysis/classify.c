@@ -13,18 +13,9 @@
 
 sd_classify_options sd_classify_options_default(void)
 {
-    sd_classify_options o;
-    memset(&o, 0, sizeof o);
-    o.k_sigma = 3.0;
-    o.tle_floor = 2e-3;
-    o.min_points = 64;
-    o.dup_tol = 1e-6;
-    o.dup_fraction = 0.01;
-    o.gap_factor = 8.0;
-    o.max_crossings = 0;
-    o.plane[0] = 0;
-    o.plane[1] = 1;
-    return o;
+    return (sd_classify_options){.k_sigma = 3.0, .tle_floor = 2e-3, .min_points = 64,
+                                 .dup_tol = 1e-6, .dup_fraction = 0.01, .gap_factor = 8.0,
+                                 .max_crossings = 0, .plane = {0, 1}};
 }
 
 int sd_classify_check(const sd_classify_options *o, size_t dim, char *err, size_t errlen)
@@ -115,9 +106,7 @@ static int crosses(const double *a, const double *b, const double *c, const doub
 
 int sd_curve_test(const double *pts, size_t n, size_t dim, const sd_classify_options *o, sd_curve_stats *st)
 {
-    memset(st, 0, sizeof *st);
-    st->gap_ratio = NAN;
-    st->reason = "not tested";
+    *st = (sd_curve_stats){.gap_ratio = NAN, .reason = "not tested"};
     if (sd_classify_check(o, dim, NULL, 0)) return SD_ERR_BADARG;
     size_t m = n < SD_CURVE_MAX_POINTS ? n : SD_CURVE_MAX_POINTS;
     const double *p = pts + (n - m) * dim;
@@ -132,7 +121,9 @@ int sd_curve_test(const double *pts, size_t n, size_t dim, const sd_classify_opt
     double *q = NULL;
     size_t *tour = NULL;
     unsigned char *used = NULL;
-    if (!keep || !lo) goto nomem;
+    int rc = SD_ERR_NOMEM;
+    if (!keep || !lo) goto done;
+    rc = 0;
     for (size_t k = 0; k < dim; ++k) {
         double a = INFINITY, b = -INFINITY;
         for (size_t i = 0; i < m; ++i) {
@@ -161,7 +152,10 @@ int sd_curve_test(const double *pts, size_t n, size_t dim, const sd_classify_opt
     q = malloc(m * nk * sizeof *q);
     tour = malloc(2 * m * sizeof *tour);
     used = calloc(m, 1);
-    if (!q || !tour || !used) goto nomem;
+    if (!q || !tour || !used) {
+        rc = SD_ERR_NOMEM;
+        goto done;
+    }
     for (size_t i = 0; i < m; ++i)
         for (size_t j = 0; j < nk; ++j) q[i * nk + j] = (p[i * dim + keep[j]] - lo[j]) / range[j];
     double total = 0.0, longest = 0.0;
@@ -239,14 +233,7 @@ done:
     free(q);
     free(tour);
     free(used);
-    return 0;
-nomem:
-    free(keep);
-    free(lo);
-    free(q);
-    free(tour);
-    free(used);
-    return SD_ERR_NOMEM;
+    return rc;
 }
 
 /* ----- the classification ------------------------------------------------- */
@@ -254,10 +241,7 @@ nomem:
 int sd_classify(int period, double tle, double tle_error, const double *pts, size_t n, size_t dim,
                 const sd_classify_options *o, sd_classify_result *out)
 {
-    memset(out, 0, sizeof *out);
-    out->curve.gap_ratio = NAN;
-    out->curve.reason = "not tested";
-    out->band = NAN;
+    *out = (sd_classify_result){.curve = {.gap_ratio = NAN, .reason = "not tested"}, .band = NAN};
     if (sd_classify_check(o, dim, NULL, 0)) return SD_ERR_BADARG;
     if (period > 0) {
         out->motion = SD_MOTION_PERIODIC;

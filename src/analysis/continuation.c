@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "family_internal.h"
 #include "orbit_internal.h"
 #include "spurdyn/orbit.h"
 
@@ -21,18 +22,10 @@ const char *sd_bifurcation_name(int type)
 
 sd_continuation_options sd_continuation_options_default(void)
 {
-    sd_continuation_options o;
-    memset(&o, 0, sizeof o);
-    o.ds = 0.01;
-    o.ds_min = 1e-7;
-    o.ds_max = 0.05;
-    o.max_points = 2000;
-    o.pd_depth = 0;
-    o.max_branches = 16;
-    o.locate_tol = 1e-10;
-    o.graze_tol = 1e-5;
-    o.orbit = sd_orbit_options_default();
-    return o;
+    return (sd_continuation_options){.ds = 0.01, .ds_min = 1e-7, .ds_max = 0.05,
+                                     .max_points = 2000, .pd_depth = 0, .max_branches = 16,
+                                     .locate_tol = 1e-10, .graze_tol = 1e-5,
+                                     .orbit = sd_orbit_options_default()};
 }
 
 typedef struct {
@@ -48,6 +41,13 @@ typedef struct {
 
 /* ----- the augmented system -------------------------------------------------- */
 
+static sd_orbit_options period_options(const cont *c, int period)
+{
+    sd_orbit_options oo = c->o->orbit;
+    oo.period = period;
+    return oo;
+}
+
 /* G = P^n(u) - u and J = [M - I | dG/dp] (n x (n + 1)) at z = (u, p); orb
  * gets the orbit data of the map (extremes, events, monodromy). dG/dp by
  * central differences (a one-sided one straddles a grazing within h of the
@@ -55,8 +55,7 @@ typedef struct {
 static int eval(cont *c, int period, const double *z, double *G, double *J, sd_orbit *orb)
 {
     size_t n = c->n;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     double p = z[n], Pu[SD_ORBIT_MAX_DIM], Pp[SD_ORBIT_MAX_DIM], Pm[SD_ORBIT_MAX_DIM];
     c->param[c->ip] = p;
     memset(orb, 0, sizeof *orb);
@@ -71,11 +70,7 @@ static int eval(cont *c, int period, const double *z, double *G, double *J, sd_o
         for (size_t j = 0; j < n; ++j) J[i * (n + 1) + j] = orb->M[i * n + j] - (i == j);
         J[i * (n + 1) + n] = (Pp[i] - Pm[i]) / (2.0 * h);
     }
-    orb->p = p;
-    orb->period = period;
-    orb->dim = n;
-    memcpy(orb->u, z, n * sizeof(double));
-    orb->residual = sd_orbit_inf_norm_(G, n);
+    sd_orbit_set_point_(orb, p, period, n, z, Pu);
     return sd_orbit_multipliers(orb->M, n, orb);
 }
 
@@ -83,30 +78,12 @@ static int eval(cont *c, int period, const double *z, double *G, double *J, sd_o
 static int eval_map(cont *c, int period, const double *z, double *G)
 {
     size_t n = c->n;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     double Pu[SD_ORBIT_MAX_DIM];
     c->param[c->ip] = z[n];
     int rc = sd_orbit_map_(c->f, c->param, z, &oo, Pu, NULL, NULL, 0, c->why, sizeof c->why);
     for (size_t i = 0; !rc && i < n; ++i) G[i] = Pu[i] - z[i];
     return rc;
-}
-
-/* The unit tangent: [J; t_prev^T] t = (0, .., 0, 1), normalised, oriented
- * along t_prev. */
-static int tangent(const double *J, const double *tprev, size_t n, double *t)
-{
-    double A[NMAX * NMAX];
-    for (size_t i = 0; i < n; ++i)
-        for (size_t j = 0; j <= n; ++j) A[i * (n + 1) + j] = J[i * (n + 1) + j];
-    for (size_t j = 0; j <= n; ++j) A[n * (n + 1) + j] = tprev[j], t[j] = 0.0;
-    t[n] = 1.0;
-    if (sd_orbit_solve_(A, t, n + 1)) return SD_ERR_BADARG;
-    double norm = 0.0, dot = 0.0;
-    for (size_t j = 0; j <= n; ++j) norm += t[j] * t[j], dot += t[j] * tprev[j];
-    norm = sqrt(norm) * (dot < 0 ? -1.0 : 1.0);
-    for (size_t j = 0; j <= n; ++j) t[j] /= norm;
-    return 0;
 }
 
 /* Corrector: chord iterations on {G(z) = 0, t . (z - zp) = 0} from zp
@@ -118,7 +95,7 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
                    double *Jn, sd_orbit *orb, int *iters)
 {
     size_t n = c->n;
-    double G[SD_ORBIT_MAX_DIM], J[SD_ORBIT_MAX_DIM * NMAX], A[NMAX * NMAX], b[NMAX], prev = INFINITY;
+    double G[SD_ORBIT_MAX_DIM], J[SD_ORBIT_MAX_DIM * NMAX], b[NMAX], prev = INFINITY;
     memcpy(z, zp, (n + 1) * sizeof(double));
     memcpy(J, J0, n * (n + 1) * sizeof(double));
     const sd_orbit_options *oo = &c->o->orbit;
@@ -137,16 +114,8 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
             ++refreshed;
         }
         prev = res;
-        for (size_t i = 0; i < n; ++i) {
-            for (size_t j = 0; j <= n; ++j) A[i * (n + 1) + j] = J[i * (n + 1) + j];
-            b[i] = -G[i];
-        }
-        for (size_t j = 0; j <= n; ++j) A[n * (n + 1) + j] = t[j];
-        b[n] = -s;
-        if ((rc = sd_orbit_solve_(A, b, n + 1))) {
-            snprintf(c->why, sizeof c->why, "continuation: singular augmented Jacobian");
-            return rc;
-        }
+        if ((rc = sd_orbit_bordered_solve_(J, t, G, s, n + 1, b)))
+            return snprintf(c->why, sizeof c->why, "continuation: singular augmented Jacobian"), rc;
         for (size_t j = 0; j <= n; ++j) z[j] += b[j];
         if (!isfinite(sd_orbit_inf_norm_(z, n + 1))) break;
         double scale = 1.0 + sd_orbit_inf_norm_(z, n + 1);
@@ -159,19 +128,13 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
              * orbit data stay those of the evaluation, 1e-10 away. */
             s = 0.0;
             for (size_t j = 0; j <= n; ++j) s += t[j] * (z[j] - zp[j]);
-            for (size_t i = 0; i < n; ++i) {
-                for (size_t j = 0; j <= n; ++j) A[i * (n + 1) + j] = Jn[i * (n + 1) + j];
-                b[i] = -G[i];
-            }
-            for (size_t j = 0; j <= n; ++j) A[n * (n + 1) + j] = t[j];
-            b[n] = -s;
-            if (!sd_orbit_solve_(A, b, n + 1) && sd_orbit_inf_norm_(b, n + 1) <= 10.0 * oo->newton_tol * scale) {
+            if (!sd_orbit_bordered_solve_(Jn, t, G, s, n + 1, b) && sd_orbit_inf_norm_(b, n + 1) <= 10.0 * oo->newton_tol * scale) {
                 for (size_t j = 0; j <= n; ++j) z[j] += b[j];
                 memcpy(orb->u, z, n * sizeof(double));
                 orb->p = z[n];
             }
             orb->iterations = it;
-            return tangent(Jn, t, n, tn);
+            return sd_orbit_tangent_(Jn, t, n + 1, tn);
         }
     }
     snprintf(c->why, sizeof c->why, "continuation: corrector did not converge in %d iterations", 2 * oo->newton_max);
@@ -180,48 +143,15 @@ static int correct(cont *c, int period, const double *zp, const double *t, const
 
 /* ----- test functions -------------------------------------------------------- */
 
-static double det(const double *M, size_t n, double shift)
+/* The test function of a fold, a period doubling or (the complex pair of
+ * largest modulus, |mu|^2 - 1; NaN without one) a Neimark-Sacker point. */
+static double test_value(int type, const sd_orbit *o)
 {
-    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM], d = 1.0;
-    for (size_t i = 0; i < n * n; ++i) a[i] = M[i] + ((i % (n + 1)) == 0 ? shift : 0.0);
-    for (size_t k = 0; k < n; ++k) {
-        size_t piv = k;
-        for (size_t i = k + 1; i < n; ++i)
-            if (fabs(a[i * n + k]) > fabs(a[piv * n + k])) piv = i;
-        if (a[piv * n + k] == 0.0) return 0.0;
-        if (piv != k) {
-            for (size_t j = 0; j < n; ++j) {
-                double tmp = a[k * n + j];
-                a[k * n + j] = a[piv * n + j], a[piv * n + j] = tmp;
-            }
-            d = -d;
-        }
-        d *= a[k * n + k];
-        for (size_t i = k + 1; i < n; ++i) {
-            double m = a[i * n + k] / a[k * n + k];
-            for (size_t j = k; j < n; ++j) a[i * n + j] -= m * a[k * n + j];
-        }
-    }
-    return d;
-}
-
-/* |mu|^2 - 1 of the complex pair of largest modulus; NaN without one. */
-static double ns_test(const sd_orbit *o)
-{
+    if (type != SD_BIF_NEIMARK_SACKER)
+        return sd_orbit_det_shift_(o->M, o->dim, type == SD_BIF_FOLD ? -1.0 : +1.0);
     for (size_t i = 0; i < o->dim; ++i)
         if (o->mu_im[i] != 0.0) return o->mu_re[i] * o->mu_re[i] + o->mu_im[i] * o->mu_im[i] - 1.0;
     return NAN;
-}
-
-enum { T_FOLD, T_PD, T_NS, T_COUNT };
-
-static double test_value(int which, const sd_orbit *o)
-{
-    switch (which) {
-    case T_FOLD: return det(o->M, o->dim, -1.0);
-    case T_PD: return det(o->M, o->dim, +1.0);
-    default: return ns_test(o);
-    }
 }
 
 /* ----- results ------------------------------------------------------------------ */
@@ -229,12 +159,9 @@ static double test_value(int which, const sd_orbit *o)
 static int push_point(cont *c, int branch, const sd_orbit *o)
 {
     sd_continuation_result *r = c->res;
-    if (r->npoints == c->pcap) {
-        size_t cap = c->pcap ? 2 * c->pcap : 256;
-        sd_branch_point *np = realloc(r->points, cap * sizeof *np);
-        if (!np) return SD_ERR_NOMEM;
-        r->points = np, c->pcap = cap;
-    }
+    sd_branch_point *np = sd_orbit_grow_(r->points, &c->pcap, r->npoints, sizeof *np, 256);
+    if (!np) return SD_ERR_NOMEM;
+    r->points = np;
     r->points[r->npoints].branch = branch;
     r->points[r->npoints++].orbit = *o;
     return 0;
@@ -243,12 +170,9 @@ static int push_point(cont *c, int branch, const sd_orbit *o)
 static int push_bif(cont *c, const sd_bifurcation *b)
 {
     sd_continuation_result *r = c->res;
-    if (r->nbifs == c->bcap) {
-        size_t cap = c->bcap ? 2 * c->bcap : 32;
-        sd_bifurcation *nb = realloc(r->bifs, cap * sizeof *nb);
-        if (!nb) return SD_ERR_NOMEM;
-        r->bifs = nb, c->bcap = cap;
-    }
+    sd_bifurcation *nb = sd_orbit_grow_(r->bifs, &c->bcap, r->nbifs, sizeof *nb, 32);
+    if (!nb) return SD_ERR_NOMEM;
+    r->bifs = nb;
     r->bifs[r->nbifs++] = *b;
     return 0;
 }
@@ -263,29 +187,21 @@ static void fault(cont *c, int branch, double p, int rc)
 
 /* ----- location on a step -------------------------------------------------------- */
 
-/* The corrected point at arclength sigma along t from z. */
-static int at(cont *c, int period, const double *z, const double *t, const double *J, double sigma, double *zs,
-              sd_orbit *os)
-{
-    double zp[NMAX], tn[NMAX], Jn[SD_ORBIT_MAX_DIM * NMAX];
-    for (size_t j = 0; j <= c->n; ++j) zp[j] = z[j] + sigma * t[j];
-    int iters = 0;
-    return correct(c, period, zp, t, J, zs, tn, Jn, os, &iters);
-}
-
 /* Illinois on a smooth test function over sigma in [0, ds]: fa at 0, fb
  * at ds, opposite signs. The located orbit into *out. */
 static int locate_smooth(cont *c, int period, int which, const double *z, const double *t, const double *J, double ds,
                          double fa, double fb, sd_orbit *out, double *bracket)
 {
-    double a = 0.0, b = ds, zs[NMAX], pa = z[c->n], pb = NAN;
+    double a = 0.0, b = ds, zs[NMAX], zp[NMAX], tn[NMAX], Jn[SD_ORBIT_MAX_DIM * NMAX], pa = z[c->n], pb = NAN;
     int side = 0;
     sd_orbit os;
     *out = (sd_orbit){0};
     for (int it = 0; it < 200 && b - a > c->o->locate_tol; ++it) {
         double s = (a * fb - b * fa) / (fb - fa);
         if (!(s > a && s < b)) s = 0.5 * (a + b);
-        int rc = at(c, period, z, t, J, s, zs, &os);
+        /* The corrected point at arclength s along t from z. */
+        for (size_t j = 0; j <= c->n; ++j) zp[j] = z[j] + s * t[j];
+        int iters = 0, rc = correct(c, period, zp, t, J, zs, tn, Jn, &os, &iters);
         if (rc) return rc;
         double fs = test_value(which, &os);
         *out = os;
@@ -305,7 +221,7 @@ static int locate_smooth(cont *c, int period, int which, const double *z, const 
         }
         /* The p bracket, once both ends are corrected points (not at a fold,
          * where p is stationary along the branch). */
-        if (which != T_FOLD && isfinite(pb) && fabs(pb - pa) <= c->o->locate_tol) break;
+        if (which != SD_BIF_FOLD && isfinite(pb) && fabs(pb - pa) <= c->o->locate_tol) break;
     }
     *bracket = isfinite(pb) ? fabs(pb - pa) : b - a;
     return 0;
@@ -320,8 +236,7 @@ static int locate_events(cont *c, int period, unsigned long long code_a, const s
                          sd_orbit *out_lo, sd_orbit *out_hi, double *bracket)
 {
     size_t n = c->n;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     double u[SD_ORBIT_MAX_DIM];
     char why[512];
     sd_orbit os;
@@ -393,8 +308,7 @@ static int switch_branch(cont *c, int period, const sd_orbit *pd, int depth, int
     size_t n = c->n;
     double v[SD_ORBIT_MAX_DIM];
     pd_vector(pd, v);
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = 2 * period;
+    sd_orbit_options oo = period_options(c, 2 * period);
     for (int attempt = 0; attempt < 8; ++attempt) {
         /* Both sides of p*, growing offsets: the doubled orbit lives on one
          * side, with an amplitude ~ sqrt(|p - p*|). */
@@ -408,8 +322,7 @@ static int switch_branch(cont *c, int period, const sd_orbit *pd, int depth, int
         char why[512];
         if (sd_orbit_shoot(c->f, c->param, c->ip, u, &oo, &o2, why, sizeof why)) continue;
         /* A genuine period-2n orbit: not a fixed point of P^n. */
-        sd_orbit_options o1 = c->o->orbit;
-        o1.period = period;
+        sd_orbit_options o1 = period_options(c, period);
         double Pu[SD_ORBIT_MAX_DIM], d[SD_ORBIT_MAX_DIM];
         if (sd_orbit_map(c->f, c->param, o2.u, &o1, Pu, NULL, NULL, why, sizeof why)) continue;
         for (size_t i = 0; i < n; ++i) d[i] = Pu[i] - o2.u[i];
@@ -420,7 +333,7 @@ static int switch_branch(cont *c, int period, const sd_orbit *pd, int depth, int
         z[n] = o2.p;
         tp[n] = dp > 0 ? 1.0 : -1.0;
         sd_orbit oe;
-        if (eval(c, 2 * period, z, G, J, &oe) || tangent(J, tp, n, t)) continue;
+        if (eval(c, 2 * period, z, G, J, &oe) || sd_orbit_tangent_(J, tp, n + 1, t)) continue;
         *child = c->res->nbranches++;
         return run_branch(c, *child, 2 * period, z, t, J, &oe, depth - 1);
     }
@@ -429,22 +342,13 @@ static int switch_branch(cont *c, int period, const sd_orbit *pd, int depth, int
 
 static int record_bif(cont *c, int type, int branch, const sd_orbit *o, double bracket, int period, int depth)
 {
-    sd_bifurcation b;
-    memset(&b, 0, sizeof b);
-    b.type = type;
-    b.branch = branch;
-    b.orbit = *o;
-    b.bracket = bracket;
-    b.child = -1;
-    b.mu_re = b.mu_im = NAN;
+    sd_bifurcation b = {.type = type, .branch = branch, .orbit = *o, .bracket = bracket, .child = -1,
+                        .mu_re = NAN, .mu_im = NAN};
     /* The critical multiplier: the one nearest +1, -1 or the circle. */
     double best = INFINITY;
     for (size_t i = 0; type <= SD_BIF_NEIMARK_SACKER && i < o->dim; ++i) {
-        double re = o->mu_re[i], im = o->mu_im[i];
-        double d = type == SD_BIF_FOLD ? hypot(re - 1.0, im)
-                   : type == SD_BIF_PERIOD_DOUBLING ? hypot(re + 1.0, im)
-                   : im != 0.0 ? fabs(hypot(re, im) - 1.0) : INFINITY;
-        if (d < best) best = d, b.mu_re = re, b.mu_im = fabs(im);
+        double d = sd_orbit_critical_distance_(type, o->mu_re[i], o->mu_im[i]);
+        if (d < best) best = d, b.mu_re = o->mu_re[i], b.mu_im = fabs(o->mu_im[i]);
     }
     size_t k = c->res->nbifs;
     int rc = push_bif(c, &b);
@@ -463,8 +367,7 @@ static void locate_graze_end(cont *c, int period, const double *z, const double 
 static int detect(cont *c, int branch, int period, const double *z, const double *t, const double *J, double ds,
                   const sd_orbit *oz, const sd_orbit *o1, int depth, double slope)
 {
-    static const int type_of[T_COUNT] = {SD_BIF_FOLD, SD_BIF_PERIOD_DOUBLING, SD_BIF_NEIMARK_SACKER};
-    for (int w = 0; w < T_COUNT; ++w) {
+    for (int w = SD_BIF_FOLD; w <= SD_BIF_NEIMARK_SACKER; ++w) {
         double fa = test_value(w, oz), fb = test_value(w, o1);
         if (!isfinite(fa) || !isfinite(fb) || (fa > 0) == (fb > 0) || fa == 0.0) continue;
         sd_orbit loc;
@@ -476,13 +379,10 @@ static int detect(cont *c, int branch, int period, const double *z, const double
          * and the jump is an event change (recorded below if the sequence
          * changed, else here). */
         double crit = INFINITY;
-        for (size_t i = 0; i < loc.dim; ++i) {
-            double re = loc.mu_re[i], im = loc.mu_im[i];
-            crit = fmin(crit, w == T_FOLD ? hypot(re - 1.0, im) : w == T_PD ? hypot(re + 1.0, im)
-                                          : im != 0.0 ? fabs(hypot(re, im) - 1.0) : INFINITY);
-        }
+        for (size_t i = 0; i < loc.dim; ++i)
+            crit = fmin(crit, sd_orbit_critical_distance_(w, loc.mu_re[i], loc.mu_im[i]));
         int rc;
-        if (crit <= 1e-6) rc = record_bif(c, type_of[w], branch, &loc, bracket, period, depth);
+        if (crit <= 1e-6) rc = record_bif(c, w, branch, &loc, bracket, period, depth);
         else if (oz->event_code == o1->event_code) rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &loc, bracket, period, 0);
         else rc = 0;
         if (rc) return rc;
@@ -526,8 +426,7 @@ static void locate_graze_end(cont *c, int period, const double *z, const double 
      * secant may step beyond b until a trial fails there. */
     double a = 0.0, fa = oz->approach, b = sigma_fail, u[SD_ORBIT_MAX_DIM];
     int b_known = 0;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     sd_orbit os;
     char why[512];
     *lo = *oz;
@@ -566,8 +465,7 @@ static int jump_across(cont *c, int period, const sd_orbit *g, const double *t, 
     /* At a grazing the orbit beyond has the new sequence; at a kink without
      * one it may keep the old one, but then it must lie beyond in p. */
     size_t n = c->n;
-    sd_orbit_options oo = c->o->orbit;
-    oo.period = period;
+    sd_orbit_options oo = period_options(c, period);
     double dir = t[n] >= 0 ? 1.0 : -1.0;
     for (double d = 1e-7; d <= 1.1e-3; d *= 10.0) {
         c->param[c->ip] = g->p + dir * d * (1.0 + fabs(g->p));
@@ -579,7 +477,7 @@ static int jump_across(cont *c, int period, const sd_orbit *g, const double *t, 
         double G[SD_ORBIT_MAX_DIM];
         memcpy(z1, os.u, n * sizeof(double));
         z1[n] = os.p;
-        if (eval(c, period, z1, G, J1, o1) || tangent(J1, t, n, t1)) continue;
+        if (eval(c, period, z1, G, J1, o1) || sd_orbit_tangent_(J1, t, n + 1, t1)) continue;
         if ((t1[n] >= 0) != (dir > 0)) {
             for (size_t j = 0; j <= n; ++j) t1[j] = -t1[j];
         }
@@ -620,38 +518,32 @@ static int run_branch(cont *c, int branch, int period, const double *z0, const d
             /* No step succeeds. Near a tangency of a guard that does not
              * fire (the map is singular there), this is a grazing: locate
              * it and go on with the orbit beyond, if there is one. */
-            if (isfinite(oz.approach) && fabs(oz.approach) < c->o->graze_tol) {
-                sd_orbit g;
-                double bracket;
+            /* Else a kink without a tangency: the map is not differentiable
+             * here (e.g. an impact whose velocity passes zero). The orbit
+             * beyond, if any, continues the branch; the point is kept as an
+             * event change. */
+            int graze = isfinite(oz.approach) && fabs(oz.approach) < c->o->graze_tol;
+            sd_orbit g = oz;
+            double bracket;
+            if (graze) {
                 locate_graze_end(c, period, z, t, &oz, first_fail, slope, &g, &bracket);
                 if ((rc = record_bif(c, SD_BIF_GRAZING, branch, &g, bracket, period, 0))) break;
-                if (!jump_across(c, period, &g, t, z1, t1, J1, &o1)) {
-                    if ((rc = push_point(c, branch, &o1))) break;
-                    memcpy(z, z1, sizeof z), memcpy(t, t1, sizeof t), memcpy(J, J1, sizeof J);
-                    oz = o1, ds = c->o->ds, slope = NAN, first_fail = NAN;
-                    ++k;
-                    continue;
-                }
-                snprintf(c->why, sizeof c->why, "no orbit beyond the grazing");
-            } else {
-                /* A kink without a tangency: the map is not differentiable
-                 * here (e.g. an impact whose velocity passes zero). The orbit
-                 * beyond, if any, continues the branch; the point is kept as
-                 * an event change. */
-                sd_orbit g = oz;
-                if (!jump_across(c, period, &g, t, z1, t1, J1, &o1)) {
-                    if ((rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &g, fabs(o1.p - g.p), period, 0))) break;
-                    if ((rc = push_point(c, branch, &o1))) break;
-                    memcpy(z, z1, sizeof z), memcpy(t, t1, sizeof t), memcpy(J, J1, sizeof J);
-                    oz = o1, ds = c->o->ds, slope = NAN, first_fail = NAN;
-                    ++k;
-                    continue;
-                }
-                snprintf(c->why, sizeof c->why, "%s",
-                         crc ? "no orbit beyond this point" : "the branch turns too sharply (step below ds_min)");
             }
-            fault(c, branch, z[n], crc ? crc : SD_ERR_BADARG);
-            return 0;
+            if (jump_across(c, period, &g, t, z1, t1, J1, &o1)) {
+                snprintf(c->why, sizeof c->why, "%s",
+                         graze ? "no orbit beyond the grazing"
+                         : crc ? "no orbit beyond this point"
+                               : "the branch turns too sharply (step below ds_min)");
+                fault(c, branch, z[n], crc ? crc : SD_ERR_BADARG);
+                return 0;
+            }
+            if (!graze && (rc = record_bif(c, SD_BIF_EVENT_CHANGE, branch, &g, fabs(o1.p - g.p), period, 0)))
+                break;
+            if ((rc = push_point(c, branch, &o1))) break;
+            memcpy(z, z1, sizeof z), memcpy(t, t1, sizeof t), memcpy(J, J1, sizeof J);
+            oz = o1, ds = c->o->ds, slope = NAN, first_fail = NAN;
+            ++k;
+            continue;
         }
         if (z1[n] < c->lo || z1[n] > c->hi) break;
         if ((rc = detect(c, branch, period, z, t, J, ds, &oz, &o1, depth, slope))) break;
@@ -682,41 +574,32 @@ int sd_orbit_continue(const sd_family *f, const double *base, const double *u0, 
     *out = NULL;
     if (sd_orbit_check_(f, &o->orbit, err, errlen)) return SD_FAMILY_ERR_ARG;
     if (o->param >= f->nparams || f->nparams > SD_FAMILY_MAX_PARAMS)
-        return snprintf(err, errlen, "continuation.param = %zu (allowed: 0 .. %zu)", o->param, f->nparams - 1),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation.param = %zu (allowed: 0 .. %zu)", o->param, f->nparams - 1);
     if (!isfinite(o->from) || !isfinite(o->to) || o->from == o->to)
-        return snprintf(err, errlen, "continuation: from = %g, to = %g (allowed: finite, different)", o->from, o->to),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation: from = %g, to = %g (allowed: finite, different)", o->from, o->to);
     if (!(o->ds_min > 0) || !(o->ds >= o->ds_min) || !(o->ds_max >= o->ds) || !isfinite(o->ds_max))
-        return snprintf(err, errlen, "continuation: ds_min = %g, ds = %g, ds_max = %g (allowed: 0 < ds_min <= ds <= ds_max)",
-                        o->ds_min, o->ds, o->ds_max),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation: ds_min = %g, ds = %g, ds_max = %g (allowed: 0 < ds_min <= ds <= ds_max)",
+             o->ds_min, o->ds, o->ds_max);
     if (o->max_points < 2 || o->max_points > 10000000L)
-        return snprintf(err, errlen, "continuation.max_points = %ld (allowed: integer in [2, 10000000])", o->max_points),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation.max_points = %ld (allowed: integer in [2, 10000000])", o->max_points);
     if (o->pd_depth < 0 || o->pd_depth > 12 || o->max_branches < 1)
-        return snprintf(err, errlen, "continuation: pd_depth = %d (allowed 0 .. 12), max_branches = %d (allowed >= 1)",
-                        o->pd_depth, o->max_branches),
-               SD_FAMILY_ERR_ARG;
+        FAIL("continuation: pd_depth = %d (allowed 0 .. 12), max_branches = %d (allowed >= 1)", o->pd_depth,
+             o->max_branches);
     if (!(o->locate_tol > 0) || !(o->graze_tol > 0))
-        return snprintf(err, errlen, "continuation: locate_tol and graze_tol must be > 0"), SD_FAMILY_ERR_ARG;
-    cont c;
-    memset(&c, 0, sizeof c);
-    c.f = f, c.o = o, c.n = f->dim, c.ip = o->param;
-    c.lo = fmin(o->from, o->to), c.hi = fmax(o->from, o->to);
+        FAIL("continuation: locate_tol and graze_tol must be > 0");
+    cont c = {.f = f, .o = o, .n = f->dim, .ip = o->param,
+              .lo = fmin(o->from, o->to), .hi = fmax(o->from, o->to)};
     if (o->lo != o->hi) {
         if (!(o->lo < o->hi) || o->from < o->lo || o->from > o->hi)
-            return snprintf(err, errlen, "continuation: [lo, hi] = [%g, %g] must contain from = %g", o->lo, o->hi, o->from),
-                   SD_FAMILY_ERR_ARG;
+            FAIL("continuation: [lo, hi] = [%g, %g] must contain from = %g", o->lo, o->hi, o->from);
         c.lo = o->lo, c.hi = o->hi;
     }
     memcpy(c.param, base, f->nparams * sizeof(double));
     c.param[c.ip] = o->from;
     sd_orbit o0;
     if (sd_orbit_shoot(f, c.param, c.ip, u0, &o->orbit, &o0, c.why, sizeof c.why))
-        return snprintf(err, errlen, "no period-%d orbit found from the start state at p = %.10g: %s", o->orbit.period,
-                        o->from, c.why),
-               SD_FAMILY_ERR_ARG;
+        FAIL("no period-%d orbit found from the start state at p = %.10g: %s", o->orbit.period, o->from,
+             c.why);
     if (!(c.res = calloc(1, sizeof *c.res))) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
     size_t n = c.n;
     double z[NMAX], t[NMAX], tp[NMAX] = {0}, G[SD_ORBIT_MAX_DIM], J[SD_ORBIT_MAX_DIM * NMAX];
@@ -725,7 +608,7 @@ int sd_orbit_continue(const sd_family *f, const double *base, const double *u0, 
     tp[n] = o->to > o->from ? 1.0 : -1.0;
     sd_orbit oe;
     int rc = eval(&c, o->orbit.period, z, G, J, &oe);
-    if (!rc) rc = tangent(J, tp, n, t);
+    if (!rc) rc = sd_orbit_tangent_(J, tp, n + 1, t);
     if (rc) {
         snprintf(err, errlen, "no tangent at the start (p = %.10g): %s", o->from, c.why);
         sd_continuation_result_free(c.res);

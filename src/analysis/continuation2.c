@@ -3,8 +3,6 @@
  * on them located (spurdyn/orbit.h, sd_orbit_continue2). The grazing
  * curves run on the family with the touched guard disarmed
  * (guard_mask.h). */
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,15 +27,10 @@ const char *sd_codim2_name(int type)
 
 sd_curve_options sd_curve_options_default(void)
 {
-    sd_curve_options o;
-    memset(&o, 0, sizeof o);
-    o.param = 0, o.param2 = 1;
-    o.ds = 0.01, o.ds_min = 1e-6, o.ds_max = 0.05;
-    o.max_points = 1000;
-    o.locate_tol = 1e-9;
-    o.graze_tol = 1e-5;
-    o.orbit = sd_orbit_options_default();
-    return o;
+    return (sd_curve_options){.param = 0, .param2 = 1,
+                              .ds = 0.01, .ds_min = 1e-6, .ds_max = 0.05,
+                              .max_points = 1000, .locate_tol = 1e-9, .graze_tol = 1e-5,
+                              .orbit = sd_orbit_options_default()};
 }
 
 /* A point with what the codim-2 tests need beside the public record. */
@@ -62,29 +55,6 @@ typedef struct {
 
 /* ----- small linear algebra ---------------------------------------------------- */
 
-static double det_n(const double *A, size_t n)
-{
-    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM];
-    memcpy(a, A, n * n * sizeof(double));
-    gsl_matrix_view m = gsl_matrix_view_array(a, n, n);
-    gsl_permutation *perm = gsl_permutation_alloc(n);
-    int sign = 0;
-    double d = NAN;
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
-    if (perm && !gsl_linalg_LU_decomp(&m.matrix, perm, &sign)) d = gsl_linalg_LU_det(&m.matrix, sign);
-    gsl_set_error_handler(old);
-    gsl_permutation_free(perm);
-    return d;
-}
-
-/* det(M + s I). */
-static double det_shift(const double *M, size_t n, double s)
-{
-    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM];
-    for (size_t i = 0; i < n * n; ++i) a[i] = M[i] + (i % (n + 1) == 0 ? s : 0.0);
-    return det_n(a, n);
-}
-
 /* tr adj(M + s I) = sum of the principal (n-1)-minors: zero when a second
  * multiplier sits at -s beside the one det(M + s I) = 0 puts there. */
 static double adj_trace_shift(const double *M, size_t n, double s)
@@ -96,7 +66,7 @@ static double adj_trace_shift(const double *M, size_t n, double s)
         for (size_t i = 0; i < n; ++i)
             for (size_t j = 0; i != k && j < n; ++j)
                 if (j != k) a[m++] = M[i * n + j] + (i == j ? s : 0.0);
-        sum += det_n(a, n - 1);
+        sum += sd_orbit_det_(a, n - 1);
     }
     return sum;
 }
@@ -150,13 +120,9 @@ static int guard_max(c2 *c, const double *u, double tg, double window, double *b
     sd_family_held it;
     int rc = sd_family_instance_make_(&c->mf, c->param, u, &ro, &it, c->why, sizeof c->why);
     if (rc) return rc;
-    sampler sp;
-    memset(&sp, 0, sizeof sp);
-    sp.m = it.storage;
-    sp.k = (size_t)c->guard;
-    sp.T = (double)c->period * it.in.period;
-    sp.tg = tg, sp.window = window * sp.T;
-    sp.best = -INFINITY, sp.t_best = NAN;
+    double T = (double)c->period * it.in.period;
+    sampler sp = {.m = it.storage, .k = (size_t)c->guard, .tg = tg, .T = T, .window = window * T,
+                  .best = -INFINITY, .t_best = NAN};
     sd_observer obs = {sample_step, NULL, &sp};
     sd_solver *s = it.in.sys.nguards <= NG_MAX ? sd_solver_alloc(&it.in.sys, &c->o->orbit.solver) : NULL;
     rc = s ? sd_solver_reset(s, 0.0, u) : SD_ERR_NOMEM;
@@ -180,18 +146,16 @@ static int guard_and_rate(c2 *c, const sd_guard_masked *m, double t, const doubl
         snprintf(c->why, sizeof c->why, "guard %zu is not armed at the tangency (t = %.10g)", k, t);
         return SD_ERR_BADARG;
     }
-    if (m->sys.rhs(t, y, f, m->sys.params)) {
-        snprintf(c->why, sizeof c->why, "rhs failed at the tangency");
-        return SD_ERR_BADARG;
+    if (m->sys.rhs(t, y, f, m->sys.params))
+        return snprintf(c->why, sizeof c->why, "rhs failed at the tangency"), SD_ERR_BADARG;
+    double e = 1e-5 * T, gpm[2];
+    for (int side = 0; side < 2; ++side) {
+        double h = side ? -e : e;
+        for (size_t i = 0; i < n; ++i) yp[i] = y[i] + h * f[i];
+        m->sys.guards(t + h, yp, g, dir, m->sys.params);
+        gpm[side] = g[k];
     }
-    double e = 1e-5 * T, gp, gm;
-    for (size_t i = 0; i < n; ++i) yp[i] = y[i] + e * f[i];
-    m->sys.guards(t + e, yp, g, dir, m->sys.params);
-    gp = g[k];
-    for (size_t i = 0; i < n; ++i) yp[i] = y[i] - e * f[i];
-    m->sys.guards(t - e, yp, g, dir, m->sys.params);
-    gm = g[k];
-    *rate = armed * (gp - gm) / (2.0 * e);
+    *rate = armed * (gpm[0] - gpm[1]) / (2.0 * e);
     return 0;
 }
 
@@ -207,13 +171,7 @@ static void orbit_point(c2 *c, const double *z, const double *Pu, double test, c
 {
     size_t n = c->n;
     sd_orbit *o = &pt->p.orbit;
-    o->p = z[c->N - 2];
-    o->period = c->period;
-    o->dim = n;
-    memcpy(o->u, z, n * sizeof(double));
-    double r[SD_ORBIT_MAX_DIM];
-    for (size_t i = 0; i < n; ++i) r[i] = Pu[i] - z[i];
-    o->residual = sd_orbit_inf_norm_(r, n);
+    sd_orbit_set_point_(o, z[c->N - 2], c->period, n, z, Pu);
     sd_orbit_multipliers(o->M, n, o);
     pt->p.curve = c->curve;
     pt->p.type = c->type;
@@ -222,9 +180,9 @@ static void orbit_point(c2 *c, const double *z, const double *Pu, double test, c
     pt->p.mu_re = pt->p.mu_im = NAN;
     pt->p.guard = -1;
     pt->p.t_graze = NAN;
-    double best = INFINITY, target = c->type == SD_BIF_FOLD ? 1.0 : -1.0;
+    double best = INFINITY;
     for (size_t i = 0; c->type != SD_BIF_GRAZING && i < n; ++i) {
-        double d = hypot(o->mu_re[i] - target, o->mu_im[i]);
+        double d = sd_orbit_critical_distance_(c->type, o->mu_re[i], o->mu_im[i]);
         if (d < best) best = d, pt->p.mu_re = o->mu_re[i], pt->p.mu_im = fabs(o->mu_im[i]);
     }
 }
@@ -297,7 +255,7 @@ static int resid(c2 *c, const double *z, double *H, cpt *pt)
     int rc = sd_orbit_map(c->f, c->param, z, &oo, Pu, M, pt ? &pt->p.orbit : NULL, c->why, sizeof c->why);
     if (rc) return rc;
     for (size_t i = 0; i < n; ++i) H[i] = Pu[i] - z[i];
-    H[n] = det_shift(M, n, c->type == SD_BIF_FOLD ? -1.0 : 1.0);
+    H[n] = sd_orbit_det_shift_(M, n, c->type == SD_BIF_FOLD ? -1.0 : 1.0);
     if (!isfinite(H[n])) return snprintf(c->why, sizeof c->why, "det(M -+ I) not finite"), SD_ERR_BADARG;
     if (pt) orbit_point(c, z, Pu, H[n], pt);
     return 0;
@@ -321,22 +279,6 @@ static int jacobian(c2 *c, const double *z, double *J)
     return 0;
 }
 
-/* The unit tangent: [J; tprev] t = e_N, oriented along tprev. */
-static int tangent(const c2 *c, const double *J, const double *tprev, double *t)
-{
-    size_t N = c->N;
-    double A[ZMAX * ZMAX];
-    memcpy(A, J, (N - 1) * N * sizeof(double));
-    for (size_t j = 0; j < N; ++j) A[(N - 1) * N + j] = tprev[j], t[j] = 0.0;
-    t[N - 1] = 1.0;
-    if (sd_orbit_solve_(A, t, N)) return SD_ERR_BADARG;
-    double nn = norm2(t, N), dot = 0.0;
-    for (size_t j = 0; j < N; ++j) dot += t[j] * tprev[j];
-    if (dot < 0) nn = -nn;
-    for (size_t j = 0; j < N; ++j) t[j] /= nn;
-    return 0;
-}
-
 /* Chord Newton on {H = 0, crow . (z - zp) = 0} from zp with the matrix J0
  * (refreshed once when slow). z, with J1 = DH(z) when J1 != NULL, and the
  * point data. */
@@ -344,7 +286,7 @@ static int correct(c2 *c, const double *zp, const double *crow, const double *J0
                    int *iters)
 {
     size_t N = c->N;
-    double J[ZMAX * ZMAX], A[ZMAX * ZMAX], b[ZMAX], H[ZMAX];
+    double J[ZMAX * ZMAX], b[ZMAX], H[ZMAX];
     memcpy(J, J0, (N - 1) * N * sizeof(double));
     memcpy(z, zp, N * sizeof(double));
     const double tol = c->o->orbit.newton_tol;
@@ -352,15 +294,10 @@ static int correct(c2 *c, const double *zp, const double *crow, const double *J0
     int it, refreshed = 0, rc = 0;
     for (it = 1; it <= imax; ++it) {
         if ((rc = resid(c, z, H, NULL))) return rc;
-        memcpy(A, J, (N - 1) * N * sizeof(double));
         double s = 0.0;
-        for (size_t j = 0; j < N; ++j) A[(N - 1) * N + j] = crow[j], s += crow[j] * (z[j] - zp[j]);
-        for (size_t i = 0; i + 1 < N; ++i) b[i] = -H[i];
-        b[N - 1] = -s;
-        if (sd_orbit_solve_(A, b, N)) {
-            snprintf(c->why, sizeof c->why, "singular extended Jacobian");
-            return SD_ERR_BADARG;
-        }
+        for (size_t j = 0; j < N; ++j) s += crow[j] * (z[j] - zp[j]);
+        if (sd_orbit_bordered_solve_(J, crow, H, s, N, b))
+            return snprintf(c->why, sizeof c->why, "singular extended Jacobian"), SD_ERR_BADARG;
         for (size_t j = 0; j < N; ++j) z[j] += b[j];
         if (!isfinite(sd_orbit_inf_norm_(z, N))) break;
         double scale = 1.0 + sd_orbit_inf_norm_(z, N);
@@ -387,27 +324,28 @@ static int correct(c2 *c, const double *zp, const double *crow, const double *J0
 
 /* ----- results -------------------------------------------------------------------- */
 
-static int push_point(sd_curve_point **v, size_t *n, size_t *cap, const sd_curve_point *p)
+/* The points of one direction of a curve. */
+typedef struct {
+    sd_curve_point *v;
+    size_t n, cap;
+    int closed;
+} run;
+
+static int push_point(run *out, const sd_curve_point *p)
 {
-    if (*n == *cap) {
-        size_t nc = *cap ? 2 * *cap : 128;
-        sd_curve_point *np = realloc(*v, nc * sizeof *np);
-        if (!np) return SD_ERR_NOMEM;
-        *v = np, *cap = nc;
-    }
-    (*v)[(*n)++] = *p;
+    sd_curve_point *np = sd_orbit_grow_(out->v, &out->cap, out->n, sizeof *np, 128);
+    if (!np) return SD_ERR_NOMEM;
+    out->v = np;
+    out->v[out->n++] = *p;
     return 0;
 }
 
 static int push_special(c2 *c, int type, double bracket, const cpt *at)
 {
     sd_curve_result *r = c->res;
-    if (r->nspecial == c->scap) {
-        size_t nc = c->scap ? 2 * c->scap : 16;
-        sd_codim2_point *ns = realloc(r->special, nc * sizeof *ns);
-        if (!ns) return SD_ERR_NOMEM;
-        r->special = ns, c->scap = nc;
-    }
+    sd_codim2_point *ns = sd_orbit_grow_(r->special, &c->scap, r->nspecial, sizeof *ns, 16);
+    if (!ns) return SD_ERR_NOMEM;
+    r->special = ns;
     r->special[r->nspecial].type = type;
     r->special[r->nspecial].bracket = bracket;
     r->special[r->nspecial++].at = at->p;
@@ -437,16 +375,16 @@ static int tests_of(const c2 *c, const cpt *pt, const double *tan, const double 
     switch (c->type) {
     case SD_BIF_FOLD:
         types[k] = SD_CODIM2_CUSP, v[k++] = tan[N - 2] * tref[N - 2] + tan[N - 1] * tref[N - 1];
-        types[k] = SD_CODIM2_FOLD_FLIP, v[k++] = det_shift(o->M, n, 1.0);
+        types[k] = SD_CODIM2_FOLD_FLIP, v[k++] = sd_orbit_det_shift_(o->M, n, 1.0);
         types[k] = SD_CODIM2_RESONANCE_1_1, v[k++] = adj_trace_shift(o->M, n, -1.0);
         break;
     case SD_BIF_PERIOD_DOUBLING:
-        types[k] = SD_CODIM2_FOLD_FLIP, v[k++] = det_shift(o->M, n, -1.0);
+        types[k] = SD_CODIM2_FOLD_FLIP, v[k++] = sd_orbit_det_shift_(o->M, n, -1.0);
         types[k] = SD_CODIM2_RESONANCE_1_2, v[k++] = adj_trace_shift(o->M, n, 1.0);
         break;
     default:
-        types[k] = SD_CODIM2_FOLD_GRAZING, v[k++] = det_shift(o->M, n, -1.0);
-        types[k] = SD_CODIM2_FLIP_GRAZING, v[k++] = det_shift(o->M, n, 1.0);
+        types[k] = SD_CODIM2_FOLD_GRAZING, v[k++] = sd_orbit_det_shift_(o->M, n, -1.0);
+        types[k] = SD_CODIM2_FLIP_GRAZING, v[k++] = sd_orbit_det_shift_(o->M, n, 1.0);
         types[k] = SD_CODIM2_DEGENERATE_GRAZING, v[k++] = pt->curv;
         types[k] = SD_CODIM2_DOUBLE_GRAZING, v[k++] = pt->other;
         break;
@@ -462,7 +400,7 @@ static int at_sigma(c2 *c, const double *z, const double *t, const double *J, do
     double zp[ZMAX], J1[ZMAX * ZMAX];
     for (size_t j = 0; j < c->N; ++j) zp[j] = z[j] + sigma * t[j];
     int iters, rc = correct(c, zp, t, J, zs, tan ? J1 : NULL, ps, &iters);
-    if (!rc && tan) rc = tangent(c, J1, t, tan);
+    if (!rc && tan) rc = sd_orbit_tangent_(J1, t, c->N, tan);
     return rc;
 }
 
@@ -500,51 +438,31 @@ static int locate_smooth(c2 *c, const double *z, const double *t, const double *
     return 0;
 }
 
-/* Bisection on the event sequence over sigma in [0, ds]: out the last
- * point with code_a, far the first without (or a failed trial's side). */
-static void locate_code(c2 *c, const double *z, const double *t, const double *J, double ds,
-                        unsigned long long code_a, const cpt *pa, const cpt *pb, cpt *out, cpt *far, double *bracket)
+/* Bisection over sigma in [0, b] for the last corrected point out with
+ * the event sequence of pa (with clear, also with its unfired guards clear,
+ * approach < 0: where the curve runs into a tangency and cannot be
+ * continued); far (if not NULL, from pb) the first corrected one without. */
+static void bisect(c2 *c, const double *z, const double *t, const double *J, double b, int clear,
+                   const cpt *pa, const cpt *pb, cpt *out, cpt *far, double *bracket)
 {
-    double a = 0.0, b = ds, zs[ZMAX];
+    double a = 0.0, zs[ZMAX];
     cpt ps;
-    *out = *pa, *far = *pb;
+    *out = *pa;
+    if (far) *far = *pb;
     for (int it = 0; it < 100 && b - a > c->o->locate_tol; ++it) {
         double s = 0.5 * (a + b);
         int rc = at_sigma(c, z, t, J, s, zs, &ps, NULL);
-        if (!rc && ps.p.orbit.event_code == code_a) a = s, *out = ps;
+        if (!rc && ps.p.orbit.event_code == pa->p.orbit.event_code && (!clear || ps.p.orbit.approach < 0.0))
+            a = s, *out = ps;
         else {
             b = s;
-            if (!rc) *far = ps;
+            if (!rc && far) *far = ps;
         }
     }
     *bracket = b - a;
 }
 
-/* Bisection over sigma in [0, sigma_fail] for the last corrected point
- * with the event sequence of pz whose unfired guards stay clear (approach
- * < 0): where the curve runs into a tangency and cannot be continued. */
-static void locate_graze_end(c2 *c, const double *z, const double *t, const double *J, double sigma_fail,
-                             const cpt *pz, cpt *out, double *bracket)
-{
-    double a = 0.0, b = sigma_fail, zs[ZMAX];
-    cpt ps;
-    *out = *pz;
-    for (int it = 0; it < 100 && b - a > c->o->locate_tol; ++it) {
-        double s = 0.5 * (a + b);
-        int rc = at_sigma(c, z, t, J, s, zs, &ps, NULL);
-        if (!rc && ps.p.orbit.event_code == pz->p.orbit.event_code && ps.p.orbit.approach < 0.0) a = s, *out = ps;
-        else b = s;
-    }
-    *bracket = b - a;
-}
-
 /* ----- one curve -------------------------------------------------------------------------- */
-
-typedef struct {
-    sd_curve_point *v;
-    size_t n, cap;
-    int closed;
-} run;
 
 static int in_box(const c2 *c, const double *z)
 {
@@ -592,7 +510,7 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
         for (size_t j = 0; j < N; ++j) zp[j] = z[j] + ds * t[j];
         int iters = 0, rc = correct(c, zp, t, J, z1, J1, &p1, &iters);
         double dot = 0.0;
-        if (!rc) rc = tangent(c, J1, t, t1);
+        if (!rc) rc = sd_orbit_tangent_(J1, t, c->N, t1);
         for (size_t j = 0; !rc && j < N; ++j) dot += t[j] * t1[j];
         if (rc || dot < 0.9) {
             if (!isfinite(first_fail)) first_fail = ds;
@@ -605,11 +523,11 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
                 fabs(pz.p.orbit.approach) < sqrt(c->o->graze_tol)) {
                 cpt lo;
                 double bracket;
-                locate_graze_end(c, z, t, J, first_fail, &pz, &lo, &bracket);
+                bisect(c, z, t, J, first_fail, 1, &pz, NULL, &lo, NULL, &bracket);
                 if (fabs(lo.p.orbit.approach) < c->o->graze_tol) {
                     int type = c->type == SD_BIF_FOLD ? SD_CODIM2_FOLD_GRAZING : SD_CODIM2_FLIP_GRAZING;
                     if ((rc = push_special(c, type, bracket, &lo))) return rc;
-                    return push_point(&out->v, &out->n, &out->cap, &lo.p);
+                    return push_point(out, &lo.p);
                 }
             }
             if (!rc) snprintf(c->why, sizeof c->why, "the curve turns too sharply (step below ds_min)");
@@ -622,14 +540,13 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
             /* The last point on the edge, unless the step starts there (a
              * start on the edge, heading out). */
             cpt pe;
-            double gap[ZMAX];
-            for (size_t j = 0; j < N; ++j) gap[j] = z1[j] - z[j];
             int leaving = 0;
             for (size_t j = N - 2; j < N; ++j) {
                 double lo = j == N - 2 ? c->o->lo : c->o->lo2, hi = j == N - 2 ? c->o->hi : c->o->hi2;
-                leaving |= (z[j] == lo && gap[j] < 0) || (z[j] == hi && gap[j] > 0);
+                double gap = z1[j] - z[j];
+                leaving |= (z[j] == lo && gap < 0) || (z[j] == hi && gap > 0);
             }
-            if (!leaving && !edge_point(c, z, z1, J, &pe)) return push_point(&out->v, &out->n, &out->cap, &pe.p);
+            if (!leaving && !edge_point(c, z, z1, J, &pe)) return push_point(out, &pe.p);
             return 0;
         }
         /* Codimension-two points between pz and p1. */
@@ -643,12 +560,12 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
             double bracket;
             if (locate_smooth(c, z, t, J, ds, w, va[w], vb[w], &loc, &bracket)) continue;
             if ((rc = push_special(c, types[w], bracket, &loc))) return rc;
-            if (types[w] == SD_CODIM2_DOUBLE_GRAZING) return push_point(&out->v, &out->n, &out->cap, &loc.p);
+            if (types[w] == SD_CODIM2_DOUBLE_GRAZING) return push_point(out, &loc.p);
         }
         if (p1.p.orbit.event_code != pz.p.orbit.event_code) {
             cpt lo, hi;
             double bracket, tol = c->o->graze_tol;
-            locate_code(c, z, t, J, ds, pz.p.orbit.event_code, &pz, &p1, &lo, &hi, &bracket);
+            bisect(c, z, t, J, ds, 0, &pz, &p1, &lo, &hi, &bracket);
             int type = SD_CODIM2_EVENT_CHANGE;
             if (c->type != SD_BIF_GRAZING) {
                 int graze = (isfinite(lo.p.orbit.approach) && fabs(lo.p.orbit.approach) < tol) ||
@@ -657,16 +574,16 @@ static int trace_dir(c2 *c, const double *z0, const double *J0, const double *t0
                 if (graze) type = c->type == SD_BIF_FOLD ? SD_CODIM2_FOLD_GRAZING : SD_CODIM2_FLIP_GRAZING;
             }
             if ((rc = push_special(c, type, bracket, &lo))) return rc;
-            return push_point(&out->v, &out->n, &out->cap, &lo.p);
+            return push_point(out, &lo.p);
         }
-        if ((rc = push_point(&out->v, &out->n, &out->cap, &p1.p))) return rc;
+        if ((rc = push_point(out, &p1.p))) return rc;
         ++k;
         /* Closed: back at the start, heading the same way. */
         double back[ZMAX], dt = 0.0;
         for (size_t j = 0; j < N; ++j) back[j] = z1[j] - z0[j], dt += t1[j] * t0[j];
         if (k > 3 && norm2(back, N) < ds && dt > 0) {
             out->closed = 1;
-            return push_point(&out->v, &out->n, &out->cap, &p0->p);
+            return push_point(out, &p0->p);
         }
         memcpy(z, z1, N * sizeof(double));
         memcpy(t, t1, N * sizeof(double));
@@ -746,19 +663,17 @@ static int follow(c2 *c, const sd_bifurcation *b, const double *base)
     }
     z0[N - 2] = b->orbit.p;
     z0[N - 1] = base[c->o->param2];
-    if (!in_box(c, z0)) {
-        snprintf(c->why, sizeof c->why, "the start lies outside the box");
-        return SD_ERR_BADARG;
-    }
+    if (!in_box(c, z0))
+        return snprintf(c->why, sizeof c->why, "the start lies outside the box"), SD_ERR_BADARG;
     /* The start: corrected at fixed p2. */
     cpt p0;
     crow[N - 1] = 1.0;
     int iters, rc = jacobian(c, z0, J);
     if (!rc) rc = correct(c, z0, crow, J, z, J, &p0, &iters);
     e2[N - 1] = 1.0;
-    if (!rc && tangent(c, J, e2, t)) {
+    if (!rc && sd_orbit_tangent_(J, e2, c->N, t)) {
         e2[N - 1] = 0.0, e2[N - 2] = 1.0;
-        rc = tangent(c, J, e2, t);
+        rc = sd_orbit_tangent_(J, e2, c->N, t);
     }
     if (rc) return rc;
     run fw = {0}, bw = {0};
@@ -787,26 +702,19 @@ static int check(const sd_family *f, const double *base, const sd_curve_options 
     if (sd_orbit_check_(f, &o->orbit, err, errlen)) return 1;
     if (f->nparams < 2 || f->nparams > SD_FAMILY_MAX_PARAMS || o->param >= f->nparams || o->param2 >= f->nparams ||
         o->param == o->param2)
-        return snprintf(err, errlen, "curve: param = %zu, param2 = %zu (allowed: different, < %zu)", o->param, o->param2,
-                        f->nparams),
-               1;
+        FAIL("curve: param = %zu, param2 = %zu (allowed: different, < %zu)", o->param, o->param2, f->nparams);
     if (!(o->lo < o->hi) || !(o->lo2 < o->hi2) || !isfinite(o->hi - o->lo) || !isfinite(o->hi2 - o->lo2))
-        return snprintf(err, errlen, "curve: box [%g, %g] x [%g, %g] (allowed: finite, lo < hi)", o->lo, o->hi, o->lo2,
-                        o->hi2),
-               1;
+        FAIL("curve: box [%g, %g] x [%g, %g] (allowed: finite, lo < hi)", o->lo, o->hi, o->lo2, o->hi2);
     if (!base || !(base[o->param2] >= o->lo2 && base[o->param2] <= o->hi2))
-        return snprintf(err, errlen, "curve: base[param2] = %g outside [lo2, hi2] = [%g, %g]", base ? base[o->param2] : NAN,
-                        o->lo2, o->hi2),
-               1;
+        FAIL("curve: base[param2] = %g outside [lo2, hi2] = [%g, %g]", base ? base[o->param2] : NAN, o->lo2,
+             o->hi2);
     if (!(o->ds_min > 0) || !(o->ds >= o->ds_min) || !(o->ds_max >= o->ds) || !isfinite(o->ds_max))
-        return snprintf(err, errlen, "curve: ds_min = %g, ds = %g, ds_max = %g (allowed: 0 < ds_min <= ds <= ds_max)",
-                        o->ds_min, o->ds, o->ds_max),
-               1;
+        FAIL("curve: ds_min = %g, ds = %g, ds_max = %g (allowed: 0 < ds_min <= ds <= ds_max)", o->ds_min,
+             o->ds, o->ds_max);
     if (o->max_points < 1 || o->max_points > 10000000L)
-        return snprintf(err, errlen, "curve.max_points = %ld (allowed: integer in [1, 10000000])", o->max_points), 1;
+        FAIL("curve.max_points = %ld (allowed: integer in [1, 10000000])", o->max_points);
     if (!(o->locate_tol > 0) || !(o->graze_tol > 0))
-        return snprintf(err, errlen, "curve: locate_tol = %g, graze_tol = %g (allowed: > 0)", o->locate_tol, o->graze_tol),
-               1;
+        FAIL("curve: locate_tol = %g, graze_tol = %g (allowed: > 0)", o->locate_tol, o->graze_tol);
     return 0;
 }
 
@@ -815,9 +723,7 @@ int sd_orbit_continue2(const sd_family *f, const double *base, const sd_bifurcat
 {
     *out = NULL;
     if (check(f, base, o, err, errlen)) return SD_FAMILY_ERR_ARG;
-    c2 c;
-    memset(&c, 0, sizeof c);
-    c.f = f, c.o = o, c.n = f->dim;
+    c2 c = {.f = f, .o = o, .n = f->dim};
     if (!(c.res = calloc(1, sizeof *c.res))) return snprintf(err, errlen, "out of memory"), SD_FAMILY_ERR_NOMEM;
     int rc = 0;
     for (size_t i = 0; i < nstarts && rc != SD_ERR_NOMEM; ++i) {

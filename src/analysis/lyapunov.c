@@ -17,15 +17,9 @@
 
 sd_lyap_options sd_lyap_options_default(void)
 {
-    sd_lyap_options o;
-    memset(&o, 0, sizeof o);
-    o.transient_periods = 200;
-    o.periods = 1000;
-    o.nexp = 1;
-    o.saltation = 1;
-    o.d0 = 1e-8;
-    o.solver = sd_solver_options_default();
-    return o;
+    return (sd_lyap_options){.transient_periods = 200, .periods = 1000,
+                             .nexp = 1, .saltation = 1, .d0 = 1e-8,
+                             .solver = sd_solver_options_default()};
 }
 
 /* The parameter tangents dp (tan->nparam per vector) are constant between
@@ -103,6 +97,39 @@ static void guard_gradient(extended *e, double t, const double *y, size_t which,
     *dgdt = (gp - e->gv[which]) / (2.0 * h);
 }
 
+/* Rz of an event or step-end re-classification: the system's event
+ * Jacobian, else its reset Jacobian in the top-left block, else I. */
+static void reset_matrix(extended *e, double t, const double *y)
+{
+    size_t n = e->n, nz = e->nz;
+    for (size_t i = 0; i < nz * nz; ++i) e->Rz[i] = (i % (nz + 1)) == 0 ? 1.0 : 0.0;
+    memset(e->dtau, 0, nz * sizeof(double));
+    if (e->tan->event_jacobian) {
+        e->tan->event_jacobian(t, y, e->Rz, e->dtau, e->inner->params);
+    } else if (e->tan->reset_jacobian) {
+        e->tan->reset_jacobian(e->J, e->inner->params);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t j = 0; j < n; ++j) e->Rz[i * nz + j] = e->J[i * n + j];
+    }
+}
+
+/* Maps every extended tangent vector (q in y, p in P) by S (nz x nz). */
+static void map_tangents(extended *e, const double *S, double *y)
+{
+    size_t n = e->n, np = e->np, nz = e->nz;
+    for (size_t c = 0; c < e->k; ++c) {
+        double *q = y + n * (1 + c), *pc = e->P + np * c;
+        for (size_t i = 0; i < nz; ++i) {
+            double s = 0.0;
+            for (size_t j = 0; j < n; ++j) s += S[i * nz + j] * q[j];
+            for (size_t j = 0; j < np; ++j) s += S[i * nz + n + j] * pc[j];
+            e->tmp[i] = s;
+        }
+        memcpy(q, e->tmp, n * sizeof(double));
+        if (np) memcpy(pc, e->tmp + n, np * sizeof(double));
+    }
+}
+
 /* At an event the extended tangent vectors dz = (dy, dp) are mapped by the
  * saltation matrix (solver.h): with fz = (f, 0),
  *   state event  S = Rz + (fz+ - Rz fz-) grad^T / (grad . f- + dg/dt),
@@ -112,7 +139,7 @@ static void guard_gradient(extended *e, double t, const double *y, size_t which,
 static int ext_event(double t, double *y, int which, void *params)
 {
     extended *e = params;
-    size_t n = e->n, np = e->np, nz = e->nz;
+    size_t n = e->n, nz = e->nz;
     double dgdt = 0.0;
     /* f- must be taken before the handler changes the discrete state; a
      * time event needs it only if the system may report a moving time. */
@@ -121,16 +148,7 @@ static int ext_event(double t, double *y, int which, void *params)
     if (which >= 0) guard_gradient(e, t, y, (size_t)which, e->grad, &dgdt);
     int kind = e->inner->handle_event ? e->inner->handle_event(t, y, which, e->inner->params) : 0;
     if (kind < 0) return kind;
-    for (size_t i = 0; i < nz * nz; ++i) e->Rz[i] = (i % (nz + 1)) == 0 ? 1.0 : 0.0;
-    memset(e->dtau, 0, nz * sizeof(double));
-    if (e->tan->event_jacobian) {
-        e->tan->event_jacobian(t, y, e->Rz, e->dtau, e->inner->params);
-    } else if (e->tan->reset_jacobian) {
-        /* The n x n reset Jacobian into the top-left block of Rz. */
-        e->tan->reset_jacobian(e->J, e->inner->params);
-        for (size_t i = 0; i < n; ++i)
-            for (size_t j = 0; j < n; ++j) e->Rz[i * nz + j] = e->J[i * n + j];
-    }
+    reset_matrix(e, t, y);
     memcpy(e->Sz, e->Rz, nz * nz * sizeof(double));
     int moves = 0;
     for (size_t j = 0; j < nz && which < 0; ++j) moves |= e->dtau[j] != 0.0;
@@ -152,17 +170,7 @@ static int ext_event(double t, double *y, int which, void *params)
             }
         }
     }
-    for (size_t c = 0; c < e->k; ++c) {
-        double *q = y + n * (1 + c), *pc = e->P + np * c;
-        for (size_t i = 0; i < nz; ++i) {
-            double s = 0.0;
-            for (size_t j = 0; j < n; ++j) s += e->Sz[i * nz + j] * q[j];
-            for (size_t j = 0; j < np; ++j) s += e->Sz[i * nz + n + j] * pc[j];
-            e->tmp[i] = s;
-        }
-        memcpy(q, e->tmp, n * sizeof(double));
-        if (np) memcpy(pc, e->tmp + n, np * sizeof(double));
-    }
+    map_tangents(e, e->Sz, y);
     return kind;
 }
 
@@ -175,28 +183,10 @@ static int ext_event(double t, double *y, int which, void *params)
 static int ext_sync(double t, double *y, void *params)
 {
     extended *e = params;
-    size_t n = e->n, np = e->np, nz = e->nz;
     int kind = e->inner->sync(t, y, e->inner->params);
     if (kind < 0) return kind;
-    for (size_t i = 0; i < nz * nz; ++i) e->Rz[i] = (i % (nz + 1)) == 0 ? 1.0 : 0.0;
-    if (e->tan->event_jacobian) {
-        e->tan->event_jacobian(t, y, e->Rz, e->dtau, e->inner->params);
-    } else if (e->tan->reset_jacobian) {
-        e->tan->reset_jacobian(e->J, e->inner->params);
-        for (size_t i = 0; i < n; ++i)
-            for (size_t j = 0; j < n; ++j) e->Rz[i * nz + j] = e->J[i * n + j];
-    }
-    for (size_t c = 0; c < e->k; ++c) {
-        double *q = y + n * (1 + c), *pc = e->P + np * c;
-        for (size_t i = 0; i < nz; ++i) {
-            double s = 0.0;
-            for (size_t j = 0; j < n; ++j) s += e->Rz[i * nz + j] * q[j];
-            for (size_t j = 0; j < np; ++j) s += e->Rz[i * nz + n + j] * pc[j];
-            e->tmp[i] = s;
-        }
-        memcpy(q, e->tmp, n * sizeof(double));
-        if (np) memcpy(pc, e->tmp + n, np * sizeof(double));
-    }
+    reset_matrix(e, t, y);
+    map_tangents(e, e->Rz, y);
     return kind;
 }
 
@@ -232,16 +222,9 @@ static void orthonormalise(double *q, double *p, size_t n, size_t np, size_t k, 
 static double *ext_init(extended *e, sd_system *ext, const sd_system *sys, const sd_tangent_system *tan, size_t k,
                         int saltation, const double *y0)
 {
-    memset(e, 0, sizeof *e);
     size_t n = sys->dim, np = tan->nparam, nz = n + np;
-    e->inner = sys;
-    e->tan = tan;
-    e->n = n;
-    e->k = k;
-    e->np = np;
-    e->nz = nz;
-    e->saltation = saltation;
-    e->eps_fd = 1e-7;
+    *e = (extended){.inner = sys, .tan = tan, .n = n, .k = k, .np = np, .nz = nz, .saltation = saltation,
+                    .eps_fd = 1e-7};
     size_t ng = sys->nguards ? sys->nguards : 1;
     double *work = calloc(n * n + n * np + 2 * nz * nz + 2 * nz + 3 * n + ng + k * np + 1, sizeof(double));
     int *dir = calloc(ng, sizeof(int));
@@ -277,6 +260,16 @@ static void ext_free(extended *e, double *y)
     free(e->J);
     free(e->dir);
     free(y);
+}
+
+/* The standard error of the exponent from the 8 block sums of log
+ * growth over the total time T. */
+static double block_error(const double *block, double T)
+{
+    double bt = T / 8.0, mean = 0.0, var = 0.0;
+    for (int b = 0; b < 8; ++b) mean += block[b] / bt / 8.0;
+    for (int b = 0; b < 8; ++b) var += (block[b] / bt - mean) * (block[b] / bt - mean) / 7.0;
+    return sqrt(var / 8.0);
 }
 
 int sd_linearised_flow(const sd_system *sys, const sd_tangent_system *tan, const sd_solver_options *opt, double t0,
@@ -369,11 +362,7 @@ int sd_lyapunov_variational(const sd_system *sys, const sd_tangent_system *tan, 
         for (size_t c = 0; c < k; ++c) sum += out->exponent[c];
         out->exponent_sum = sum;
         qsort(out->exponent, k, sizeof(double), cmp_desc);
-        /* Standard error of the top exponent from 8 block means. */
-        double bt = T / 8.0, mean = 0.0, var = 0.0;
-        for (int b = 0; b < 8; ++b) mean += block[b] / bt / 8.0;
-        for (int b = 0; b < 8; ++b) var += (block[b] / bt - mean) * (block[b] / bt - mean) / 7.0;
-        out->top_error = sqrt(var / 8.0);
+        out->top_error = block_error(block, T);
         out->events = events;
     }
     sd_solver_free(s);
@@ -411,19 +400,14 @@ static double start_discrete(sd_gear_sim *g, const sd_lyap_options *opt, const d
 
 int sd_gear_lyapunov(const sd_gear_model *m, const double *y0, const sd_lyap_options *opt, sd_lyap_result *out)
 {
+    memset(out, 0, sizeof *out);
     /* The compliant boundary impact's damping depends on the arrival
      * speed, a parameter the tangent data do not carry: unsupported. */
-    if (sd_gear_model_params(m)->boundary == SD_BOUNDARY_COMPLIANT) {
-        memset(out, 0, sizeof *out);
-        return out->status = SD_ERR_BADARG;
-    }
+    if (sd_gear_model_params(m)->boundary == SD_BOUNDARY_COMPLIANT) return out->status = SD_ERR_BADARG;
     sd_lyap_options o = *opt;
     o.solver = gear_solver_options(m, opt);
     sd_gear_sim *g = sd_gear_sim_alloc(m, o.solver.method == SD_METHOD_RK4_PAPER);
-    if (!g) {
-        memset(out, 0, sizeof *out);
-        return out->status = SD_ERR_NOMEM;
-    }
+    if (!g) return out->status = SD_ERR_NOMEM;
     double t0 = start_discrete(g, opt, y0);
     sd_tangent_system tan = sd_gear_sim_tangent();
     if (o.nexp > 2) o.nexp = 2;
@@ -517,14 +501,12 @@ int sd_gear_lyapunov_two_trajectory(const sd_gear_model *m, const double *y0, co
     }
     out->status = rc;
     if (rc == SD_OK && periods > 0) {
-        double Tw = periods * T, bt = Tw / 8.0, mean = 0.0, var = 0.0;
+        double Tw = periods * T;
         out->n = 1;
         out->exponent[0] = sum / Tw;
         out->time = Tw;
         out->events = events;
-        for (int k = 0; k < 8; ++k) mean += block[k] / bt / 8.0;
-        for (int k = 0; k < 8; ++k) var += (block[k] / bt - mean) * (block[k] / bt - mean) / 7.0;
-        out->top_error = sqrt(var / 8.0);
+        out->top_error = block_error(block, Tw);
     }
     sd_solver_free(sa);
     sd_solver_free(sb);

@@ -18,16 +18,10 @@
 
 sd_orbit_options sd_orbit_options_default(void)
 {
-    sd_orbit_options o;
-    memset(&o, 0, sizeof o);
-    o.period = 1;
-    o.solver = sd_solver_options_default();
+    sd_orbit_options o = {.period = 1, .solver = sd_solver_options_default(),
+                          .newton_tol = 1e-10, .newton_max = 20, .fd_step = 1e-6,
+                          .coord = 0, .dense_checks = 8};
     o.solver.rtol = o.solver.atol = 1e-12;
-    o.newton_tol = 1e-10;
-    o.newton_max = 20;
-    o.fd_step = 1e-6;
-    o.coord = 0;
-    o.dense_checks = 8;
     return o;
 }
 
@@ -55,16 +49,11 @@ typedef struct {
 
 static void trace_init(trace *tr, const sd_system *sys, const sd_orbit_options *o, double *buf)
 {
-    memset(tr, 0, sizeof *tr);
-    tr->sys = sys;
-    tr->dim = sys->dim;
-    tr->ng = sys->nguards < MAX_GUARDS ? sys->nguards : MAX_GUARDS;
-    tr->coord = o->coord;
-    tr->checks = o->dense_checks;
-    tr->buf = buf;
+    *tr = (trace){.sys = sys, .dim = sys->dim, .ng = sys->nguards < MAX_GUARDS ? sys->nguards : MAX_GUARDS,
+                  .coord = o->coord, .checks = o->dense_checks, .buf = buf,
+                  .cmin = INFINITY, .cmax = -INFINITY, .min_speed = INFINITY,
+                  .code = 1469598103934665603ULL}; /* FNV-1a offset basis */
     for (size_t i = 0; i < MAX_GUARDS; ++i) tr->approach[i] = -INFINITY;
-    tr->cmin = INFINITY, tr->cmax = -INFINITY, tr->min_speed = INFINITY;
-    tr->code = 1469598103934665603ULL; /* FNV-1a offset basis */
 }
 
 static void see_state(trace *tr, const double *y)
@@ -145,16 +134,15 @@ static int trace_event(void *ctx, double t, int which, int kind, const double *y
          * not switch, e.g. a position whose derivative is the velocity). */
         size_t n = tr->dim;
         if (tr->sys->rhs(t, yb, tr->f, tr->sys->params) == 0) {
-            double fn = 0.0, gp, gm;
+            double fn = 0.0, gpm[2];
             for (size_t k = 0; k < n; ++k) fn = fmax(fn, fabs(tr->f[k]));
             double e = 1e-7 / (fn > 0 ? fn : 1.0);
-            for (size_t k = 0; k < n; ++k) tr->yt[k] = yb[k] + e * tr->f[k];
-            tr->sys->guards(t, tr->yt, tr->g, tr->dir, tr->sys->params);
-            gp = tr->g[which];
-            for (size_t k = 0; k < n; ++k) tr->yt[k] = yb[k] - e * tr->f[k];
-            tr->sys->guards(t, tr->yt, tr->g, tr->dir, tr->sys->params);
-            gm = tr->g[which];
-            double speed = fabs(gp - gm) / (2.0 * e);
+            for (int side = 0; side < 2; ++side) {
+                for (size_t k = 0; k < n; ++k) tr->yt[k] = yb[k] + (side ? -e : e) * tr->f[k];
+                tr->sys->guards(t, tr->yt, tr->g, tr->dir, tr->sys->params);
+                gpm[side] = tr->g[which];
+            }
+            double speed = fabs(gpm[0] - gpm[1]) / (2.0 * e);
             if (speed < tr->min_speed) tr->min_speed = speed;
         }
     }
@@ -227,10 +215,7 @@ static int make_instance(const sd_family *f, const double *param, const double *
     sd_family_run_options ro = sd_family_run_options_default();
     char why[450] = "";
     int rc = sd_family_instance_make_(f, param, u, &ro, it, why, sizeof why);
-    if (rc) {
-        snprintf(err, errlen, "%s", why);
-        return rc;
-    }
+    if (rc) return snprintf(err, errlen, "%s", why), rc;
     if (need_jacobian && !it->in.tan.jacobian) {
         sd_family_instance_free_(f, it);
         snprintf(err, errlen, "the system has no Jacobian (tan.jacobian NULL): no monodromy matrix");
@@ -362,6 +347,28 @@ int sd_orbit_solve_(double *A, double *b, size_t n)
     return rc;
 }
 
+double sd_orbit_det_(const double *A, size_t n)
+{
+    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM];
+    memcpy(a, A, n * n * sizeof(double));
+    gsl_matrix_view m = gsl_matrix_view_array(a, n, n);
+    gsl_permutation *perm = gsl_permutation_alloc(n);
+    int sign = 0;
+    double d = NAN;
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    if (perm && !gsl_linalg_LU_decomp(&m.matrix, perm, &sign)) d = gsl_linalg_LU_det(&m.matrix, sign);
+    gsl_set_error_handler(old);
+    gsl_permutation_free(perm);
+    return d;
+}
+
+double sd_orbit_det_shift_(const double *M, size_t n, double s)
+{
+    double a[SD_ORBIT_MAX_DIM * SD_ORBIT_MAX_DIM];
+    for (size_t i = 0; i < n * n; ++i) a[i] = M[i] + (i % (n + 1) == 0 ? s : 0.0);
+    return sd_orbit_det_(a, n);
+}
+
 double sd_orbit_inf_norm_(const double *v, size_t n)
 {
     double m = 0.0;
@@ -369,28 +376,77 @@ double sd_orbit_inf_norm_(const double *v, size_t n)
     return m;
 }
 
+#define BMAX (SD_ORBIT_MAX_DIM + 3)
+
+int sd_orbit_bordered_solve_(const double *J, const double *row, const double *G, double s, size_t N,
+                             double *b)
+{
+    double A[BMAX * BMAX];
+    memcpy(A, J, (N - 1) * N * sizeof(double));
+    memcpy(A + (N - 1) * N, row, N * sizeof(double));
+    for (size_t i = 0; i + 1 < N; ++i) b[i] = -G[i];
+    b[N - 1] = -s;
+    return sd_orbit_solve_(A, b, N);
+}
+
+int sd_orbit_tangent_(const double *J, const double *tprev, size_t N, double *t)
+{
+    double A[BMAX * BMAX], dot = 0.0, norm = 0.0;
+    memcpy(A, J, (N - 1) * N * sizeof(double));
+    for (size_t j = 0; j < N; ++j) A[(N - 1) * N + j] = tprev[j], t[j] = 0.0;
+    t[N - 1] = 1.0;
+    if (sd_orbit_solve_(A, t, N)) return SD_ERR_BADARG;
+    for (size_t j = 0; j < N; ++j) norm += t[j] * t[j], dot += t[j] * tprev[j];
+    norm = sqrt(norm) * (dot < 0 ? -1.0 : 1.0);
+    for (size_t j = 0; j < N; ++j) t[j] /= norm;
+    return 0;
+}
+
+double sd_orbit_critical_distance_(int type, double re, double im)
+{
+    if (type == SD_BIF_FOLD) return hypot(re - 1.0, im);
+    if (type == SD_BIF_PERIOD_DOUBLING) return hypot(re + 1.0, im);
+    return im != 0.0 ? fabs(hypot(re, im) - 1.0) : INFINITY;
+}
+
+void *sd_orbit_grow_(void *v, size_t *cap, size_t n, size_t size, size_t first)
+{
+    if (n < *cap) return v;
+    size_t nc = *cap ? 2 * *cap : first;
+    void *nv = realloc(v, nc * size);
+    if (nv) *cap = nc;
+    return nv;
+}
+
+void sd_orbit_set_point_(sd_orbit *orb, double p, int period, size_t n, const double *u, const double *Pu)
+{
+    double r[SD_ORBIT_MAX_DIM];
+    for (size_t i = 0; i < n; ++i) r[i] = Pu[i] - u[i];
+    orb->p = p;
+    orb->period = period;
+    orb->dim = n;
+    memcpy(orb->u, u, n * sizeof(double));
+    orb->residual = sd_orbit_inf_norm_(r, n);
+}
+
 /* ----- shooting -------------------------------------------------------------- */
 
 int sd_orbit_check_(const sd_family *f, const sd_orbit_options *o, char *err, size_t errlen)
 {
-    if (!f || !f->make) return snprintf(err, errlen, "family: no make function"), SD_ERR_BADARG;
+    if (!f || !f->make) FAIL("family: no make function");
     if (f->dim < 1 || f->dim > SD_ORBIT_MAX_DIM)
-        return snprintf(err, errlen, "family.dim = %zu (allowed for orbits: 1 .. %d)", f->dim, SD_ORBIT_MAX_DIM),
-               SD_ERR_BADARG;
+        FAIL("family.dim = %zu (allowed for orbits: 1 .. %d)", f->dim, SD_ORBIT_MAX_DIM);
     if (o->period < 1 || o->period > 100000)
-        return snprintf(err, errlen, "orbit.period = %d (allowed: integer in [1, 100000])", o->period), SD_ERR_BADARG;
+        FAIL("orbit.period = %d (allowed: integer in [1, 100000])", o->period);
     if (!(o->newton_tol > 0) || !(o->newton_tol < 1e-2))
-        return snprintf(err, errlen, "orbit.newton_tol = %g (allowed: (0, 0.01))", o->newton_tol), SD_ERR_BADARG;
+        FAIL("orbit.newton_tol = %g (allowed: (0, 0.01))", o->newton_tol);
     if (o->newton_max < 1 || o->newton_max > 1000)
-        return snprintf(err, errlen, "orbit.newton_max = %d (allowed: integer in [1, 1000])", o->newton_max),
-               SD_ERR_BADARG;
-    if (!(o->fd_step > 0) || !(o->fd_step < 1e-1))
-        return snprintf(err, errlen, "orbit.fd_step = %g (allowed: (0, 0.1))", o->fd_step), SD_ERR_BADARG;
+        FAIL("orbit.newton_max = %d (allowed: integer in [1, 1000])", o->newton_max);
+    if (!(o->fd_step > 0) || !(o->fd_step < 1e-1)) FAIL("orbit.fd_step = %g (allowed: (0, 0.1))", o->fd_step);
     if (o->coord < 0 || (size_t)o->coord >= f->dim)
-        return snprintf(err, errlen, "orbit.coord = %d (allowed: 0 .. %zu)", o->coord, f->dim - 1), SD_ERR_BADARG;
+        FAIL("orbit.coord = %d (allowed: 0 .. %zu)", o->coord, f->dim - 1);
     if (o->dense_checks < 0 || o->dense_checks > 1000)
-        return snprintf(err, errlen, "orbit.dense_checks = %d (allowed: integer in [0, 1000])", o->dense_checks),
-               SD_ERR_BADARG;
+        FAIL("orbit.dense_checks = %d (allowed: integer in [0, 1000])", o->dense_checks);
     return 0;
 }
 
@@ -440,13 +496,7 @@ int sd_orbit_complete_(const sd_family *f, const double *param, size_t ip, const
     double Pu[SD_ORBIT_MAX_DIM];
     int rc = sd_orbit_map(f, param, u, o, Pu, out->M, out, err, errlen);
     if (rc) return rc;
-    out->p = param[ip];
-    out->period = o->period;
-    out->dim = n;
-    memcpy(out->u, u, n * sizeof(double));
-    double r[SD_ORBIT_MAX_DIM];
-    for (size_t i = 0; i < n; ++i) r[i] = Pu[i] - u[i];
-    out->residual = sd_orbit_inf_norm_(r, n);
+    sd_orbit_set_point_(out, param[ip], o->period, n, u, Pu);
     return sd_orbit_multipliers(out->M, n, out);
 }
 
