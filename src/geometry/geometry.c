@@ -3,25 +3,13 @@
  * sliding velocity. Formulas and sign conventions: docs/MODEL.md (stiffness
  * section) and include/spurdyn/geometry.h. */
 #include "spurdyn/geometry.h"
-#include "spurdyn/status.h"
+
+#include "../util/err.h"
 
 #include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
 #include <string.h>
 
 static const double SD_PI = 3.14159265358979323846;
-
-static int fail(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (err && errlen) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return SD_ERR_INPUT;
-}
 
 static double involute(double a) { return tan(a) - a; }
 
@@ -53,43 +41,43 @@ static int positive_finite(double v) { return isfinite(v) && v > 0.0; }
 
 static int check_gear(const sd_gear_design *d, const char *who, char *err, size_t errlen)
 {
-    if (d->teeth < 1) return fail(err, errlen, "%s: teeth = %d < 1", who, d->teeth);
-    if (!positive_finite(d->module)) return fail(err, errlen, "%s: module must be positive and finite", who);
+    if (d->teeth < 1) return sd_err(err, errlen, "%s: teeth = %d < 1", who, d->teeth);
+    if (!positive_finite(d->module)) return sd_err(err, errlen, "%s: module must be positive and finite", who);
     if (!positive_finite(d->face_width))
-        return fail(err, errlen, "%s: face width must be positive and finite", who);
+        return sd_err(err, errlen, "%s: face width must be positive and finite", who);
     if (!positive_finite(d->youngs_modulus))
-        return fail(err, errlen, "%s: Young's modulus must be positive and finite", who);
+        return sd_err(err, errlen, "%s: Young's modulus must be positive and finite", who);
     if (!(isfinite(d->poisson) && d->poisson > 0.0 && d->poisson < 0.5))
-        return fail(err, errlen, "%s: Poisson's ratio %g outside (0, 0.5)", who, d->poisson);
+        return sd_err(err, errlen, "%s: Poisson's ratio %g outside (0, 0.5)", who, d->poisson);
     if (!(isfinite(d->pressure_angle) && d->pressure_angle > 0.0 && d->pressure_angle < SD_PI / 4))
-        return fail(err, errlen, "%s: pressure angle %g rad outside (0, pi/4)", who, d->pressure_angle);
+        return sd_err(err, errlen, "%s: pressure angle %g rad outside (0, pi/4)", who, d->pressure_angle);
     if (!positive_finite(d->addendum_coef))
-        return fail(err, errlen, "%s: addendum coefficient must be positive and finite", who);
+        return sd_err(err, errlen, "%s: addendum coefficient must be positive and finite", who);
     if (!(isfinite(d->clearance_coef) && d->clearance_coef >= 0.0))
-        return fail(err, errlen, "%s: clearance coefficient must be >= 0 and finite", who);
-    if (!isfinite(d->profile_shift)) return fail(err, errlen, "%s: profile shift must be finite", who);
-    if (!positive_finite(d->inertia)) return fail(err, errlen, "%s: inertia must be positive and finite", who);
+        return sd_err(err, errlen, "%s: clearance coefficient must be >= 0 and finite", who);
+    if (!isfinite(d->profile_shift)) return sd_err(err, errlen, "%s: profile shift must be finite", who);
+    if (!positive_finite(d->inertia)) return sd_err(err, errlen, "%s: inertia must be positive and finite", who);
     if (!(isfinite(d->roughness) && d->roughness >= 0.0))
-        return fail(err, errlen, "%s: roughness must be >= 0 and finite", who);
+        return sd_err(err, errlen, "%s: roughness must be >= 0 and finite", who);
     double sa = sin(d->pressure_angle);
     double zmin = 2.0 * (d->addendum_coef - d->profile_shift) / (sa * sa);
     if ((double)d->teeth < zmin)
-        return fail(err, errlen, "%s: undercut: z=%d < %.4g (2(h_a*-x)/sin^2(alpha_0))", who, d->teeth, zmin);
+        return sd_err(err, errlen, "%s: undercut: z=%d < %.4g (2(h_a*-x)/sin^2(alpha_0))", who, d->teeth, zmin);
     return 0;
 }
 
 int sd_geometry_init(sd_geometry *g, const sd_pair_design *d, char *err, size_t errlen)
 {
     static const char *const who[2] = {"pinion", "gear"};
-    if (!g || !d) return fail(err, errlen, "null geometry or design");
+    if (!g || !d) return sd_err(err, errlen, "null geometry or design");
     for (int i = 0; i < 2; ++i)
         if (check_gear(&d->gear[i], who[i], err, errlen)) return SD_ERR_INPUT;
     const sd_gear_design *p = &d->gear[SD_PINION], *w = &d->gear[SD_GEAR];
     /* One base pitch must serve both gears, or they cannot mesh. */
     if (fabs(p->module - w->module) > 1e-12 * p->module)
-        return fail(err, errlen, "pinion and gear modules differ (%g vs %g m)", p->module, w->module);
+        return sd_err(err, errlen, "pinion and gear modules differ (%g vs %g m)", p->module, w->module);
     if (fabs(p->pressure_angle - w->pressure_angle) > 1e-12)
-        return fail(err, errlen, "pinion and gear pressure angles differ");
+        return sd_err(err, errlen, "pinion and gear pressure angles differ");
 
     sd_geometry out;
     memset(&out, 0, sizeof out);
@@ -102,9 +90,9 @@ int sd_geometry_init(sd_geometry *g, const sd_pair_design *d, char *err, size_t 
         out.r_tip[i] = out.r_pitch[i] + (e->addendum_coef + e->profile_shift) * m;
         out.r_root[i] = out.r_pitch[i] - (e->addendum_coef + e->clearance_coef - e->profile_shift) * m;
         if (!(out.r_tip[i] > out.r_base[i]))
-            return fail(err, errlen, "%s: tip radius %g m not above base radius %g m", who[i], out.r_tip[i],
-                        out.r_base[i]);
-        if (!(out.r_root[i] > 0.0)) return fail(err, errlen, "%s: root radius %g m <= 0", who[i], out.r_root[i]);
+            return sd_err(err, errlen, "%s: tip radius %g m not above base radius %g m", who[i], out.r_tip[i],
+                          out.r_base[i]);
+        if (!(out.r_root[i] > 0.0)) return sd_err(err, errlen, "%s: root radius %g m <= 0", who[i], out.r_root[i]);
     }
 
     double xs = p->profile_shift + w->profile_shift;
@@ -112,7 +100,7 @@ int sd_geometry_init(sd_geometry *g, const sd_pair_design *d, char *err, size_t 
     if (xs != 0.0) {
         double target = involute(a0) + 2.0 * tan(a0) * xs / (double)(p->teeth + w->teeth);
         if (!(target > 0.0) || inverse_involute(target, a0 + 0.3, &aw))
-            return fail(err, errlen, "no working pressure angle for profile shift sum %g", xs);
+            return sd_err(err, errlen, "no working pressure angle for profile shift sum %g", xs);
     }
     out.working_angle = aw;
     out.centre_distance = (out.r_base[0] + out.r_base[1]) / cos(aw);
@@ -128,14 +116,14 @@ int sd_geometry_init(sd_geometry *g, const sd_pair_design *d, char *err, size_t 
     /* Dimensions so large (or small) that the arithmetic overflows give no
      * contact ratio at all: say that rather than print "nan". */
     if (!isfinite(out.contact_ratio))
-        return fail(err, errlen, "the dimensions overflow double precision (module %g m, teeth %d and %d): "
-                    "no finite contact ratio", m, p->teeth, w->teeth);
+        return sd_err(err, errlen, "the dimensions overflow double precision (module %g m, teeth %d and %d): "
+                      "no finite contact ratio", m, p->teeth, w->teeth);
     if (!(out.contact_ratio > 1.0 && out.contact_ratio < 2.0))
-        return fail(err, errlen, "contact ratio %.4f outside (1, 2): the five-state model needs 1 < eps < 2",
-                    out.contact_ratio);
+        return sd_err(err, errlen, "contact ratio %.4f outside (1, 2): the five-state model needs 1 < eps < 2",
+                      out.contact_ratio);
     /* A contact cannot lie behind a base-circle tangent point (interference). */
     if (!(n12 - tip_g > 0.0) || !(n12 - tip_p > 0.0))
-        return fail(err, errlen, "tip circle reaches past the other gear's tangent point (interference)");
+        return sd_err(err, errlen, "tip circle reaches past the other gear's tangent point (interference)");
 
     out.pos_A = n12 - tip_g;
     out.pos_Mo = tip_p;

@@ -7,6 +7,8 @@
 
 #include "tooth.h"
 
+#include "../util/phase.h"
+
 #include <gsl/gsl_integration.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,12 +23,6 @@ enum { GL_POINTS = 64 };
 /* Slices across the face width where a linear crack varies: its depth is
  * linear, the slice compliance smooth in it, so 16 points are plenty. */
 enum { WIDTH_POINTS = 16 };
-
-static int by_value_pe(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Sainsot et al. (2004) polynomial coefficients (A, B, C, D, E, F) of L*, M*,
  * P*, Q*: X = A/theta^2 + B h^2 + C h/theta + D/theta + E h + F. */
@@ -256,7 +252,7 @@ static void faulty_tooth(const sd_geometry *g, const sd_tooth_fault *f, const sd
     int n = 2;
     if (pit) wb[n++] = f->pit_width;
     if (linear && wc < L) wb[n++] = wc;
-    qsort(wb, (size_t)n, sizeof *wb, by_value_pe);
+    qsort(wb, (size_t)n, sizeof *wb, sd_cmp_double);
     gsl_integration_glfixed_table *tw = linear ? gsl_integration_glfixed_table_alloc(WIDTH_POINTS) : NULL;
     for (int j = 0; j + 1 < n; ++j) {
         double u = wb[j], v = wb[j + 1], mid = 0.5 * (u + v);
@@ -327,27 +323,23 @@ int sd_stiffness_pair_faulty(const sd_geometry *g, const sd_pe_options *opt, con
         r.alpha1[i] = a1;
         sd_tooth_beam b;
         beam_of(g, opt, i, a1, &b);
+        /* A healthy tooth is one slice of width E L (times 1): the same
+         * arithmetic as E L / compliance, bit for bit. */
+        slice_sum acc = {0, 0, 0, 0, 0, 0, 0};
+        double scale = 1.0;
         if (fault && fault->gear == i) {
-            slice_sum acc = {0, 0, 0, 0, 0, 0, 0};
             faulty_tooth(g, fault, &b, in_pit, t, &acc);
-            r.k_tooth[i] = E * acc.k;
-            r.k_bending[i] = E * acc.kb;
-            r.k_shear[i] = E * acc.ks;
-            r.k_axial[i] = E * acc.ka;
-            r.k_root_bending[i] = E * acc.rb_;
-            r.k_root_shear[i] = E * acc.rs_;
-            r.k_root_axial[i] = E * acc.ra_;
+            scale = E;
         } else {
-            double inv[3], seg[3];
-            sd_tooth_energy(&b, NULL, t, inv, seg);
-            r.k_tooth[i] = EL / (inv[0] + inv[1] + inv[2]);
-            r.k_bending[i] = over(EL, inv[0]);
-            r.k_shear[i] = over(EL, inv[1]);
-            r.k_axial[i] = over(EL, inv[2]);
-            r.k_root_bending[i] = over(EL, seg[0]);
-            r.k_root_shear[i] = over(EL, seg[1]);
-            r.k_root_axial[i] = over(EL, seg[2]);
+            add_slice(&acc, &b, NULL, t, EL);
         }
+        r.k_tooth[i] = scale * acc.k;
+        r.k_bending[i] = scale * acc.kb;
+        r.k_shear[i] = scale * acc.ks;
+        r.k_axial[i] = scale * acc.ka;
+        r.k_root_bending[i] = scale * acc.rb_;
+        r.k_root_shear[i] = scale * acc.rs_;
+        r.k_root_axial[i] = scale * acc.ra_;
         compliance += 1.0 / r.k_tooth[i];
         r.fillet_h[i] = 0.0;
         r.fillet_theta[i] = 0.0;
@@ -388,8 +380,7 @@ int sd_stiffness_pair(const sd_geometry *g, const sd_pe_options *opt, double eta
 
 double sd_stiffness_mesh_direct(const sd_geometry *g, const sd_pe_options *opt, double s)
 {
-    double ph = s - floor(s);
-    if (ph >= 1.0) ph = 0.0;
+    double ph = sd_phase(s);
     double eta = g->eta_A[SD_FLANK_DRIVE] + ph;
     sd_pair_stiffness p;
     if (sd_stiffness_pair(g, opt, eta, &p)) return NAN;

@@ -6,6 +6,8 @@
 
 #include "spurdyn/cycle_table.h"
 
+#include "../util/phase.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,8 +45,7 @@ static double cycle_fn(double u, void *params)
 {
     cycle_fn_ctx *c = params;
     const sd_revolution_spec *sp = c->spec;
-    double ph = u - floor(u);
-    if (ph >= 1.0) ph = 0.0;
+    double ph = sd_phase(u);
     double eta = sp->eta_A + ph;
     double k = pair_value(sp, c->kind & KIND_NEW_FAULTY, eta);
     if (!(k > 0.0) || !isfinite(k)) c->bad = 1;

@@ -4,10 +4,10 @@
 #include "spurdyn/ste.h"
 
 #include "../util/csv_rows.h"
+#include "../util/err.h"
 
 #include <gsl/gsl_multifit.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -20,15 +20,6 @@ struct sd_ste_fit {
     double residual;
     double lo, hi;
 };
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 double sd_ste_fit_eval(const sd_ste_fit *f, double s, double *d1, double *d2)
 {
@@ -54,12 +45,12 @@ sd_ste_fit *sd_ste_fit_samples(const double *s, const double *e, size_t n, size_
                                size_t errlen)
 {
     if (harmonics < 1 || harmonics > SD_STE_MAX_FIT_HARMONICS) {
-        set_err(err, errlen, "%zu STE harmonics (allowed: 1 to %d)", harmonics, SD_STE_MAX_FIT_HARMONICS);
+        sd_err(err, errlen, "%zu STE harmonics (allowed: 1 to %d)", harmonics, SD_STE_MAX_FIT_HARMONICS);
         return NULL;
     }
     size_t p = 2 * harmonics + 1;
     if (n < p) {
-        set_err(err, errlen, "%zu STE harmonics need at least %zu distinct phases, found %zu (allowed: harmonics <= %zu)",
+        sd_err(err, errlen, "%zu STE harmonics need at least %zu distinct phases, found %zu (allowed: harmonics <= %zu)",
                 harmonics, p, n, n >= 3 ? (n - 1) / 2 : 0);
         return NULL;
     }
@@ -84,7 +75,7 @@ sd_ste_fit *sd_ste_fit_samples(const double *s, const double *e, size_t n, size_
          * as a rank deficiency instead of a silently huge coefficient. */
         ok = gsl_multifit_linear_tsvd(X, y, 1e-12, c, cov, &chisq, &rank, w) == 0;
         if (ok && rank < p) {
-            set_err(err, errlen, "the table's phases cannot resolve %zu STE harmonics (rank %zu of %zu; allowed: fewer harmonics)",
+            sd_err(err, errlen, "the table's phases cannot resolve %zu STE harmonics (rank %zu of %zu; allowed: fewer harmonics)",
                     harmonics, rank, p);
             ok = 0;
         } else if (ok) {
@@ -109,10 +100,10 @@ sd_ste_fit *sd_ste_fit_samples(const double *s, const double *e, size_t n, size_
                 f->hi = fmax(f->hi, v);
             }
         } else {
-            set_err(err, errlen, "STE Fourier fit failed");
+            sd_err(err, errlen, "STE Fourier fit failed");
         }
     } else {
-        set_err(err, errlen, "out of memory");
+        sd_err(err, errlen, "out of memory");
     }
     gsl_multifit_linear_free(w);
     gsl_vector_free(c);
@@ -126,63 +117,48 @@ sd_ste_fit *sd_ste_fit_samples(const double *s, const double *e, size_t n, size_
     return f;
 }
 
+/* The value checks of the table's rows, in file order; e is converted to m. */
+static int table_check(sd_csv_rows *r, char *err, size_t errlen)
+{
+    if (sd_csv_rows_enough(r, "e", err, errlen)) return 1;
+    size_t n = r->n;
+    double emax = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        double s = r->a[i], e = r->b[i];
+        if (sd_csv_rows_phase(r, i, err, errlen)) return 1;
+        if (!isfinite(e))
+            return sd_err(err, errlen, "%s:%zu: STE e = %g must be finite (allowed: a number in um)", r->path,
+                          r->line[i], e);
+        if (i && !(s > r->a[i - 1]))
+            return sd_err(err, errlen, "%s:%zu: phase s = %g not above the previous row's %g (allowed: strictly increasing s; an STE has no jumps)",
+                          r->path, r->line[i], s, r->a[i - 1]);
+        emax = fmax(emax, fabs(e));
+        r->b[i] = e * 1e-6; /* um -> m */
+    }
+    if (sd_csv_rows_ends(r, err, errlen)) return 1;
+    if (fabs(r->b[0] - r->b[n - 1]) > 1e-9 * emax * 1e-6)
+        return sd_err(err, errlen, "%s:%zu: e(1) = %.10g um differs from e(0) = %.10g um (line %zu); the cycle must close",
+                      r->path, r->line[n - 1], r->b[n - 1] * 1e6, r->b[0] * 1e6, r->line[0]);
+    return 0;
+}
+
 sd_ste_fit *sd_ste_fit_read(const char *path, size_t harmonics, char *err, size_t errlen)
 {
     if (!path || !path[0]) {
-        set_err(err, errlen, "STE table: no file given");
+        sd_err(err, errlen, "STE table: no file given");
         return NULL;
     }
     sd_csv_rows r;
     if (sd_csv_rows_read(path, "s, e", &r, err, errlen)) return NULL;
     sd_ste_fit *f = NULL;
-    size_t n = r.n;
-    if (n < 2) {
-        if (r.lines)
-            set_err(err, errlen, "%s:%zu: need at least two data rows, found %zu (allowed: rows 's,e' with s from 0 to 1)",
-                    path, r.lines, n);
-        else
-            set_err(err, errlen, "%s: empty file: need at least two data rows (allowed: rows 's,e' with s from 0 to 1)", path);
-        goto done;
-    }
-    double emax = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        double s = r.a[i], e = r.b[i];
-        if (!isfinite(s) || s < 0.0 || s > 1.0) {
-            set_err(err, errlen, "%s:%zu: phase s = %g outside [0, 1]", path, r.line[i], s);
-            goto done;
+    if (!table_check(&r, err, errlen)) {
+        f = sd_ste_fit_samples(r.a, r.b, r.n - 1, harmonics, err, errlen);
+        if (!f) {
+            char why[200];
+            snprintf(why, sizeof why, "%s", err ? err : "");
+            sd_err(err, errlen, "%s:%zu: %s", path, r.line[r.n - 1], why);
         }
-        if (!isfinite(e)) {
-            set_err(err, errlen, "%s:%zu: STE e = %g must be finite (allowed: a number in um)", path, r.line[i], e);
-            goto done;
-        }
-        if (i && !(s > r.a[i - 1])) {
-            set_err(err, errlen, "%s:%zu: phase s = %g not above the previous row's %g (allowed: strictly increasing s; an STE has no jumps)",
-                    path, r.line[i], s, r.a[i - 1]);
-            goto done;
-        }
-        emax = fmax(emax, fabs(e));
-        r.b[i] = e * 1e-6; /* um -> m */
     }
-    if (r.a[0] != 0.0) {
-        set_err(err, errlen, "%s:%zu: first phase is %g, must be 0", path, r.line[0], r.a[0]);
-        goto done;
-    }
-    if (r.a[n - 1] != 1.0) {
-        set_err(err, errlen, "%s:%zu: last phase is %g, must be 1", path, r.line[n - 1], r.a[n - 1]);
-        goto done;
-    }
-    if (fabs(r.b[0] - r.b[n - 1]) > 1e-9 * emax * 1e-6) {
-        set_err(err, errlen, "%s:%zu: e(1) = %.10g um differs from e(0) = %.10g um (line %zu); the cycle must close",
-                path, r.line[n - 1], r.b[n - 1] * 1e6, r.b[0] * 1e6, r.line[0]);
-        goto done;
-    }
-    f = sd_ste_fit_samples(r.a, r.b, n - 1, harmonics, err, errlen);
-    if (!f) {
-        char why[200];
-        snprintf(why, sizeof why, "%s", err ? err : "");
-        set_err(err, errlen, "%s:%zu: %s", path, r.line[n - 1], why);
-    }
-done:
     sd_csv_rows_free(&r);
     return f;
 }

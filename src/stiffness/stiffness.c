@@ -8,12 +8,10 @@
 #include "spurdyn/cycle_table.h"
 
 #include "../util/csv_rows.h"
+#include "../util/err.h"
+#include "../util/phase.h"
 
-#include <ctype.h>
-#include <errno.h>
 #include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -41,21 +39,6 @@ struct sd_stiffness {
     double *breaks;
 };
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
-static double reduce(double s)
-{
-    double r = s - floor(s);
-    return r >= 1.0 ? 0.0 : r;
-}
-
 typedef struct {
     const sd_geometry *g;
     const sd_pe_options *opt;
@@ -67,23 +50,27 @@ static double pe_fn(double s, void *params)
     return sd_stiffness_mesh_direct(p->g, p->opt, s);
 }
 
+/* Probes both zone ends: an invalid option fails here with a clear message
+ * instead of as a non-finite sample inside the table fit or the mean. */
+static int pe_undefined(const sd_stiffness_spec *spec, const sd_geometry *g, char *err, size_t errlen)
+{
+    if (isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.0)) &&
+        isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.999)))
+        return 0;
+    return sd_err(err, errlen, "potential-energy stiffness undefined (bore radius must be below the root radius)");
+}
+
 static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
                     size_t errlen)
 {
     pe_params par = {g, &spec->pe};
-    /* Probe both zone ends first: an invalid option fails here with a clear
-     * message instead of as a non-finite sample inside the table fit. */
-    if (!isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.0)) ||
-        !isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.999))) {
-        set_err(err, errlen, "potential-energy stiffness undefined (bore radius must be below the root radius)");
-        return 1;
-    }
+    if (pe_undefined(spec, g, err, errlen)) return 1;
     double breaks[2] = {0.0, g->contact_ratio - 1.0};
     double tol = spec->tol > 0.0 ? spec->tol : 1e-12;
     char cerr[160] = "";
     k->pe = sd_cycle_table_alloc(pe_fn, &par, breaks, 2, tol, cerr, sizeof cerr);
     if (!k->pe) {
-        set_err(err, errlen, "stiffness tabulation failed: %s", cerr[0] ? cerr : "out of memory");
+        sd_err(err, errlen, "stiffness tabulation failed: %s", cerr[0] ? cerr : "out of memory");
         return 1;
     }
     double ref = sd_cycle_table_mean(k->pe);
@@ -113,14 +100,10 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
 static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
                         size_t errlen)
 {
-    if (!isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.0)) ||
-        !isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.999))) {
-        set_err(err, errlen, "potential-energy stiffness undefined (bore radius must be below the root radius)");
-        return 1;
-    }
+    if (pe_undefined(spec, g, err, errlen)) return 1;
     gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(PE_MEAN_NODES);
     if (!t) {
-        set_err(err, errlen, "out of memory");
+        sd_err(err, errlen, "out of memory");
         return 1;
     }
     double zones[3] = {0.0, g->contact_ratio - 1.0, 1.0}, mean = 0.0;
@@ -132,7 +115,7 @@ static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd
         }
     gsl_integration_glfixed_table_free(t);
     if (!(isfinite(mean) && mean > 0.0)) {
-        set_err(err, errlen, "potential-energy stiffness: mean %g is not positive", mean);
+        sd_err(err, errlen, "potential-energy stiffness: mean %g is not positive", mean);
         return 1;
     }
     k->inv_pe_mean = 1.0 / mean;
@@ -140,75 +123,55 @@ static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd
     return 0;
 }
 
-static int set_breaks(sd_stiffness *k, const double *b, size_t n)
+/* The jumps of the PE and rectangular models: where the second pair
+ * enters (s = 0) and leaves (s = eps - 1). */
+static int set_breaks(sd_stiffness *k, double eps1)
 {
-    k->breaks = n ? malloc(n * sizeof *b) : NULL;
-    if (n && !k->breaks) return 1;
-    if (n) memcpy(k->breaks, b, n * sizeof *b);
-    k->nbreaks = n;
+    if (!(k->breaks = malloc(2 * sizeof *k->breaks))) return 1;
+    k->breaks[0] = 0.0;
+    k->breaks[1] = eps1;
+    k->nbreaks = 2;
     return 0;
 }
 
 /* ---- CSV table ---------------------------------------------------------- */
 
+/* The value checks of the table's rows, in file order. */
+static int table_check(const sd_csv_rows *r, char *err, size_t errlen)
+{
+    const double *ts = r->a, *tk = r->b;
+    size_t n = r->n;
+    for (size_t i = 0; i < n; ++i) {
+        double s = ts[i], v = tk[i];
+        if (sd_csv_rows_phase(r, i, err, errlen)) return 1;
+        if (!isfinite(v) || v <= 0.0)
+            return sd_err(err, errlen, "%s:%zu: stiffness k = %g must be positive and finite", r->path, r->line[i], v);
+        if (i && s < ts[i - 1])
+            return sd_err(err, errlen, "%s:%zu: phase s = %g below the previous row's %g (rows must be sorted)",
+                          r->path, r->line[i], s, ts[i - 1]);
+        if (i >= 2 && s == ts[i - 1] && s == ts[i - 2])
+            return sd_err(err, errlen, "%s:%zu: third row at s = %g (a jump takes exactly two rows)", r->path,
+                          r->line[i], s);
+    }
+    if (sd_csv_rows_enough(r, "k", err, errlen) || sd_csv_rows_ends(r, err, errlen)) return 1;
+    if (ts[n - 2] == 1.0)
+        return sd_err(err, errlen, "%s:%zu: jump at s = 1; write it at s = 0 (the cycle is periodic)", r->path,
+                      r->line[n - 1]);
+    if (fabs(tk[0] - tk[n - 1]) > 1e-9 * fmax(fabs(tk[0]), fabs(tk[n - 1])))
+        return sd_err(err, errlen, "%s:%zu: k(1) = %.10g differs from k(0) = %.10g (line %zu); the cycle must close",
+                      r->path, r->line[n - 1], tk[n - 1], tk[0], r->line[0]);
+    return 0;
+}
+
 static int build_table(sd_stiffness *k, const char *path, char *err, size_t errlen)
 {
-    if (!path) {
-        set_err(err, errlen, "stiffness table: no file given");
-        return 1;
-    }
+    if (!path) return sd_err(err, errlen, "stiffness table: no file given");
     sd_csv_rows r;
     if (sd_csv_rows_read(path, "s, k", &r, err, errlen)) return 1;
     size_t n = r.n;
     double *ts = r.a, *tk = r.b;
     int rc = 1;
-    for (size_t i = 0; i < n; ++i) {
-        double s = ts[i], v = tk[i];
-        if (!isfinite(s) || s < 0.0 || s > 1.0) {
-            set_err(err, errlen, "%s:%zu: phase s = %g outside [0, 1]", path, r.line[i], s);
-            goto done;
-        }
-        if (!isfinite(v) || v <= 0.0) {
-            set_err(err, errlen, "%s:%zu: stiffness k = %g must be positive and finite", path, r.line[i], v);
-            goto done;
-        }
-        if (i && s < ts[i - 1]) {
-            set_err(err, errlen, "%s:%zu: phase s = %g below the previous row's %g (rows must be sorted)", path,
-                    r.line[i], s, ts[i - 1]);
-            goto done;
-        }
-        if (i >= 2 && s == ts[i - 1] && s == ts[i - 2]) {
-            set_err(err, errlen, "%s:%zu: third row at s = %g (a jump takes exactly two rows)", path, r.line[i], s);
-            goto done;
-        }
-    }
-    if (n < 2) {
-        /* An empty file has no line to point at: name the file alone. */
-        if (r.lines)
-            set_err(err, errlen, "%s:%zu: need at least two data rows, found %zu (allowed: rows 's,k' with s from 0 to 1)",
-                    path, r.lines, n);
-        else
-            set_err(err, errlen, "%s: empty file: need at least two data rows (allowed: rows 's,k' with s from 0 to 1)",
-                    path);
-        goto done;
-    }
-    if (ts[0] != 0.0) {
-        set_err(err, errlen, "%s:%zu: first phase is %g, must be 0", path, r.line[0], ts[0]);
-        goto done;
-    }
-    if (ts[n - 1] != 1.0) {
-        set_err(err, errlen, "%s:%zu: last phase is %g, must be 1", path, r.line[n - 1], ts[n - 1]);
-        goto done;
-    }
-    if (ts[n - 2] == 1.0) {
-        set_err(err, errlen, "%s:%zu: jump at s = 1; write it at s = 0 (the cycle is periodic)", path, r.line[n - 1]);
-        goto done;
-    }
-    if (fabs(tk[0] - tk[n - 1]) > 1e-9 * fmax(fabs(tk[0]), fabs(tk[n - 1]))) {
-        set_err(err, errlen, "%s:%zu: k(1) = %.10g differs from k(0) = %.10g (line %zu); the cycle must close",
-                path, r.line[n - 1], tk[n - 1], tk[0], r.line[0]);
-        goto done;
-    }
+    if (table_check(&r, err, errlen)) goto done;
     /* Exact mean of the piecewise-linear curve; jumps have zero width. */
     double area = 0.0, lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i + 1 < n; ++i) area += 0.5 * (ts[i + 1] - ts[i]) * (tk[i] + tk[i + 1]);
@@ -220,7 +183,7 @@ static int build_table(sd_stiffness *k, const char *path, char *err, size_t errl
     }
     double *jumps = nb ? malloc(nb * sizeof *jumps) : NULL;
     if (nb && !jumps) {
-        set_err(err, errlen, "%s: out of memory", path);
+        sd_err(err, errlen, "%s: out of memory", path);
         goto done;
     }
     nb = 0;
@@ -266,18 +229,18 @@ sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometr
 {
     if (err && errlen) err[0] = '\0';
     if (!spec) {
-        set_err(err, errlen, "no stiffness spec");
+        sd_err(err, errlen, "no stiffness spec");
         return NULL;
     }
     sd_stiffness *k = calloc(1, sizeof *k);
     if (!k) {
-        set_err(err, errlen, "out of memory");
+        sd_err(err, errlen, "out of memory");
         return NULL;
     }
     k->model = spec->model;
     int needs_geometry = spec->model != SD_STIFFNESS_TABLE;
     if (needs_geometry && !g) {
-        set_err(err, errlen, "stiffness model needs the gear geometry");
+        sd_err(err, errlen, "stiffness model needs the gear geometry");
         goto fail;
     }
     switch (spec->model) {
@@ -287,14 +250,13 @@ sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometr
         sd_cycle_table_range(k->pe, &lo, &hi);
         k->min = lo * k->inv_pe_mean;
         k->max = hi * k->inv_pe_mean;
-        double b[2] = {0.0, g->contact_ratio - 1.0};
-        if (set_breaks(k, b, 2)) goto oom;
+        if (set_breaks(k, g->contact_ratio - 1.0)) goto oom;
         break;
     }
     case SD_STIFFNESS_RECTANGULAR: {
         double r = spec->ratio;
         if (!(isfinite(r) && r >= 1.0)) {
-            set_err(err, errlen, "rectangular stiffness: ratio k_double/k_single = %g must be >= 1", r);
+            sd_err(err, errlen, "rectangular stiffness: ratio k_double/k_single = %g must be >= 1", r);
             goto fail;
         }
         if (pe_mean_only(k, spec, g, err, errlen)) goto fail;
@@ -304,20 +266,19 @@ sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometr
         k->k_double = r * k->k_single;
         k->min = k->k_single;
         k->max = k->k_double;
-        double b[2] = {0.0, k->eps1};
-        if (set_breaks(k, b, 2)) goto oom;
+        if (set_breaks(k, k->eps1)) goto oom;
         break;
     }
     case SD_STIFFNESS_FOURIER: {
         if (spec->nharmonics < 1 || spec->nharmonics > SD_STIFFNESS_MAX_HARMONICS) {
-            set_err(err, errlen, "Fourier stiffness: %zu harmonics, need 1..%d", spec->nharmonics,
+            sd_err(err, errlen, "Fourier stiffness: %zu harmonics, need 1..%d", spec->nharmonics,
                     SD_STIFFNESS_MAX_HARMONICS);
             goto fail;
         }
         double sum = 0.0;
         for (size_t j = 0; j < spec->nharmonics; ++j) {
             if (!isfinite(spec->amplitude[j]) || !isfinite(spec->phase[j])) {
-                set_err(err, errlen, "Fourier stiffness: harmonic %zu is not finite", j + 1);
+                sd_err(err, errlen, "Fourier stiffness: harmonic %zu is not finite", j + 1);
                 goto fail;
             }
             sum += fabs(spec->amplitude[j]);
@@ -326,7 +287,7 @@ sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometr
             k->sph[j] = sin(spec->phase[j]);
         }
         if (!(sum < 1.0)) {
-            set_err(err, errlen, "Fourier stiffness: sum |k_j| = %g must be < 1 so that k stays positive (allowed: sum of |amplitudes| < 1)", sum);
+            sd_err(err, errlen, "Fourier stiffness: sum |k_j| = %g must be < 1 so that k stays positive (allowed: sum of |amplitudes| < 1)", sum);
             goto fail;
         }
         k->nh = spec->nharmonics;
@@ -346,12 +307,12 @@ sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometr
         if (build_table(k, spec->table_path, err, errlen)) goto fail;
         break;
     default:
-        set_err(err, errlen, "unknown stiffness model %d", (int)spec->model);
+        sd_err(err, errlen, "unknown stiffness model %d", (int)spec->model);
         goto fail;
     }
     return k;
 oom:
-    set_err(err, errlen, "out of memory");
+    sd_err(err, errlen, "out of memory");
 fail:
     sd_stiffness_free(k);
     return NULL;
@@ -395,14 +356,14 @@ double sd_stiffness_eval_deriv(const sd_stiffness *k, double s, double *dkds)
         d *= k->inv_pe_mean;
         break;
     case SD_STIFFNESS_RECTANGULAR:
-        v = reduce(s) < k->eps1 ? k->k_double : k->k_single;
+        v = sd_phase(s) < k->eps1 ? k->k_double : k->k_single;
         d = 0.0;
         break;
     case SD_STIFFNESS_FOURIER:
         fourier_eval(k, s, &v, &d);
         break;
     default: {
-        double r = reduce(s);
+        double r = sd_phase(s);
         size_t i = table_find(k, r);
         double w = k->ts[i + 1] - k->ts[i];
         d = (k->tk[i + 1] - k->tk[i]) / w;
@@ -420,7 +381,7 @@ double sd_stiffness_eval(const sd_stiffness *k, double s)
     case SD_STIFFNESS_PE:
         return sd_cycle_table_eval(k->pe, s) * k->inv_pe_mean;
     case SD_STIFFNESS_RECTANGULAR:
-        return reduce(s) < k->eps1 ? k->k_double : k->k_single;
+        return sd_phase(s) < k->eps1 ? k->k_double : k->k_single;
     default:
         return sd_stiffness_eval_deriv(k, s, NULL);
     }

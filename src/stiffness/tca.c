@@ -9,9 +9,10 @@
 #include "spurdyn/cycle_table.h"
 #include "spurdyn/ste.h"
 
+#include "../util/err.h"
+#include "../util/phase.h"
+
 #include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
 #include <stdlib.h>
 
 /* The two switching points, up to four relief starts (two gears, two
@@ -37,21 +38,6 @@ struct sd_tca_cycle {
     double breaks[MAX_TCA_BREAKS];
 };
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
-static double reduce(double s)
-{
-    double r = s - floor(s);
-    return r >= 1.0 ? 0.0 : r;
-}
-
 static int relieves(const sd_tip_relief *r, int gear)
 {
     return r && r->amount > 0.0 && (r->gear == SD_RELIEF_BOTH || (int)r->gear == gear);
@@ -61,23 +47,15 @@ int sd_tip_relief_check(const sd_geometry *g, const sd_tip_relief *r, char *err,
 {
     if (!r) return 0;
     double path = g->pos_Mo - g->pos_A;
-    if (!(isfinite(r->amount) && r->amount >= 0.0)) {
-        set_err(err, errlen, "tip relief %g m must be finite and >= 0", r->amount);
-        return SD_ERR_INPUT;
-    }
-    if (r->shape != SD_RELIEF_LINEAR && r->shape != SD_RELIEF_PARABOLIC) {
-        set_err(err, errlen, "unknown relief shape %d (allowed: linear, parabolic)", (int)r->shape);
-        return SD_ERR_INPUT;
-    }
-    if (r->gear != SD_RELIEF_PINION && r->gear != SD_RELIEF_GEAR && r->gear != SD_RELIEF_BOTH) {
-        set_err(err, errlen, "unknown relieved gear %d (allowed: pinion, gear, both)", (int)r->gear);
-        return SD_ERR_INPUT;
-    }
-    if (r->amount > 0.0 && !(isfinite(r->length) && r->length > 0.0 && r->length <= path)) {
-        set_err(err, errlen, "relief length %.6g mm outside (0, %.6g mm] (allowed: 0 < length <= the path of contact AMo)",
-                r->length * 1e3, path * 1e3);
-        return SD_ERR_INPUT;
-    }
+    if (!(isfinite(r->amount) && r->amount >= 0.0))
+        return sd_err(err, errlen, "tip relief %g m must be finite and >= 0", r->amount);
+    if (r->shape != SD_RELIEF_LINEAR && r->shape != SD_RELIEF_PARABOLIC)
+        return sd_err(err, errlen, "unknown relief shape %d (allowed: linear, parabolic)", (int)r->shape);
+    if (r->gear != SD_RELIEF_PINION && r->gear != SD_RELIEF_GEAR && r->gear != SD_RELIEF_BOTH)
+        return sd_err(err, errlen, "unknown relieved gear %d (allowed: pinion, gear, both)", (int)r->gear);
+    if (r->amount > 0.0 && !(isfinite(r->length) && r->length > 0.0 && r->length <= path))
+        return sd_err(err, errlen, "relief length %.6g mm outside (0, %.6g mm] (allowed: 0 < length <= the path of contact AMo)",
+                      r->length * 1e3, path * 1e3);
     return 0;
 }
 
@@ -133,7 +111,7 @@ int sd_tca_at(const sd_geometry *g, const sd_pe_options *pe, const sd_tip_relief
 {
     if (!g || !out || !(W > 0.0) || !isfinite(s)) return SD_ERR_INPUT;
     sd_tca_point p = {0};
-    p.s = reduce(s);
+    p.s = sd_phase(s);
     p.npairs = p.s < g->contact_ratio - 1.0 ? 2 : 1;
     for (size_t j = 0; j < p.npairs; ++j) {
         sd_pair_stiffness ps;
@@ -191,12 +169,6 @@ static void add_break(sd_tca_cycle *c, double s)
     c->breaks[c->nbreaks++] = s;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Load-change roots of slot j over the double zone [0, z): adds them as
  * breaks and returns the loaded measure of the slot there. */
 static double slot_loaded_measure(sd_tca_cycle *c, tca_ctx *ctx, size_t j, double z, int *ok)
@@ -238,7 +210,7 @@ static double slot_loaded_measure(sd_tca_cycle *c, tca_ctx *ctx, size_t j, doubl
 /* Unloaded STE: with no load the pair of smallest gap touches first. */
 static double unloaded(const sd_geometry *g, const sd_tip_relief *r, double s)
 {
-    double ph = reduce(s), eta = g->eta_A[SD_FLANK_DRIVE] + ph;
+    double ph = sd_phase(s), eta = g->eta_A[SD_FLANK_DRIVE] + ph;
     double e = sd_tip_relief_gap(g, r, eta);
     if (ph < g->contact_ratio - 1.0) e = fmin(e, sd_tip_relief_gap(g, r, eta + 1.0));
     return e;
@@ -252,7 +224,7 @@ static int fit_kinematic(sd_tca_cycle *c, size_t harmonics, char *err, size_t er
 {
     double *buf = malloc(2 * KIN_SAMPLES * sizeof *buf);
     if (!buf) {
-        set_err(err, errlen, "out of memory");
+        sd_err(err, errlen, "out of memory");
         return 1;
     }
     double *s = buf, *e = buf + KIN_SAMPLES;
@@ -266,7 +238,7 @@ static int fit_kinematic(sd_tca_cycle *c, size_t harmonics, char *err, size_t er
     for (int i = 0; i < 4 * KIN_SAMPLES; ++i) {
         double x = (i + 0.25) / (4.0 * KIN_SAMPLES);
         if (!(sd_cycle_table_eval(c->ste, x) - sd_ste_fit_eval(c->kin, x, NULL, NULL) > 0.0)) {
-            set_err(err, errlen, "the %zu-harmonic fit of the unloaded STE reaches the loaded STE at s = %.4f "
+            sd_err(err, errlen, "the %zu-harmonic fit of the unloaded STE reaches the loaded STE at s = %.4f "
                     "(allowed: more harmonics)", harmonics, x);
             return 1;
         }
@@ -279,13 +251,13 @@ sd_tca_cycle *sd_tca_cycle_alloc(const sd_geometry *g, const sd_pe_options *pe, 
 {
     if (err && errlen) err[0] = '\0';
     if (!g || !(W > 0.0) || !isfinite(W)) {
-        set_err(err, errlen, "tooth-contact analysis needs a positive load (W = %g N)", W);
+        sd_err(err, errlen, "tooth-contact analysis needs a positive load (W = %g N)", W);
         return NULL;
     }
     if (sd_tip_relief_check(g, r, err, errlen)) return NULL;
     sd_tca_cycle *c = calloc(1, sizeof *c);
     if (!c) {
-        set_err(err, errlen, "out of memory");
+        sd_err(err, errlen, "out of memory");
         return NULL;
     }
     c->W = W;
@@ -309,21 +281,19 @@ sd_tca_cycle *sd_tca_cycle_alloc(const sd_geometry *g, const sd_pe_options *pe, 
     double loaded = 1.0 - z; /* the single pair always carries the whole load */
     for (size_t j = 0; j < 2 && ok; ++j) loaded += slot_loaded_measure(c, &ctx, j, z, &ok);
     if (!ok) {
-        set_err(err, errlen, "tooth-contact analysis failed (pair stiffness undefined on the path of contact)");
-        sd_tca_cycle_free(c);
-        return NULL;
+        sd_err(err, errlen, "tooth-contact analysis failed (pair stiffness undefined on the path of contact)");
+        goto fail;
     }
     c->eps_loaded = loaded;
     add_break(c, z);
     if (c->nbreaks == MAX_TCA_BREAKS) --c->nbreaks; /* room for s = 0, which every table needs */
     c->breaks[c->nbreaks++] = 0.0;
-    qsort(c->breaks, c->nbreaks, sizeof(double), cmp_double);
+    qsort(c->breaks, c->nbreaks, sizeof(double), sd_cmp_double);
     char cerr[160] = "";
     c->ste = sd_cycle_table_alloc(delta_fn, &ctx, c->breaks, c->nbreaks, tol > 0.0 ? tol : 1e-12, cerr, sizeof cerr);
     if (!c->ste || ctx.failed) {
-        set_err(err, errlen, "loaded STE tabulation failed: %s", cerr[0] ? cerr : "pair stiffness undefined");
-        sd_tca_cycle_free(c);
-        return NULL;
+        sd_err(err, errlen, "loaded STE tabulation failed: %s", cerr[0] ? cerr : "pair stiffness undefined");
+        goto fail;
     }
     /* Extremes from both one-sided limits of every segment plus its
      * interior, so that the jumps of an unrelieved mesh count. */
@@ -340,11 +310,10 @@ sd_tca_cycle *sd_tca_cycle_alloc(const sd_geometry *g, const sd_pe_options *pe, 
             c->dmax = fmax(c->dmax, v);
         }
     }
-    if (harmonics && fit_kinematic(c, harmonics, err, errlen)) {
-        sd_tca_cycle_free(c);
-        return NULL;
-    }
-    return c;
+    if (!harmonics || !fit_kinematic(c, harmonics, err, errlen)) return c;
+fail:
+    sd_tca_cycle_free(c);
+    return NULL;
 }
 
 void sd_tca_cycle_free(sd_tca_cycle *c)

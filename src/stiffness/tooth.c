@@ -17,7 +17,10 @@
  * stays analytic and the 64-point rule exact to rounding. */
 #include "tooth.h"
 
+#include "../util/phase.h"
+
 #include <math.h>
+#include <stdlib.h>
 
 enum { MAX_PIECES = 12 };
 
@@ -63,12 +66,6 @@ static void add_point(double *p, int *n, double x, double lo, double hi)
     if (isfinite(x) && x > lo && x < hi && *n < MAX_PIECES - 1) p[(*n)++] = x;
 }
 
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Involute part over [-a1, alpha_hi], split at the cut's switching points. */
 static void involute(const sd_tooth_beam *b, const sd_tooth_cut *c, const gsl_integration_glfixed_table *t,
                      double out[3])
@@ -89,7 +86,7 @@ static void involute(const sd_tooth_beam *b, const sd_tooth_cut *c, const gsl_in
             add_point(pts, &n, a2 - sqrt(2.0 * c->pit_hi / rb), lo, hi);
         }
         add_point(pts, &n, 0.0, lo, hi);
-        qsort(pts + 1, (size_t)(n - 1), sizeof *pts, by_value);
+        qsort(pts + 1, (size_t)(n - 1), sizeof *pts, sd_cmp_double);
     }
     pts[n++] = hi;
     const double c1 = cos(a1), s1 = sin(a1), sh = 2.4 * (1.0 + b->nu) * c1 * c1, ax = s1 * s1;

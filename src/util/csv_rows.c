@@ -2,22 +2,14 @@
  * tables (see csv_rows.h for the rules). */
 #include "csv_rows.h"
 
+#include "err.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* Parses "a, b" with optional spaces; returns 0 on success. */
 static int parse_row(const char *line, double *a, double *b)
@@ -93,9 +85,10 @@ void sd_csv_rows_free(sd_csv_rows *rows)
 int sd_csv_rows_read(const char *path, const char *cols, sd_csv_rows *rows, char *err, size_t errlen)
 {
     memset(rows, 0, sizeof *rows);
+    rows->path = path;
     FILE *f = fopen(path, "r");
     if (!f) {
-        set_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        sd_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return 1;
     }
     char line[1024];
@@ -104,11 +97,11 @@ int sd_csv_rows_read(const char *path, const char *cols, sd_csv_rows *rows, char
     while ((status = read_text_line(f, line, sizeof line)) > 0) {
         ++lineno;
         if (status == LINE_TOO_LONG) {
-            set_err(err, errlen, "%s:%zu: line too long (allowed: %zu bytes)", path, lineno, sizeof line - 2);
+            sd_err(err, errlen, "%s:%zu: line too long (allowed: %zu bytes)", path, lineno, sizeof line - 2);
             goto done;
         }
         if (status == LINE_NOT_TEXT) {
-            set_err(err, errlen, "%s:%zu: not a text file (allowed: a CSV of numbers)", path, lineno);
+            sd_err(err, errlen, "%s:%zu: not a text file (allowed: a CSV of numbers)", path, lineno);
             goto done;
         }
         size_t len = strlen(line);
@@ -122,11 +115,11 @@ int sd_csv_rows_read(const char *path, const char *cols, sd_csv_rows *rows, char
                 header_seen = 1; /* a header is only allowed before the first row */
                 continue;
             }
-            set_err(err, errlen, "%s:%zu: expected two numbers '%s', got \"%.40s\"", path, lineno, cols, p);
+            sd_err(err, errlen, "%s:%zu: expected two numbers '%s', got \"%.40s\"", path, lineno, cols, p);
             goto done;
         }
         if (grow(rows, &cap)) {
-            set_err(err, errlen, "%s: out of memory", path);
+            sd_err(err, errlen, "%s: out of memory", path);
             goto done;
         }
         rows->a[rows->n] = a;
@@ -135,7 +128,7 @@ int sd_csv_rows_read(const char *path, const char *cols, sd_csv_rows *rows, char
         rows->n++;
     }
     if (ferror(f)) {
-        set_err(err, errlen, "%s: read error", path);
+        sd_err(err, errlen, "%s: read error", path);
         goto done;
     }
     rows->lines = lineno;
@@ -144,4 +137,30 @@ done:
     fclose(f);
     if (rc) sd_csv_rows_free(rows);
     return rc;
+}
+
+int sd_csv_rows_enough(const sd_csv_rows *r, const char *v, char *err, size_t errlen)
+{
+    if (r->n >= 2) return 0;
+    /* An empty file has no line to point at: name the file alone. */
+    if (r->lines)
+        return sd_err(err, errlen, "%s:%zu: need at least two data rows, found %zu (allowed: rows 's,%s' with s from 0 to 1)",
+                      r->path, r->lines, r->n, v);
+    return sd_err(err, errlen, "%s: empty file: need at least two data rows (allowed: rows 's,%s' with s from 0 to 1)",
+                  r->path, v);
+}
+
+int sd_csv_rows_phase(const sd_csv_rows *r, size_t i, char *err, size_t errlen)
+{
+    double s = r->a[i];
+    if (isfinite(s) && s >= 0.0 && s <= 1.0) return 0;
+    return sd_err(err, errlen, "%s:%zu: phase s = %g outside [0, 1]", r->path, r->line[i], s);
+}
+
+int sd_csv_rows_ends(const sd_csv_rows *r, char *err, size_t errlen)
+{
+    if (r->a[0] != 0.0) return sd_err(err, errlen, "%s:%zu: first phase is %g, must be 0", r->path, r->line[0], r->a[0]);
+    if (r->a[r->n - 1] != 1.0)
+        return sd_err(err, errlen, "%s:%zu: last phase is %g, must be 1", r->path, r->line[r->n - 1], r->a[r->n - 1]);
+    return 0;
 }

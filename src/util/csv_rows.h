@@ -10,6 +10,7 @@
 #include <stddef.h>
 
 typedef struct {
+    const char *path;    /* the file read, for messages */
     size_t n;
     double *a, *b;       /* the two columns */
     size_t *line;        /* line number of each row, for messages */
@@ -21,5 +22,12 @@ typedef struct {
  * empty. */
 int sd_csv_rows_read(const char *path, const char *cols, sd_csv_rows *rows, char *err, size_t errlen);
 void sd_csv_rows_free(sd_csv_rows *rows);
+
+/* The checks every table over one mesh cycle shares, each 0 or nonzero
+ * with "FILE:LINE: ..." in err: at least two rows (v names the value in
+ * 's,v'), row i's phase in [0, 1], the first phase 0 and the last 1. */
+int sd_csv_rows_enough(const sd_csv_rows *r, const char *v, char *err, size_t errlen);
+int sd_csv_rows_phase(const sd_csv_rows *r, size_t i, char *err, size_t errlen);
+int sd_csv_rows_ends(const sd_csv_rows *r, char *err, size_t errlen);
 
 #endif

@@ -1,0 +1,28 @@
+/* err.h — the one writer of a message into a caller's err buffer for the
+ * lower layers (util, geometry, stiffness, friction): formatted, cut to
+ * errlen, nothing written when the buffer is NULL or empty. */
+#ifndef SPURDYN_UTIL_ERR_H
+#define SPURDYN_UTIL_ERR_H
+
+#include "spurdyn/status.h"
+
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+/* Returns SD_ERR_INPUT, so that a check can end in `return sd_err(...)`. */
+static inline int sd_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    if (err && errlen) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, errlen, fmt, ap);
+        va_end(ap);
+    }
+    return SD_ERR_INPUT;
+}
+
+#endif
