@@ -105,9 +105,9 @@ int sd_friction_ehl_eval(const sd_friction *f, const sd_geometry *g, int flank, 
     double up = wp * rho_p, ug = wg * rho_g;
 
     sd_ehl_state st = {0};
+    int ok = rho_p > 0.0 && rho_g > 0.0;
+    if (ok) st.radius = rho_p * rho_g / (rho_p + rho_g);
     if (f->spec.model != SD_FRICTION_EHL) {
-        int pos = rho_p > 0.0 && rho_g > 0.0;
-        st.radius = pos ? rho_p * rho_g / (rho_p + rho_g) : 0.0;
         st.mu = f->spec.model == SD_FRICTION_CONSTANT ? f->spec.mu : 0.0;
         if (out) *out = st;
         return 0;
@@ -115,9 +115,7 @@ int sd_friction_ehl_eval(const sd_friction *f, const sd_geometry *g, int flank, 
     st.nu0 = c->viscosity * 1e3;
     st.s_um = c->roughness * 1e6;
     st.ve = 0.5 * (up + ug);
-    int ok = rho_p > 0.0 && rho_g > 0.0;
     if (ok) {
-        st.radius = rho_p * rho_g / (rho_p + rho_g);
         /* u_p - u_g = (w_p + w_g) p_b (eta - eta_P) on the drive flank (and
          * the negative on the back flank) — the same algebra as
          * sd_sliding_sign, so SR is exactly 0 at eta_P instead of a

@@ -3,6 +3,8 @@
  * sliding direction (Eqs 8-9) and which pairs are in contact at a phase. */
 #include "spurdyn/friction.h"
 
+#include "../util/phase.h"
+
 #include <math.h>
 
 static int bad_flank(int flank) { return flank != SD_FLANK_DRIVE && flank != SD_FLANK_BACK; }
@@ -43,8 +45,7 @@ int sd_mesh_pairs(const sd_geometry *g, int flank, double s, double eta[2])
         if (eta) eta[0] = eta[1] = NAN;
         return 0;
     }
-    double r = s - floor(s);
-    if (r >= 1.0) r = 0.0;
+    double r = sd_phase(s);
     double ea = g->eta_A[flank];
     int two = r < g->eta_D[flank] - ea - 1.0;
     if (eta) {
@@ -57,7 +58,5 @@ int sd_mesh_pairs(const sd_geometry *g, int flank, double s, double eta[2])
 double sd_mesh_pitch_phase(const sd_geometry *g, int flank)
 {
     if (bad_flank(flank)) return NAN;
-    double d = g->eta_P[flank] - g->eta_A[flank];
-    double r = d - floor(d);
-    return r >= 1.0 ? 0.0 : r;
+    return sd_phase(g->eta_P[flank] - g->eta_A[flank]);
 }

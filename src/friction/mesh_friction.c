@@ -5,8 +5,10 @@
 #include "spurdyn/friction.h"
 #include "spurdyn/cycle_table.h"
 
+#include "../util/err.h"
+#include "../util/phase.h"
+
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,12 +29,6 @@ struct sd_mesh_friction {
 
 static int flank_ok(int flank) { return flank == SD_FLANK_DRIVE || flank == SD_FLANK_BACK; }
 
-static double reduce(double s)
-{
-    double r = s - floor(s);
-    return r >= 1.0 ? 0.0 : r;
-}
-
 int sd_mesh_friction_pairs(const sd_mesh_friction *mf, int flank, double s, sd_pair_friction out[2])
 {
     const sd_geometry *g = &mf->geo;
@@ -41,7 +37,7 @@ int sd_mesh_friction_pairs(const sd_mesh_friction *mf, int flank, double s, sd_p
         out[0].eta = out[1].eta = NAN;
         return 0;
     }
-    double r = reduce(s);
+    double r = sd_phase(s);
     double dz = g->eta_D[flank] - g->eta_A[flank] - 1.0;
     double sp = g->eta_P[flank] - g->eta_A[flank]; /* pair 1 crosses the pitch point at r = sp */
     int n = r < dz ? 2 : 1;
@@ -95,16 +91,10 @@ static double table_fn(double s, void *params)
     return h;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Sorted distinct values of v[0..n), dropping ones closer than 1e-13. */
 static size_t sort_unique(double *v, size_t n)
 {
-    qsort(v, n, sizeof *v, cmp_double);
+    qsort(v, n, sizeof *v, sd_cmp_double);
     size_t m = 0;
     for (size_t i = 0; i < n; ++i)
         if (m == 0 || v[i] - v[m - 1] > 1e-13) v[m++] = v[i];
@@ -113,17 +103,11 @@ static size_t sort_unique(double *v, size_t n)
     return m;
 }
 
-static int set_err(char *err, size_t errlen, const char *msg)
-{
-    if (err && errlen) snprintf(err, errlen, "%s", msg);
-    return -1;
-}
-
 static int build_flank(sd_mesh_friction *mf, int flank, char *err, size_t errlen)
 {
     const sd_geometry *g = &mf->geo;
     double eps = g->eta_D[flank] - g->eta_A[flank];
-    if (!(eps > 1.0 && eps < 2.0)) return set_err(err, errlen, "mesh friction: contact ratio not in (1, 2)");
+    if (!(eps > 1.0 && eps < 2.0)) return sd_err(err, errlen, "mesh friction: contact ratio not in (1, 2)");
     double sp = sd_mesh_pitch_phase(g, flank);
     double phys[3] = {0.0, eps - 1.0, sp};
     mf->nbreaks[flank] = sort_unique(phys, 3);
@@ -138,14 +122,14 @@ static int build_flank(sd_mesh_friction *mf, int flank, char *err, size_t errlen
         for (size_t i = 0; i < mf->nbreaks[flank]; ++i) {
             double b = phys[i];
             if (b == sp) continue;
-            double dl = reduce(sp - b), dr = reduce(b - sp);
+            double dl = sd_phase(sp - b), dr = sd_phase(b - sp);
             if (dl < left) left = dl;
             if (dr < right) right = dr;
         }
         for (int k = 1; k <= PITCH_GRADING; ++k) {
             double w = ldexp(1.0, -k);
-            tb[nb++] = reduce(sp - left * w);
-            tb[nb++] = reduce(sp + right * w);
+            tb[nb++] = sd_phase(sp - left * w);
+            tb[nb++] = sd_phase(sp + right * w);
         }
         nb = sort_unique(tb, nb);
     }
@@ -158,29 +142,22 @@ static int build_flank(sd_mesh_friction *mf, int flank, char *err, size_t errlen
     /* The fit samples only interior points; check a dense grid too. */
     for (int i = 0; i < 4096 && !ctx.bad && !ctx.unit; ++i) table_fn((i + 0.5) / 4096.0, &ctx);
     for (size_t i = 0; i < nb && !ctx.bad; ++i) table_fn(tb[i], &ctx);
-    if (ctx.bad) {
-        return set_err(err, errlen,
-                       flank == SD_FLANK_DRIVE
-                           ? "mesh friction: drive-flank friction factor not finite or not positive"
-                           : "mesh friction: back-flank friction factor not finite or not positive");
-    }
-    if (!mf->tab[flank]) {
-        if (err && errlen) snprintf(err, errlen, "mesh friction: table: %s", terr);
-        return -1;
-    }
-    return 0;
+    if (ctx.bad)
+        return sd_err(err, errlen, "mesh friction: %s-flank friction factor not finite or not positive",
+                      flank == SD_FLANK_DRIVE ? "drive" : "back");
+    return mf->tab[flank] ? 0 : sd_err(err, errlen, "mesh friction: table: %s", terr);
 }
 
 sd_mesh_friction *sd_mesh_friction_alloc(const sd_geometry *g, const sd_friction_spec *spec,
                                          char *err, size_t errlen)
 {
     if (!g || !spec) {
-        set_err(err, errlen, "mesh friction: NULL geometry or spec");
+        sd_err(err, errlen, "mesh friction: NULL geometry or spec");
         return NULL;
     }
     sd_mesh_friction *mf = calloc(1, sizeof *mf);
     if (!mf) {
-        set_err(err, errlen, "mesh friction: out of memory");
+        sd_err(err, errlen, "mesh friction: out of memory");
         return NULL;
     }
     mf->geo = *g;

@@ -8,6 +8,8 @@
  */
 #include "spurdyn/cycle_table.h"
 
+#include "phase.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,12 +32,6 @@ struct sd_cycle_table {
     double *storage;
 };
 
-static double reduce(double s)
-{
-    double r = s - floor(s);
-    return r >= 1.0 ? 0.0 : r;
-}
-
 static double clenshaw(const double *c, size_t n, double t)
 {
     double b1 = 0.0, b2 = 0.0, t2 = 2.0 * t;
@@ -54,7 +50,7 @@ static void chebyshev_fit(sd_cycle_fn f, void *params, double lo, double hi, siz
     double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
     for (size_t j = 0; j < n; ++j) {
         double t = cos(M_PI * (j + 0.5) / (double)n);
-        fx[j] = f(reduce(mid + half * t), params);
+        fx[j] = f(sd_phase(mid + half * t), params);
     }
     for (size_t k = 0; k < n; ++k) {
         double sum = 0.0;
@@ -73,9 +69,8 @@ static void chebyshev_derivative(const double *c, size_t n, double *dc)
         return;
     }
     dc[n - 1] = 0.0;
-    if (n >= 2) dc[n - 2] = 2.0 * (double)(n - 1) * c[n - 1];
-    for (size_t k = n - 2; k-- > 0;)
-        dc[k] = (k + 2 < n ? dc[k + 2] : 0.0) + 2.0 * (double)(k + 1) * c[k + 1];
+    dc[n - 2] = 2.0 * (double)(n - 1) * c[n - 1];
+    for (size_t k = n - 2; k-- > 0;) dc[k] = dc[k + 2] + 2.0 * (double)(k + 1) * c[k + 1];
     dc[0] *= 0.5;
 }
 
@@ -95,47 +90,37 @@ sd_cycle_table *sd_cycle_table_alloc(sd_cycle_fn f, void *params, const double *
         }
     }
     sd_cycle_table *t = calloc(1, sizeof *t);
-    segment *seg = calloc(nseg, sizeof *seg);
+    if (!t) return NULL;
+    segment *seg = t->seg = calloc(nseg, sizeof *seg);
     double *fx = malloc(MAX_DEGREE * sizeof *fx);
-    double *work = malloc(2 * MAX_DEGREE * sizeof *work);
-    if (!t || !seg || !fx || !work) goto fail;
-    t->seg = seg;
+    double *c = malloc(MAX_DEGREE * sizeof *c);
+    int ok = seg && fx && c;
     t->nseg = nseg;
-
-    size_t total = 0;
-    for (size_t i = 0; i < nseg; ++i) {
+    for (size_t i = 0; ok && i < nseg; ++i) {
         seg[i].lo = nbreaks ? breaks[i] : 0.0;
         seg[i].hi = nbreaks ? (i + 1 < nbreaks ? breaks[i + 1] : breaks[0] + 1.0) : 1.0;
     }
-    t->first_break = seg[0].lo;
+    t->first_break = ok ? seg[0].lo : 0.0;
 
     /* Scale of the tolerance: the largest |f| at a coarse sampling. */
     double scale = 0.0;
-    for (int j = 0; j < 257; ++j) {
+    for (int j = 0; ok && j < 257; ++j) {
         double s = (j + 0.37) / 257.0;
         double v = fabs(f(s, params));
         if (!isfinite(v)) {
             set_err(err, errlen, "function is not finite", s, s);
-            goto fail;
+            ok = 0;
         }
         if (v > scale) scale = v;
     }
     if (scale == 0.0) scale = 1.0;
     double abstol = tol * scale;
 
-    /* Fit each segment, keeping coefficients in work, then copy out. */
-    size_t *deg = calloc(nseg, sizeof *deg);
-    double **coef = calloc(nseg, sizeof *coef);
-    if (!deg || !coef) {
-        free(deg);
-        free(coef);
-        goto fail;
-    }
-    int ok = 1;
+    /* Fit each segment, appending the coefficients of f and of df/dt to
+     * storage; the segments point into it once it has stopped moving. */
+    size_t total = 0;
     for (size_t i = 0; i < nseg && ok; ++i) {
-        size_t n = MIN_DEGREE;
-        for (;;) {
-            double *c = work;
+        for (size_t n = MIN_DEGREE;; n *= 2) {
             chebyshev_fit(f, params, seg[i].lo, seg[i].hi, n, c, fx);
             double tail = fabs(c[n - 1]) + fabs(c[n - 2]) + fabs(c[n - 3]);
             double check = 0.0;
@@ -143,7 +128,7 @@ sd_cycle_table *sd_cycle_table_alloc(sd_cycle_fn f, void *params, const double *
                 double mid = 0.5 * (seg[i].lo + seg[i].hi), half = 0.5 * (seg[i].hi - seg[i].lo);
                 for (int j = 0; j < 7; ++j) {
                     double tt = -0.97 + 1.94 * (j + 0.29) / 7.0;
-                    double e = fabs(clenshaw(c, n, tt) - f(reduce(mid + half * tt), params));
+                    double e = fabs(clenshaw(c, n, tt) - f(sd_phase(mid + half * tt), params));
                     if (e > check) check = e;
                 }
             }
@@ -151,14 +136,15 @@ sd_cycle_table *sd_cycle_table_alloc(sd_cycle_fn f, void *params, const double *
                 /* Trim trailing coefficients that are negligible. */
                 size_t m = n;
                 while (m > 1 && fabs(c[m - 1]) <= 0.01 * abstol) --m;
-                coef[i] = malloc(m * sizeof(double));
-                if (!coef[i]) {
-                    ok = 0;
-                    break;
+                double *grown = realloc(t->storage, (total + 2 * m) * sizeof *grown);
+                ok = grown != NULL;
+                if (ok) {
+                    t->storage = grown;
+                    memcpy(grown + total, c, m * sizeof *c);
+                    chebyshev_derivative(grown + total, m, grown + total + m);
+                    seg[i].n = m;
+                    total += 2 * m;
                 }
-                memcpy(coef[i], c, m * sizeof(double));
-                deg[i] = m;
-                total += 2 * m;
                 break;
             }
             if (n * 2 > MAX_DEGREE) {
@@ -167,43 +153,18 @@ sd_cycle_table *sd_cycle_table_alloc(sd_cycle_fn f, void *params, const double *
                 ok = 0;
                 break;
             }
-            n *= 2;
         }
     }
-    if (ok) {
-        t->storage = malloc(total * sizeof(double));
-        if (!t->storage) ok = 0;
+    double *p = t->storage;
+    for (size_t i = 0; ok && i < nseg; ++i) {
+        seg[i].c = p;
+        seg[i].dc = p + seg[i].n;
+        p += 2 * seg[i].n;
     }
-    if (ok) {
-        double *p = t->storage;
-        for (size_t i = 0; i < nseg; ++i) {
-            seg[i].n = deg[i];
-            seg[i].c = p;
-            memcpy(p, coef[i], deg[i] * sizeof(double));
-            p += deg[i];
-            seg[i].dc = p;
-            chebyshev_derivative(seg[i].c, deg[i], seg[i].dc);
-            p += deg[i];
-        }
-    }
-    for (size_t i = 0; i < nseg; ++i) free(coef[i]);
-    free(coef);
-    free(deg);
     free(fx);
-    free(work);
-    if (!ok) {
-        free(t->storage);
-        free(seg);
-        free(t);
-        return NULL;
-    }
-    return t;
-
-fail:
-    free(fx);
-    free(work);
-    free(seg);
-    free(t);
+    free(c);
+    if (ok) return t;
+    sd_cycle_table_free(t);
     return NULL;
 }
 
@@ -218,7 +179,7 @@ void sd_cycle_table_free(sd_cycle_table *t)
 /* Segment index and the phase shifted into that segment's [lo, hi). */
 static size_t locate(const sd_cycle_table *t, double s, double *shifted)
 {
-    double r = reduce(s);
+    double r = sd_phase(s);
     if (r < t->first_break) r += 1.0;
     size_t i = 0;
     while (i + 1 < t->nseg && r >= t->seg[i + 1].lo) ++i;
