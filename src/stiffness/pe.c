@@ -133,83 +133,63 @@ static int fault_active(const sd_tooth_fault *f)
     return f && (f->crack_depth > 0.0 || pit_active(f));
 }
 
+/* The message into why, and the field it concerns as the result. */
+#define BAD(field, ...) return snprintf(why, whylen, __VA_ARGS__), field
+
 const char *sd_tooth_fault_check(const sd_geometry *g, const sd_pe_options *opt, const sd_tooth_fault *f, char *why,
                                  size_t whylen)
 {
     static const sd_pe_options defaults;
     if (!f) return NULL;
     if (!opt) opt = &defaults;
-    if (f->gear != SD_PINION && f->gear != SD_GEAR) {
-        snprintf(why, whylen, "gear index %d (allowed: 0 pinion, 1 gear)", f->gear);
-        return "gear";
-    }
+    if (f->gear != SD_PINION && f->gear != SD_GEAR)
+        BAD("gear", "gear index %d (allowed: 0 pinion, 1 gear)", f->gear);
     const int i = f->gear;
     const double L = g->face_width;
-    if (!(f->crack_depth >= 0.0) || !isfinite(f->crack_depth)) {
-        snprintf(why, whylen, "crack depth %g m (allowed: >= 0)", f->crack_depth);
-        return "crack_depth";
-    }
+    if (!(f->crack_depth >= 0.0) || !isfinite(f->crack_depth))
+        BAD("crack_depth", "crack depth %g m (allowed: >= 0)", f->crack_depth);
     sd_tooth_beam b;
     beam_of(g, opt, i, 0.0, &b);
     if (f->crack_depth > 0.0) {
-        if (!(f->crack_angle > 0.0 && f->crack_angle <= 0.5 * SD_PI)) {
-            snprintf(why, whylen, "crack angle %g rad (allowed: (0, pi/2])", f->crack_angle);
-            return "crack_angle";
-        }
+        if (!(f->crack_angle > 0.0 && f->crack_angle <= 0.5 * SD_PI))
+            BAD("crack_angle", "crack angle %g rad (allowed: (0, pi/2])", f->crack_angle);
         double h0 = clamp_half(&b), qmax = h0 / sin(f->crack_angle);
-        if (!(f->crack_depth < qmax)) {
-            snprintf(why, whylen,
-                     "crack depth %.6g mm reaches the tooth centre line (allowed: < %.6g mm at this crack angle)",
-                     f->crack_depth * 1e3, qmax * 1e3);
-            return "crack_depth";
-        }
-        if (f->crack_profile != SD_CRACK_UNIFORM && f->crack_profile != SD_CRACK_LINEAR) {
-            snprintf(why, whylen, "crack profile %d (allowed: uniform, linear)", (int)f->crack_profile);
-            return "crack_width";
-        }
-        if (f->crack_profile == SD_CRACK_LINEAR && !(f->crack_width <= L) ) {
-            snprintf(why, whylen, "crack width %.6g mm (allowed: <= face width %.6g mm; 0: the face width)",
-                     f->crack_width * 1e3, L * 1e3);
-            return "crack_width";
-        }
+        if (!(f->crack_depth < qmax))
+            BAD("crack_depth",
+                "crack depth %.6g mm reaches the tooth centre line (allowed: < %.6g mm at this crack angle)",
+                f->crack_depth * 1e3, qmax * 1e3);
+        if (f->crack_profile != SD_CRACK_UNIFORM && f->crack_profile != SD_CRACK_LINEAR)
+            BAD("crack_width", "crack profile %d (allowed: uniform, linear)", (int)f->crack_profile);
+        if (f->crack_profile == SD_CRACK_LINEAR && !(f->crack_width <= L))
+            BAD("crack_width", "crack width %.6g mm (allowed: <= face width %.6g mm; 0: the face width)",
+                f->crack_width * 1e3, L * 1e3);
     }
     const char *names[3] = {"pit_length", "pit_width", "pit_depth"};
     const double vals[3] = {f->pit_length, f->pit_width, f->pit_depth};
     for (int k = 0; k < 3; ++k)
-        if (!(vals[k] >= 0.0) || !isfinite(vals[k])) {
-            snprintf(why, whylen, "%g m (allowed: >= 0)", vals[k]);
-            return names[k];
-        }
+        if (!(vals[k] >= 0.0) || !isfinite(vals[k])) BAD(names[k], "%g m (allowed: >= 0)", vals[k]);
     if (!pit_active(f)) return NULL;
-    if (!(f->pit_width < L)) {
-        snprintf(why, whylen, "pit width %.6g mm (allowed: < face width %.6g mm)", f->pit_width * 1e3, L * 1e3);
-        return "pit_width";
-    }
+    if (!(f->pit_width < L))
+        BAD("pit_width", "pit width %.6g mm (allowed: < face width %.6g mm)", f->pit_width * 1e3, L * 1e3);
     double rb = g->r_base[i], ra = g->r_tip[i], lo, hi;
     double alo = b.alpha_hi; /* start of the involute flank */
     double s0 = 0.5 * rb * (b.a2 - alo) * (b.a2 - alo), s1 = (ra * ra - rb * rb) / (2.0 * rb);
-    if (!(isfinite(f->pit_radius))) {
-        snprintf(why, whylen, "pit radius %g m (allowed: finite)", f->pit_radius);
-        return "pit_radius";
-    }
+    if (!(isfinite(f->pit_radius))) BAD("pit_radius", "pit radius %g m (allowed: finite)", f->pit_radius);
     pit_span(g, f, &lo, &hi);
-    if (!(lo >= s0 && hi <= s1)) {
-        snprintf(why, whylen,
-                 "pit of length %.6g mm at radius %.6g mm leaves the flank (allowed: inside the involute from "
-                 "radius %.6g to %.6g mm)",
-                 f->pit_length * 1e3, (f->pit_radius > 0.0 ? f->pit_radius : g->r_work[i]) * 1e3,
-                 hypot(rb, rb * (b.a2 - alo)) * 1e3, ra * 1e3);
-        return f->pit_radius > 0.0 ? "pit_radius" : "pit_length";
-    }
+    if (!(lo >= s0 && hi <= s1))
+        BAD(f->pit_radius > 0.0 ? "pit_radius" : "pit_length",
+            "pit of length %.6g mm at radius %.6g mm leaves the flank (allowed: inside the involute from "
+            "radius %.6g to %.6g mm)",
+            f->pit_length * 1e3, (f->pit_radius > 0.0 ? f->pit_radius : g->r_work[i]) * 1e3,
+            hypot(rb, rb * (b.a2 - alo)) * 1e3, ra * 1e3);
     double hmin = rb * fmin(sd_tooth_half_thickness(b.a2, b.a2 - sqrt(2.0 * lo / rb)),
                             sd_tooth_half_thickness(b.a2, b.a2 - sqrt(2.0 * hi / rb)));
-    if (!(f->pit_depth < hmin)) {
-        snprintf(why, whylen, "pit depth %.6g mm (allowed: < %.6g mm, the half thickness under the pit)",
-                 f->pit_depth * 1e3, hmin * 1e3);
-        return "pit_depth";
-    }
+    if (!(f->pit_depth < hmin))
+        BAD("pit_depth", "pit depth %.6g mm (allowed: < %.6g mm, the half thickness under the pit)",
+            f->pit_depth * 1e3, hmin * 1e3);
     return NULL;
 }
+#undef BAD
 
 typedef struct {
     double k, kb, ks, ka, rb_, rs_, ra_; /* sums of width / compliance */

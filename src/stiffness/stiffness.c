@@ -50,6 +50,17 @@ static double pe_fn(double s, void *params)
     return sd_stiffness_mesh_direct(p->g, p->opt, s);
 }
 
+/* The jumps of the PE and rectangular models: where the second pair
+ * enters (s = 0) and leaves (s = eps - 1). */
+static int set_breaks(sd_stiffness *k, double eps1, char *err, size_t errlen)
+{
+    if (!(k->breaks = malloc(2 * sizeof *k->breaks))) return sd_err(err, errlen, "out of memory");
+    k->breaks[0] = 0.0;
+    k->breaks[1] = eps1;
+    k->nbreaks = 2;
+    return 0;
+}
+
 /* Probes both zone ends: an invalid option fails here with a clear message
  * instead of as a non-finite sample inside the table fit or the mean. */
 static int pe_undefined(const sd_stiffness_spec *spec, const sd_geometry *g, char *err, size_t errlen)
@@ -69,15 +80,12 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
     double tol = spec->tol > 0.0 ? spec->tol : 1e-12;
     char cerr[160] = "";
     k->pe = sd_cycle_table_alloc(pe_fn, &par, breaks, 2, tol, cerr, sizeof cerr);
-    if (!k->pe) {
-        sd_err(err, errlen, "stiffness tabulation failed: %s", cerr[0] ? cerr : "out of memory");
-        return 1;
-    }
-    double ref = sd_cycle_table_mean(k->pe);
-    if (spec->model == SD_STIFFNESS_PE && spec->norm == SD_STIFFNESS_NORM_MAXIMUM) {
-        double lo;
+    if (!k->pe)
+        return sd_err(err, errlen, "stiffness tabulation failed: %s", cerr[0] ? cerr : "out of memory");
+    double ref = sd_cycle_table_mean(k->pe), lo, hi;
+    if (spec->norm == SD_STIFFNESS_NORM_MAXIMUM) {
         sd_cycle_table_range(k->pe, &lo, &ref);
-    } else if (spec->model == SD_STIFFNESS_PE && spec->norm == SD_STIFFNESS_NORM_SINGLE_PAIR) {
+    } else if (spec->norm == SD_STIFFNESS_NORM_SINGLE_PAIR) {
         /* Midpoint rule over [eps - 1, 1]: the single-pair curve is smooth,
          * 4096 nodes put the mean far below the table tolerance's effect. */
         double a = breaks[1], w = (1.0 - a) / 4096.0, sum = 0.0;
@@ -86,7 +94,10 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
     }
     k->inv_pe_mean = 1.0 / ref;
     k->k_mean = ref;
-    return 0;
+    sd_cycle_table_range(k->pe, &lo, &hi);
+    k->min = lo * k->inv_pe_mean;
+    k->max = hi * k->inv_pe_mean;
+    return set_breaks(k, breaks[1], err, errlen);
 }
 
 /* The PE mesh stiffness's mean over the cycle by Gauss-Legendre on each
@@ -102,10 +113,7 @@ static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd
 {
     if (pe_undefined(spec, g, err, errlen)) return 1;
     gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(PE_MEAN_NODES);
-    if (!t) {
-        sd_err(err, errlen, "out of memory");
-        return 1;
-    }
+    if (!t) return sd_err(err, errlen, "out of memory");
     double zones[3] = {0.0, g->contact_ratio - 1.0, 1.0}, mean = 0.0;
     for (int z = 0; z < 2; ++z)
         for (size_t i = 0; i < PE_MEAN_NODES; ++i) {
@@ -114,23 +122,10 @@ static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd
             mean += w * sd_stiffness_mesh_direct(g, &spec->pe, s);
         }
     gsl_integration_glfixed_table_free(t);
-    if (!(isfinite(mean) && mean > 0.0)) {
-        sd_err(err, errlen, "potential-energy stiffness: mean %g is not positive", mean);
-        return 1;
-    }
+    if (!(isfinite(mean) && mean > 0.0))
+        return sd_err(err, errlen, "potential-energy stiffness: mean %g is not positive", mean);
     k->inv_pe_mean = 1.0 / mean;
     k->k_mean = mean;
-    return 0;
-}
-
-/* The jumps of the PE and rectangular models: where the second pair
- * enters (s = 0) and leaves (s = eps - 1). */
-static int set_breaks(sd_stiffness *k, double eps1)
-{
-    if (!(k->breaks = malloc(2 * sizeof *k->breaks))) return 1;
-    k->breaks[0] = 0.0;
-    k->breaks[1] = eps1;
-    k->nbreaks = 2;
     return 0;
 }
 
@@ -225,6 +220,52 @@ static void fourier_eval(const sd_stiffness *k, double s, double *v, double *dv)
     if (dv) *dv = der;
 }
 
+static int build_rectangular(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
+                             size_t errlen)
+{
+    double r = spec->ratio;
+    if (!(isfinite(r) && r >= 1.0))
+        return sd_err(err, errlen, "rectangular stiffness: ratio k_double/k_single = %g must be >= 1", r);
+    if (pe_mean_only(k, spec, g, err, errlen)) return 1;
+    k->eps1 = g->contact_ratio - 1.0;
+    /* mean = (eps-1) r k_s + (2-eps) k_s = 1 */
+    k->k_single = 1.0 / (k->eps1 * r + 2.0 - g->contact_ratio);
+    k->k_double = r * k->k_single;
+    k->min = k->k_single;
+    k->max = k->k_double;
+    return set_breaks(k, k->eps1, err, errlen);
+}
+
+static int build_fourier(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
+                         size_t errlen)
+{
+    if (spec->nharmonics < 1 || spec->nharmonics > SD_STIFFNESS_MAX_HARMONICS)
+        return sd_err(err, errlen, "Fourier stiffness: %zu harmonics, need 1..%d", spec->nharmonics,
+                      SD_STIFFNESS_MAX_HARMONICS);
+    double sum = 0.0;
+    for (size_t j = 0; j < spec->nharmonics; ++j) {
+        if (!isfinite(spec->amplitude[j]) || !isfinite(spec->phase[j]))
+            return sd_err(err, errlen, "Fourier stiffness: harmonic %zu is not finite", j + 1);
+        sum += fabs(spec->amplitude[j]);
+        k->amp[j] = spec->amplitude[j];
+        k->cph[j] = cos(spec->phase[j]);
+        k->sph[j] = sin(spec->phase[j]);
+    }
+    if (!(sum < 1.0))
+        return sd_err(err, errlen, "Fourier stiffness: sum |k_j| = %g must be < 1 so that k stays positive (allowed: sum of |amplitudes| < 1)", sum);
+    k->nh = spec->nharmonics;
+    if (pe_mean_only(k, spec, g, err, errlen)) return 1;
+    k->min = INFINITY;
+    k->max = -INFINITY;
+    for (int i = 0; i < 16384; ++i) {
+        double v;
+        fourier_eval(k, i / 16384.0, &v, NULL);
+        k->min = fmin(k->min, v);
+        k->max = fmax(k->max, v);
+    }
+    return 0;
+}
+
 sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometry *g, char *err, size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
@@ -238,82 +279,20 @@ sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometr
         return NULL;
     }
     k->model = spec->model;
-    int needs_geometry = spec->model != SD_STIFFNESS_TABLE;
-    if (needs_geometry && !g) {
-        sd_err(err, errlen, "stiffness model needs the gear geometry");
-        goto fail;
-    }
-    switch (spec->model) {
-    case SD_STIFFNESS_PE: {
-        if (build_pe(k, spec, g, err, errlen)) goto fail;
-        double lo, hi;
-        sd_cycle_table_range(k->pe, &lo, &hi);
-        k->min = lo * k->inv_pe_mean;
-        k->max = hi * k->inv_pe_mean;
-        if (set_breaks(k, g->contact_ratio - 1.0)) goto oom;
-        break;
-    }
-    case SD_STIFFNESS_RECTANGULAR: {
-        double r = spec->ratio;
-        if (!(isfinite(r) && r >= 1.0)) {
-            sd_err(err, errlen, "rectangular stiffness: ratio k_double/k_single = %g must be >= 1", r);
-            goto fail;
-        }
-        if (pe_mean_only(k, spec, g, err, errlen)) goto fail;
-        k->eps1 = g->contact_ratio - 1.0;
-        /* mean = (eps-1) r k_s + (2-eps) k_s = 1 */
-        k->k_single = 1.0 / (k->eps1 * r + 2.0 - g->contact_ratio);
-        k->k_double = r * k->k_single;
-        k->min = k->k_single;
-        k->max = k->k_double;
-        if (set_breaks(k, k->eps1)) goto oom;
-        break;
-    }
-    case SD_STIFFNESS_FOURIER: {
-        if (spec->nharmonics < 1 || spec->nharmonics > SD_STIFFNESS_MAX_HARMONICS) {
-            sd_err(err, errlen, "Fourier stiffness: %zu harmonics, need 1..%d", spec->nharmonics,
-                    SD_STIFFNESS_MAX_HARMONICS);
-            goto fail;
-        }
-        double sum = 0.0;
-        for (size_t j = 0; j < spec->nharmonics; ++j) {
-            if (!isfinite(spec->amplitude[j]) || !isfinite(spec->phase[j])) {
-                sd_err(err, errlen, "Fourier stiffness: harmonic %zu is not finite", j + 1);
-                goto fail;
-            }
-            sum += fabs(spec->amplitude[j]);
-            k->amp[j] = spec->amplitude[j];
-            k->cph[j] = cos(spec->phase[j]);
-            k->sph[j] = sin(spec->phase[j]);
-        }
-        if (!(sum < 1.0)) {
-            sd_err(err, errlen, "Fourier stiffness: sum |k_j| = %g must be < 1 so that k stays positive (allowed: sum of |amplitudes| < 1)", sum);
-            goto fail;
-        }
-        k->nh = spec->nharmonics;
-        if (pe_mean_only(k, spec, g, err, errlen)) goto fail;
-        double lo = INFINITY, hi = -INFINITY;
-        for (int i = 0; i < 16384; ++i) {
-            double v;
-            fourier_eval(k, i / 16384.0, &v, NULL);
-            lo = fmin(lo, v);
-            hi = fmax(hi, v);
-        }
-        k->min = lo;
-        k->max = hi;
-        break;
-    }
-    case SD_STIFFNESS_TABLE:
-        if (build_table(k, spec->table_path, err, errlen)) goto fail;
-        break;
-    default:
-        sd_err(err, errlen, "unknown stiffness model %d", (int)spec->model);
-        goto fail;
-    }
-    return k;
-oom:
-    sd_err(err, errlen, "out of memory");
-fail:
+    int rc;
+    if (spec->model != SD_STIFFNESS_TABLE && !g)
+        rc = sd_err(err, errlen, "stiffness model needs the gear geometry");
+    else if (spec->model == SD_STIFFNESS_PE)
+        rc = build_pe(k, spec, g, err, errlen);
+    else if (spec->model == SD_STIFFNESS_RECTANGULAR)
+        rc = build_rectangular(k, spec, g, err, errlen);
+    else if (spec->model == SD_STIFFNESS_FOURIER)
+        rc = build_fourier(k, spec, g, err, errlen);
+    else if (spec->model == SD_STIFFNESS_TABLE)
+        rc = build_table(k, spec->table_path, err, errlen);
+    else
+        rc = sd_err(err, errlen, "unknown stiffness model %d", (int)spec->model);
+    if (!rc) return k;
     sd_stiffness_free(k);
     return NULL;
 }

@@ -223,10 +223,7 @@ enum { KIN_SAMPLES = 2048 };
 static int fit_kinematic(sd_tca_cycle *c, size_t harmonics, char *err, size_t errlen)
 {
     double *buf = malloc(2 * KIN_SAMPLES * sizeof *buf);
-    if (!buf) {
-        sd_err(err, errlen, "out of memory");
-        return 1;
-    }
+    if (!buf) return sd_err(err, errlen, "out of memory");
     double *s = buf, *e = buf + KIN_SAMPLES;
     for (int i = 0; i < KIN_SAMPLES; ++i) {
         s[i] = (i + 0.5) / KIN_SAMPLES;
@@ -237,11 +234,9 @@ static int fit_kinematic(sd_tca_cycle *c, size_t harmonics, char *err, size_t er
     if (!c->kin) return 1;
     for (int i = 0; i < 4 * KIN_SAMPLES; ++i) {
         double x = (i + 0.25) / (4.0 * KIN_SAMPLES);
-        if (!(sd_cycle_table_eval(c->ste, x) - sd_ste_fit_eval(c->kin, x, NULL, NULL) > 0.0)) {
-            sd_err(err, errlen, "the %zu-harmonic fit of the unloaded STE reaches the loaded STE at s = %.4f "
-                    "(allowed: more harmonics)", harmonics, x);
-            return 1;
-        }
+        if (!(sd_cycle_table_eval(c->ste, x) - sd_ste_fit_eval(c->kin, x, NULL, NULL) > 0.0))
+            return sd_err(err, errlen, "the %zu-harmonic fit of the unloaded STE reaches the loaded STE at s = %.4f "
+                          "(allowed: more harmonics)", harmonics, x);
     }
     return 0;
 }

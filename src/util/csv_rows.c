@@ -82,28 +82,18 @@ void sd_csv_rows_free(sd_csv_rows *rows)
     memset(rows, 0, sizeof *rows);
 }
 
-int sd_csv_rows_read(const char *path, const char *cols, sd_csv_rows *rows, char *err, size_t errlen)
+/* The rows of the open file f; nonzero with the message in err. */
+static int read_rows(FILE *f, const char *path, const char *cols, sd_csv_rows *rows, char *err, size_t errlen)
 {
-    memset(rows, 0, sizeof *rows);
-    rows->path = path;
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        sd_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return 1;
-    }
     char line[1024];
     size_t lineno = 0, cap = 0;
-    int header_seen = 0, rc = 1, status;
+    int header_seen = 0, status;
     while ((status = read_text_line(f, line, sizeof line)) > 0) {
         ++lineno;
-        if (status == LINE_TOO_LONG) {
-            sd_err(err, errlen, "%s:%zu: line too long (allowed: %zu bytes)", path, lineno, sizeof line - 2);
-            goto done;
-        }
-        if (status == LINE_NOT_TEXT) {
-            sd_err(err, errlen, "%s:%zu: not a text file (allowed: a CSV of numbers)", path, lineno);
-            goto done;
-        }
+        if (status == LINE_TOO_LONG)
+            return sd_err(err, errlen, "%s:%zu: line too long (allowed: %zu bytes)", path, lineno, sizeof line - 2);
+        if (status == LINE_NOT_TEXT)
+            return sd_err(err, errlen, "%s:%zu: not a text file (allowed: a CSV of numbers)", path, lineno);
         size_t len = strlen(line);
         while (len && isspace((unsigned char)line[len - 1])) line[--len] = '\0';
         char *p = line;
@@ -115,25 +105,26 @@ int sd_csv_rows_read(const char *path, const char *cols, sd_csv_rows *rows, char
                 header_seen = 1; /* a header is only allowed before the first row */
                 continue;
             }
-            sd_err(err, errlen, "%s:%zu: expected two numbers '%s', got \"%.40s\"", path, lineno, cols, p);
-            goto done;
+            return sd_err(err, errlen, "%s:%zu: expected two numbers '%s', got \"%.40s\"", path, lineno, cols, p);
         }
-        if (grow(rows, &cap)) {
-            sd_err(err, errlen, "%s: out of memory", path);
-            goto done;
-        }
+        if (grow(rows, &cap)) return sd_err(err, errlen, "%s: out of memory", path);
         rows->a[rows->n] = a;
         rows->b[rows->n] = b;
         rows->line[rows->n] = lineno;
         rows->n++;
     }
-    if (ferror(f)) {
-        sd_err(err, errlen, "%s: read error", path);
-        goto done;
-    }
+    if (ferror(f)) return sd_err(err, errlen, "%s: read error", path);
     rows->lines = lineno;
-    rc = 0;
-done:
+    return 0;
+}
+
+int sd_csv_rows_read(const char *path, const char *cols, sd_csv_rows *rows, char *err, size_t errlen)
+{
+    memset(rows, 0, sizeof *rows);
+    rows->path = path;
+    FILE *f = fopen(path, "r");
+    if (!f) return sd_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+    int rc = read_rows(f, path, cols, rows, err, errlen);
     fclose(f);
     if (rc) sd_csv_rows_free(rows);
     return rc;
