@@ -56,6 +56,24 @@ int sd_continue_run_check(const sd_config *c, const sd_continue_run_options *o, 
     return SD_CONTINUE_RUN_OK;
 }
 
+/* Does (p, u) lie within frac of the chord between two consecutive points
+ * of one branch of r that bracket p, the later of the given period (with
+ * both, the earlier too)? */
+static int near_branch(const sd_continuation_result *r, double p, const double *u, int period, int both,
+                       double frac)
+{
+    for (size_t i = 1; i < r->npoints; ++i) {
+        const sd_orbit *q0 = &r->points[i - 1].orbit, *q1 = &r->points[i].orbit;
+        if (r->points[i - 1].branch != r->points[i].branch || q1->period != period || (both && q0->period != period))
+            continue;
+        if ((p - q0->p) * (p - q1->p) > 0 || q0->p == q1->p) continue;
+        double w = (p - q0->p) / (q1->p - q0->p);
+        double x = q0->u[0] + w * (q1->u[0] - q0->u[0]), v = q0->u[1] + w * (q1->u[1] - q0->u[1]);
+        if (hypot(x - u[0], v - u[1]) <= frac * (1.0 + fabs(u[0]))) return 1;
+    }
+    return 0;
+}
+
 /* A sweep's start that lies on a branch already followed: its orbit, shot
  * at its value with its least period (a period-10 attractor of the sweep
  * may be the period-1 orbit seen through a slow transient), within 2 % of
@@ -82,15 +100,7 @@ static int start_covered(const sd_family *fam, const sd_continuation_result *r, 
         }
     }
     u[0] = orb.u[0], u[1] = orb.u[1];
-    for (size_t i = 1; i < r->npoints; ++i) {
-        const sd_orbit *q0 = &r->points[i - 1].orbit, *q1 = &r->points[i].orbit;
-        if (r->points[i - 1].branch != r->points[i].branch || q1->period != *period) continue;
-        if ((*p - q0->p) * (*p - q1->p) > 0 || q0->p == q1->p) continue;
-        double w = (*p - q0->p) / (q1->p - q0->p);
-        double x = q0->u[0] + w * (q1->u[0] - q0->u[0]), v = q0->u[1] + w * (q1->u[1] - q0->u[1]);
-        if (hypot(x - u[0], v - u[1]) <= 0.02 * (1.0 + fabs(u[0]))) return 1;
-    }
-    return 0;
+    return near_branch(r, *p, u, *period, 0, 0.02);
 }
 
 typedef struct {
@@ -103,17 +113,7 @@ typedef struct {
  * bracket p): the rest would be followed twice. */
 static int on_earlier_branch(void *ctx, const sd_orbit *o)
 {
-    const sd_continuation_result *r = ctx;
-    for (size_t i = 1; i < r->npoints; ++i) {
-        const sd_orbit *q0 = &r->points[i - 1].orbit, *q1 = &r->points[i].orbit;
-        if (r->points[i - 1].branch != r->points[i].branch || q1->period != o->period || q0->period != o->period)
-            continue;
-        if ((o->p - q0->p) * (o->p - q1->p) > 0 || q0->p == q1->p) continue;
-        double w = (o->p - q0->p) / (q1->p - q0->p);
-        double x = q0->u[0] + w * (q1->u[0] - q0->u[0]), v = q0->u[1] + w * (q1->u[1] - q0->u[1]);
-        if (hypot(x - o->u[0], v - o->u[1]) <= 0.01 * (1.0 + fabs(o->u[0]))) return 1;
-    }
-    return 0;
+    return near_branch(ctx, o->p, o->u, o->period, 1, 0.01);
 }
 
 #define MAX_STARTS 256

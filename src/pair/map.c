@@ -74,32 +74,23 @@ int sd_map_check(const sd_config *c, const sd_map_options *o, char *err, size_t 
         sd_config_free(d);
         ARG_FAIL("%s", why);
     }
+    const sd_map_axis *axis[2] = {&o->x, &o->y};
     int rc = 0;
     for (int corner = 0; corner < 4 && !rc; ++corner) {
-        double xv = corner & 1 ? o->x.to : o->x.from, yv = corner & 2 ? o->y.to : o->y.from;
-        const char *opt = "--x";
-        const char *key = o->x.key;
-        double v = xv;
-        int bad = set_value(d, o->x.key, xv, why, sizeof why);
-        if (!bad) {
-            opt = "--y";
-            key = o->y.key;
-            v = yv;
-            bad = set_value(d, o->y.key, yv, why, sizeof why);
-        }
-        if (bad) {
-            /* "--set model.omega=0: out of range ..." -> "--x model.omega 0: model.omega=0: ..." */
-            char vb[40];
-            snprintf(err, errlen, "%s %s %s: %s", opt, key, sd_sweep_format(v, vb, sizeof vb),
-                     strncmp(why, "--set ", 6) ? why : why + 6);
-            rc = SD_MAP_ERR_ARG;
-            break;
-        }
-        sd_pair *p = sd_pair_from_config(d, why, sizeof why);
-        if (!p) {
+        double at[2] = {corner & 1 ? o->x.to : o->x.from, corner & 2 ? o->y.to : o->y.from};
+        for (int j = 0; j < 2 && !rc; ++j)
+            if (set_value(d, axis[j]->key, at[j], why, sizeof why)) {
+                /* "--set model.omega=0: out of range ..." -> "--x model.omega 0: model.omega=0: ..." */
+                char vb[40];
+                snprintf(err, errlen, "%s %s %s: %s", j ? "--y" : "--x", axis[j]->key,
+                         sd_sweep_format(at[j], vb, sizeof vb), strncmp(why, "--set ", 6) ? why : why + 6);
+                rc = SD_MAP_ERR_ARG;
+            }
+        sd_pair *p = rc ? NULL : sd_pair_from_config(d, why, sizeof why);
+        if (!rc && !p) {
             char xb[40], yb[40];
-            snprintf(err, errlen, "--x/--y %s = %s, %s = %s: %s", o->x.key, sd_sweep_format(xv, xb, sizeof xb),
-                     o->y.key, sd_sweep_format(yv, yb, sizeof yb), why);
+            snprintf(err, errlen, "--x/--y %s = %s, %s = %s: %s", o->x.key, sd_sweep_format(at[0], xb, sizeof xb),
+                     o->y.key, sd_sweep_format(at[1], yb, sizeof yb), why);
             rc = SD_MAP_ERR_ARG;
         }
         sd_pair_free(p);

@@ -131,9 +131,8 @@ static const char *key_of(char *buf, size_t n, const char *sec, const char *name
 static void gear_design(const sd_config *c, const char *sec, sd_gear_design *d)
 {
     char key[64];
-#define GET(name) (snprintf(key, sizeof key, "%s.%s", sec, name), sd_config_get_double(c, key))
-    snprintf(key, sizeof key, "%s.teeth", sec);
-    d->teeth = (int)sd_config_get_int(c, key);
+#define GET(name) sd_config_get_double(c, key_of(key, sizeof key, sec, name))
+    d->teeth = (int)sd_config_get_int(c, key_of(key, sizeof key, sec, "teeth"));
     d->module = sd_config_get_double(c, "pair.module") * 1e-3;
     d->pressure_angle = sd_config_get_double(c, "pair.pressure_angle") * DEG;
     d->addendum_coef = sd_config_get_double(c, "pair.addendum");
@@ -191,6 +190,8 @@ static int parse_list(const char *text, double *out, int max)
     }
     return n;
 }
+
+static size_t at_most(size_t n, size_t cap) { return n < cap ? n : cap; }
 
 #define FAIL_KEY(key, ...) do { sd_config_error(c, key, err, errlen, __VA_ARGS__); sd_pair_free(p); return NULL; } while (0)
 
@@ -489,22 +490,15 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
         FAIL_KEY("impact.boundary", "compliant boundary impacts need an event-locating solver.method (allowed: "
                                     "instantaneous with rk4-paper, or compliant with dopri5 or rk4)");
 
-    double breaks[48];
+    /* Each source writes at most its cap and returns its full count. */
+    double breaks[2 * 3 + 8 + 32];
     size_t nb = 0;
-    for (int flank = 0; flank < 2; ++flank) {
-        double b[8];
-        size_t n = sd_mesh_friction_breaks(p->fric, flank, b, 8);
-        for (size_t i = 0; i < n && i < 8 && nb < 16; ++i) breaks[nb++] = b[i];
-    }
-    double kb[8];
-    size_t nk = sd_stiffness_breaks(p->stiff, kb, 8);
+    for (int flank = 0; flank < 2; ++flank)
+        nb += at_most(sd_mesh_friction_breaks(p->fric, flank, breaks + nb, 3), 3);
+    size_t nk = sd_stiffness_breaks(p->stiff, breaks + nb, 8);
     if (nk > 8) FAIL_KEY("stiffness.table", "more than 8 jumps in the stiffness table (allowed: at most 8)");
-    for (size_t i = 0; i < nk && nb < 16; ++i) breaks[nb++] = kb[i];
-    if (p->tca) {
-        double tb[32];
-        size_t nt = sd_tca_cycle_breaks(p->tca, tb, 32);
-        for (size_t i = 0; i < nt && i < 32 && nb < 48; ++i) breaks[nb++] = tb[i];
-    }
+    nb += nk;
+    if (p->tca) nb += at_most(sd_tca_cycle_breaks(p->tca, breaks + nb, 32), 32);
     sd_mesh_cycle cyc = {p->geom.contact_ratio, p->tca ? loaded_stiffness_fn : stiffness_fn, friction_drive_fn,
                          friction_back_fn, p, breaks, nb, 1,
                          p->ste ? table_curvature_fn : p->tca ? loaded_curvature_fn : NULL};
@@ -578,6 +572,15 @@ static int scale_free(const char *key)
     return 0;
 }
 
+/* A row's force and length scales, speed [rpm] and mesh frequency [Hz]. */
+static void row_scales_of(const sd_pair *p, double out[4])
+{
+    out[0] = p->scales.force;
+    out[1] = p->scales.length;
+    out[2] = p->op.speed_rpm;
+    out[3] = sd_scales_mesh_frequency_hz(&p->scales, p->op.omega);
+}
+
 void sd_row_scales_init(sd_row_scales *r, const sd_config *c, const char *const *keys, int n)
 {
     memset(r, 0, sizeof *r);
@@ -600,10 +603,7 @@ int sd_row_scales_at(sd_row_scales *r, const double *values, double out[4])
             for (int i = 0; i < 4; ++i) r->base[i] = NAN;
             r->rpm_per_omega = r->hz_per_rpm = NAN;
             if (p) {
-                r->base[0] = p->scales.force;
-                r->base[1] = p->scales.length;
-                r->base[2] = p->op.speed_rpm;
-                r->base[3] = sd_scales_mesh_frequency_hz(&p->scales, p->op.omega);
+                row_scales_of(p, r->base);
                 r->rpm_per_omega = sd_scales_rpm_at_omega(&p->scales, 1.0);
                 r->hz_per_rpm = p->scales.teeth_pinion / 60.0;
             }
@@ -640,13 +640,7 @@ int sd_pair_row_scales(const sd_config *c, const char *const *keys, const double
         rc = sd_config_set(d, a, err, sizeof err);
     }
     sd_pair *p = rc ? NULL : sd_pair_from_config(d, err, sizeof err);
-    if (p) {
-        const sd_scales *sc = &p->scales;
-        out[0] = sc->force;
-        out[1] = sc->length;
-        out[2] = p->op.speed_rpm;
-        out[3] = sd_scales_mesh_frequency_hz(sc, p->op.omega);
-    }
+    if (p) row_scales_of(p, out);
     sd_pair_free(p);
     sd_config_free(d);
     return p ? 0 : 1;

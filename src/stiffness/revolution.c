@@ -117,13 +117,8 @@ sd_revolution *sd_revolution_alloc(const sd_revolution_spec *spec, char *err, si
     if (!(r->k_mean > 0.0)) FAIL("revolution stiffness: healthy mean stiffness not positive");
     r->inv_mean = 1.0 / r->k_mean;
     /* Revolution mean: N - (cycles 0 and 1) healthy cycles plus those two. */
-    double sum = 0.0;
-    if (r->cycles == 1) {
-        sum = sd_cycle_table_mean(r->tab[r->kind0]);
-    } else {
-        sum = sd_cycle_table_mean(r->tab[r->kind0]) + sd_cycle_table_mean(r->tab[r->kind1]) +
-              (r->span - 2.0) * r->k_mean;
-    }
+    double k0 = sd_cycle_table_mean(r->tab[r->kind0]);
+    double sum = r->cycles == 1 ? k0 : k0 + sd_cycle_table_mean(r->tab[r->kind1]) + (r->span - 2.0) * r->k_mean;
     r->mean = sum * r->inv_mean / r->span;
     r->min = INFINITY;
     r->max = -INFINITY;
