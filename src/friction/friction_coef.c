@@ -1,10 +1,10 @@
 /* friction_coef.c — friction-coefficient models (none, constant, and the
  * Xu-Kahraman EHL regression) evaluated at one tooth contact. */
 #include "spurdyn/friction.h"
-#include "spurdyn/status.h"
+
+#include "../util/err.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -44,39 +44,33 @@ sd_friction_spec sd_friction_spec_ehl(const sd_geometry *g, double load, double 
     return s;
 }
 
-static sd_friction *fail(char *err, size_t errlen, const char *msg)
-{
-    if (err && errlen) snprintf(err, errlen, "%s", msg);
-    return NULL;
-}
-
 sd_friction *sd_friction_alloc(const sd_friction_spec *spec, char *err, size_t errlen)
 {
-    if (!spec) return fail(err, errlen, "friction: no spec");
+    if (!spec) return sd_err_null(err, errlen, "friction: no spec");
     switch (spec->model) {
     case SD_FRICTION_NONE:
         break;
     case SD_FRICTION_CONSTANT:
         if (!(isfinite(spec->mu) && spec->mu >= 0.0))
-            return fail(err, errlen, "friction: constant mu must be finite and >= 0");
+            return sd_err_null(err, errlen, "friction: constant mu must be finite and >= 0");
         break;
     case SD_FRICTION_EHL:
         if (!(isfinite(spec->ehl.load) && spec->ehl.load >= 0.0))
-            return fail(err, errlen, "friction: EHL load must be finite and >= 0 N");
+            return sd_err_null(err, errlen, "friction: EHL load must be finite and >= 0 N");
         if (!(isfinite(spec->ehl.pinion_speed) && spec->ehl.pinion_speed > 0.0))
-            return fail(err, errlen, "friction: EHL pinion speed must be finite and > 0 rad/s");
+            return sd_err_null(err, errlen, "friction: EHL pinion speed must be finite and > 0 rad/s");
         if (!(isfinite(spec->ehl.viscosity) && spec->ehl.viscosity > 0.0))
-            return fail(err, errlen, "friction: EHL viscosity must be finite and > 0 Pa s");
+            return sd_err_null(err, errlen, "friction: EHL viscosity must be finite and > 0 Pa s");
         if (!(isfinite(spec->ehl.roughness) && spec->ehl.roughness >= 0.0))
-            return fail(err, errlen, "friction: EHL roughness must be finite and >= 0 m");
+            return sd_err_null(err, errlen, "friction: EHL roughness must be finite and >= 0 m");
         break;
     default:
-        return fail(err, errlen, "friction: unknown model");
+        return sd_err_null(err, errlen, "friction: unknown model");
     }
     if (spec->paper_back_sign != 0 && spec->paper_back_sign != 1)
-        return fail(err, errlen, "friction: paper_back_sign must be 0 or 1");
+        return sd_err_null(err, errlen, "friction: paper_back_sign must be 0 or 1");
     sd_friction *f = malloc(sizeof *f);
-    if (!f) return fail(err, errlen, "friction: out of memory");
+    if (!f) return sd_err_null(err, errlen, "friction: out of memory");
     f->spec = *spec;
     return f;
 }

@@ -151,15 +151,9 @@ static int build_flank(sd_mesh_friction *mf, int flank, char *err, size_t errlen
 sd_mesh_friction *sd_mesh_friction_alloc(const sd_geometry *g, const sd_friction_spec *spec,
                                          char *err, size_t errlen)
 {
-    if (!g || !spec) {
-        sd_err(err, errlen, "mesh friction: NULL geometry or spec");
-        return NULL;
-    }
+    if (!g || !spec) return sd_err_null(err, errlen, "mesh friction: NULL geometry or spec");
     sd_mesh_friction *mf = calloc(1, sizeof *mf);
-    if (!mf) {
-        sd_err(err, errlen, "mesh friction: out of memory");
-        return NULL;
-    }
+    if (!mf) return sd_err_null(err, errlen, "mesh friction: out of memory");
     mf->geo = *g;
     mf->fric = sd_friction_alloc(spec, err, errlen);
     if (!mf->fric || build_flank(mf, SD_FLANK_DRIVE, err, errlen) ||

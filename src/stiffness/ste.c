@@ -44,16 +44,13 @@ double sd_ste_fit_eval(const sd_ste_fit *f, double s, double *d1, double *d2)
 sd_ste_fit *sd_ste_fit_samples(const double *s, const double *e, size_t n, size_t harmonics, char *err,
                                size_t errlen)
 {
-    if (harmonics < 1 || harmonics > SD_STE_MAX_FIT_HARMONICS) {
-        sd_err(err, errlen, "%zu STE harmonics (allowed: 1 to %d)", harmonics, SD_STE_MAX_FIT_HARMONICS);
-        return NULL;
-    }
+    if (harmonics < 1 || harmonics > SD_STE_MAX_FIT_HARMONICS)
+        return sd_err_null(err, errlen, "%zu STE harmonics (allowed: 1 to %d)", harmonics,
+                           SD_STE_MAX_FIT_HARMONICS);
     size_t p = 2 * harmonics + 1;
-    if (n < p) {
-        sd_err(err, errlen, "%zu STE harmonics need at least %zu distinct phases, found %zu (allowed: harmonics <= %zu)",
-                harmonics, p, n, n >= 3 ? (n - 1) / 2 : 0);
-        return NULL;
-    }
+    if (n < p)
+        return sd_err_null(err, errlen, "%zu STE harmonics need at least %zu distinct phases, found %zu (allowed: harmonics <= %zu)",
+                           harmonics, p, n, n >= 3 ? (n - 1) / 2 : 0);
     sd_ste_fit *f = calloc(1, sizeof *f);
     gsl_matrix *X = gsl_matrix_alloc(n, p), *cov = gsl_matrix_alloc(p, p);
     gsl_vector *y = gsl_vector_alloc(n), *c = gsl_vector_alloc(p);
@@ -144,10 +141,7 @@ static int table_check(sd_csv_rows *r, char *err, size_t errlen)
 
 sd_ste_fit *sd_ste_fit_read(const char *path, size_t harmonics, char *err, size_t errlen)
 {
-    if (!path || !path[0]) {
-        sd_err(err, errlen, "STE table: no file given");
-        return NULL;
-    }
+    if (!path || !path[0]) return sd_err_null(err, errlen, "STE table: no file given");
     sd_csv_rows r;
     if (sd_csv_rows_read(path, "s, e", &r, err, errlen)) return NULL;
     sd_ste_fit *f = NULL;

@@ -269,15 +269,9 @@ static int build_fourier(sd_stiffness *k, const sd_stiffness_spec *spec, const s
 sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometry *g, char *err, size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
-    if (!spec) {
-        sd_err(err, errlen, "no stiffness spec");
-        return NULL;
-    }
+    if (!spec) return sd_err_null(err, errlen, "no stiffness spec");
     sd_stiffness *k = calloc(1, sizeof *k);
-    if (!k) {
-        sd_err(err, errlen, "out of memory");
-        return NULL;
-    }
+    if (!k) return sd_err_null(err, errlen, "out of memory");
     k->model = spec->model;
     int rc;
     if (spec->model != SD_STIFFNESS_TABLE && !g)

@@ -245,16 +245,11 @@ sd_tca_cycle *sd_tca_cycle_alloc(const sd_geometry *g, const sd_pe_options *pe, 
                                  double W, size_t harmonics, double tol, char *err, size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
-    if (!g || !(W > 0.0) || !isfinite(W)) {
-        sd_err(err, errlen, "tooth-contact analysis needs a positive load (W = %g N)", W);
-        return NULL;
-    }
+    if (!g || !(W > 0.0) || !isfinite(W))
+        return sd_err_null(err, errlen, "tooth-contact analysis needs a positive load (W = %g N)", W);
     if (sd_tip_relief_check(g, r, err, errlen)) return NULL;
     sd_tca_cycle *c = calloc(1, sizeof *c);
-    if (!c) {
-        sd_err(err, errlen, "out of memory");
-        return NULL;
-    }
+    if (!c) return sd_err_null(err, errlen, "out of memory");
     c->W = W;
     c->g = *g;
     if (r) c->relief = *r;
