@@ -10,35 +10,22 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#if defined(__GNUC__)
-#define SD_ERR_FORMAT __attribute__((format(printf, 3, 4)))
-#else
-#define SD_ERR_FORMAT
-#endif
-
-static inline void sd_verr(char *err, size_t errlen, const char *fmt, va_list ap)
-{
-    if (err && errlen) vsnprintf(err, errlen, fmt, ap);
-}
-
 /* Returns SD_ERR_INPUT, so that a check can end in `return sd_err(...)`. */
-SD_ERR_FORMAT static inline int sd_err(char *err, size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static inline int sd_err(char *err, size_t errlen, const char *fmt, ...)
 {
-    va_list ap;
-    va_start(ap, fmt);
-    sd_verr(err, errlen, fmt, ap);
-    va_end(ap);
+    if (err && errlen) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, errlen, fmt, ap);
+        va_end(ap);
+    }
     return SD_ERR_INPUT;
 }
 
 /* The same for a function that returns an object: NULL. */
-SD_ERR_FORMAT static inline void *sd_err_null(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    sd_verr(err, errlen, fmt, ap);
-    va_end(ap);
-    return NULL;
-}
+#define sd_err_null(...) (sd_err(__VA_ARGS__), NULL)
 
 #endif
