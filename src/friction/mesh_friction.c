@@ -109,20 +109,18 @@ static int build_flank(sd_mesh_friction *mf, int flank, char *err, size_t errlen
     double eps = g->eta_D[flank] - g->eta_A[flank];
     if (!(eps > 1.0 && eps < 2.0)) return sd_err(err, errlen, "mesh friction: contact ratio not in (1, 2)");
     double sp = sd_mesh_pitch_phase(g, flank);
-    double phys[3] = {0.0, eps - 1.0, sp};
-    mf->nbreaks[flank] = sort_unique(phys, 3);
-    memcpy(mf->breaks[flank], phys, mf->nbreaks[flank] * sizeof(double));
-
-    double tb[3 + 2 * PITCH_GRADING];
-    size_t nb = mf->nbreaks[flank];
-    memcpy(tb, phys, nb * sizeof(double));
+    double *phys = mf->breaks[flank], tb[3 + 2 * PITCH_GRADING];
+    phys[0] = 0.0;
+    phys[1] = eps - 1.0;
+    phys[2] = sp;
+    size_t nb = mf->nbreaks[flank] = sort_unique(phys, 3);
+    memcpy(tb, phys, nb * sizeof *tb);
     if (sd_friction_get_model(mf->fric) == SD_FRICTION_EHL) {
         /* Neighbouring physical breaks of sp on the circle. */
         double left = 1.0, right = 1.0;
         for (size_t i = 0; i < mf->nbreaks[flank]; ++i) {
-            double b = phys[i];
-            if (b == sp) continue;
-            double dl = sd_phase(sp - b), dr = sd_phase(b - sp);
+            if (phys[i] == sp) continue;
+            double dl = sd_phase(sp - phys[i]), dr = sd_phase(phys[i] - sp);
             if (dl < left) left = dl;
             if (dr < right) right = dr;
         }

@@ -209,17 +209,16 @@ sd_pe_options sd_pe_options_from_config(const sd_config *c)
 }
 
 /* [modification] and [ste]: the tip relief, and the transmission error the
- * model is excited by. On failure p is freed and err names the key. */
-#define FAIL_TE(key, ...) do { sd_config_error(c, key, err, errlen, __VA_ARGS__); sd_pair_free(p); return 1; } while (0)
-static int transmission_error(sd_pair *p, const sd_config *c, const sd_stiffness_spec *ks, double load, char *err,
-                              size_t errlen)
+ * model is excited by. Returns p, or NULL with p freed and err naming the key. */
+static sd_pair *transmission_error(sd_pair *p, const sd_config *c, const sd_stiffness_spec *ks, double load,
+                                   char *err, size_t errlen)
 {
     char why[300];
     p->relief.amount = sd_config_get_double(c, "modification.tip_relief") * 1e-6;
     p->relief.length = sd_config_get_double(c, "modification.relief_length") * 1e-3;
     p->relief.shape = (sd_relief_shape)sd_config_get_enum(c, "modification.shape");
     p->relief.gear = (sd_relief_gear)sd_config_get_enum(c, "modification.gear");
-    if (sd_tip_relief_check(&p->geom, &p->relief, why, sizeof why)) FAIL_TE("modification.relief_length", "%s", why);
+    if (sd_tip_relief_check(&p->geom, &p->relief, why, sizeof why)) FAIL_KEY("modification.relief_length", "%s", why);
     p->ste_model = (sd_ste_model)sd_config_get_enum(c, "ste.model");
     p->ste_cycles = 1;
     long harmonics = sd_config_get_int(c, "ste.harmonics");
@@ -229,15 +228,15 @@ static int transmission_error(sd_pair *p, const sd_config *c, const sd_stiffness
         int fg = (int)sd_config_get_enum(c, "fault.gear");
         /* the model repeats after one revolution of one gear only */
         if (fg && fg != period)
-            FAIL_TE("ste.table_period", "a table over a revolution of the %s with the faulty tooth on the %s: the "
+            FAIL_KEY("ste.table_period", "a table over a revolution of the %s with the faulty tooth on the %s: the "
                     "model's period is a revolution of the faulty gear (allowed: mesh or %s)",
                     names[period], names[fg], names[fg]);
         p->ste_cycles = p->geom.design.gear[period == 1 ? SD_PINION : SD_GEAR].teeth;
         if (p->ste_cycles > SD_MESH_MAX_CYCLES)
-            FAIL_TE("ste.table_period", "the %s has %d teeth (allowed: at most %d for a table over its revolution)",
+            FAIL_KEY("ste.table_period", "the %s has %d teeth (allowed: at most %d for a table over its revolution)",
                     names[period], p->ste_cycles, SD_MESH_MAX_CYCLES);
     } else if (p->ste_model != SD_STE_HARMONIC && harmonics > SD_STE_MAX_HARMONICS) {
-        FAIL_TE("ste.harmonics", "%ld harmonics of the mesh frequency (allowed: 1 to %d; up to %d for a table over "
+        FAIL_KEY("ste.harmonics", "%ld harmonics of the mesh frequency (allowed: 1 to %d; up to %d for a table over "
                 "a revolution, ste.table_period = pinion or gear)", harmonics, SD_STE_MAX_HARMONICS,
                 SD_STE_MAX_FIT_HARMONICS);
     }
@@ -246,24 +245,23 @@ static int transmission_error(sd_pair *p, const sd_config *c, const sd_stiffness
     /* A relief acts through the loaded contact only; under the other
      * excitations it would be ignored without a word. */
     if (p->relief.amount > 0.0 && p->ste_model != SD_STE_LOADED)
-        FAIL_TE("modification.tip_relief", "a tip relief needs ste.model = loaded, the contact analysis that carries it "
+        FAIL_KEY("modification.tip_relief", "a tip relief needs ste.model = loaded, the contact analysis that carries it "
                 "into the model (allowed: 0, or ste.model = loaded)");
     if (p->ste_model == SD_STE_LOADED) {
         if (ks->model != SD_STIFFNESS_PE)
-            FAIL_TE("ste.model", "loaded needs stiffness.model = potential-energy: the contact analysis shares the load "
+            FAIL_KEY("ste.model", "loaded needs stiffness.model = potential-energy: the contact analysis shares the load "
                     "by the pair compliances (allowed: harmonic or table with other stiffness models)");
         double W = sd_scales_mean_force(&p->scales, load);
-        if (!(W > 0.0)) FAIL_TE("model.load", "ste.model = loaded needs a positive load (allowed: > 0)");
-        p->tca = sd_tca_cycle_alloc(&p->geom, &p->pe, &p->relief, W, (size_t)sd_config_get_int(c, "ste.harmonics"), 0.0,
-                                    why, sizeof why);
-        if (!p->tca) FAIL_TE("ste.model", "%s", why);
+        if (!(W > 0.0)) FAIL_KEY("model.load", "ste.model = loaded needs a positive load (allowed: > 0)");
+        p->tca = sd_tca_cycle_alloc(&p->geom, &p->pe, &p->relief, W, (size_t)harmonics, 0.0, why, sizeof why);
+        if (!p->tca) FAIL_KEY("ste.model", "%s", why);
     } else if (p->ste_model == SD_STE_TABLE) {
         const char *path = sd_config_get_string(c, "ste.table");
-        if (!path[0]) FAIL_TE("ste.model", "table needs a file in ste.table (allowed: path of a CSV file)");
-        p->ste = sd_ste_fit_read(path, (size_t)sd_config_get_int(c, "ste.harmonics"), why, sizeof why);
-        if (!p->ste) FAIL_TE("ste.table", "%s", why);
+        if (!path[0]) FAIL_KEY("ste.model", "table needs a file in ste.table (allowed: path of a CSV file)");
+        p->ste = sd_ste_fit_read(path, (size_t)harmonics, why, sizeof why);
+        if (!p->ste) FAIL_KEY("ste.table", "%s", why);
     }
-    return 0;
+    return p;
 }
 
 sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
@@ -446,7 +444,7 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
     }
 
     double load = p->op.load;
-    if (transmission_error(p, c, &ks, load, err, errlen)) return NULL;
+    if (!transmission_error(p, c, &ks, load, err, errlen)) return NULL;
     sd_friction_spec fs = sd_friction_spec_none();
     fs.model = (sd_friction_model)sd_config_get_enum(c, "friction.model");
     fs.mu = sd_config_get_double(c, "friction.mu");

@@ -55,63 +55,63 @@ sd_ste_fit *sd_ste_fit_samples(const double *s, const double *e, size_t n, size_
     gsl_matrix *X = gsl_matrix_alloc(n, p), *cov = gsl_matrix_alloc(p, p);
     gsl_vector *y = gsl_vector_alloc(n), *c = gsl_vector_alloc(p);
     gsl_multifit_linear_workspace *w = gsl_multifit_linear_alloc(n, p);
-    int ok = f && X && cov && y && c && w;
-    if (ok) {
-        for (size_t i = 0; i < n; ++i) {
-            gsl_matrix_set(X, i, 0, 1.0);
-            for (size_t j = 1; j <= harmonics; ++j) {
-                double th = SD_2PI * (double)j * s[i];
-                gsl_matrix_set(X, i, 2 * j - 1, cos(th));
-                gsl_matrix_set(X, i, 2 * j, sin(th));
-            }
-            gsl_vector_set(y, i, e[i]);
-        }
-        double chisq;
-        size_t rank;
-        /* SVD-based: a phase set that cannot resolve N harmonics shows up
-         * as a rank deficiency instead of a silently huge coefficient. */
-        ok = gsl_multifit_linear_tsvd(X, y, 1e-12, c, cov, &chisq, &rank, w) == 0;
-        if (ok && rank < p) {
-            sd_err(err, errlen, "the table's phases cannot resolve %zu STE harmonics (rank %zu of %zu; allowed: fewer harmonics)",
-                    harmonics, rank, p);
-            ok = 0;
-        } else if (ok) {
-            f->nh = harmonics;
-            f->a0 = gsl_vector_get(c, 0);
-            for (size_t j = 0; j < harmonics; ++j) {
-                f->a[j] = gsl_vector_get(c, 2 * j + 1);
-                f->b[j] = gsl_vector_get(c, 2 * j + 2);
-            }
-            double ss = 0.0;
-            for (size_t i = 0; i < n; ++i) {
-                double d = sd_ste_fit_eval(f, s[i], NULL, NULL) - e[i];
-                ss += d * d;
-            }
-            f->residual = sqrt(ss / (double)n);
-            f->lo = INFINITY;
-            f->hi = -INFINITY;
-            size_t m = 64 * harmonics;
-            for (size_t i = 0; i < m; ++i) {
-                double v = sd_ste_fit_eval(f, (double)i / (double)m, NULL, NULL);
-                f->lo = fmin(f->lo, v);
-                f->hi = fmax(f->hi, v);
-            }
-        } else {
-            sd_err(err, errlen, "STE Fourier fit failed");
-        }
-    } else {
+    double chisq;
+    size_t rank;
+    int ok = 0;
+    if (!(f && X && cov && y && c && w)) {
         sd_err(err, errlen, "out of memory");
+        goto done;
     }
+    for (size_t i = 0; i < n; ++i) {
+        gsl_matrix_set(X, i, 0, 1.0);
+        for (size_t j = 1; j <= harmonics; ++j) {
+            double th = SD_2PI * (double)j * s[i];
+            gsl_matrix_set(X, i, 2 * j - 1, cos(th));
+            gsl_matrix_set(X, i, 2 * j, sin(th));
+        }
+        gsl_vector_set(y, i, e[i]);
+    }
+    /* SVD-based: a phase set that cannot resolve N harmonics shows up
+     * as a rank deficiency instead of a silently huge coefficient. */
+    if (gsl_multifit_linear_tsvd(X, y, 1e-12, c, cov, &chisq, &rank, w) != 0) {
+        sd_err(err, errlen, "STE Fourier fit failed");
+        goto done;
+    }
+    if (rank < p) {
+        sd_err(err, errlen, "the table's phases cannot resolve %zu STE harmonics (rank %zu of %zu; allowed: fewer harmonics)",
+               harmonics, rank, p);
+        goto done;
+    }
+    f->nh = harmonics;
+    f->a0 = gsl_vector_get(c, 0);
+    for (size_t j = 0; j < harmonics; ++j) {
+        f->a[j] = gsl_vector_get(c, 2 * j + 1);
+        f->b[j] = gsl_vector_get(c, 2 * j + 2);
+    }
+    double ss = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        double d = sd_ste_fit_eval(f, s[i], NULL, NULL) - e[i];
+        ss += d * d;
+    }
+    f->residual = sqrt(ss / (double)n);
+    f->lo = INFINITY;
+    f->hi = -INFINITY;
+    size_t m = 64 * harmonics;
+    for (size_t i = 0; i < m; ++i) {
+        double v = sd_ste_fit_eval(f, (double)i / (double)m, NULL, NULL);
+        f->lo = fmin(f->lo, v);
+        f->hi = fmax(f->hi, v);
+    }
+    ok = 1;
+done:
     gsl_multifit_linear_free(w);
     gsl_vector_free(c);
     gsl_vector_free(y);
     gsl_matrix_free(cov);
     gsl_matrix_free(X);
-    if (!ok) {
-        free(f);
-        return NULL;
-    }
-    return f;
+    if (ok) return f;
+    free(f);
+    return NULL;
 }
 
 /* The value checks of the table's rows, in file order; e is converted to m. */

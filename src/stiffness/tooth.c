@@ -90,7 +90,7 @@ static void involute(const sd_tooth_beam *b, const sd_tooth_cut *c, const gsl_in
     }
     pts[n++] = hi;
     const double c1 = cos(a1), s1 = sin(a1), sh = 2.4 * (1.0 + b->nu) * c1 * c1, ax = s1 * s1;
-    double sb = 0.0, ss = 0.0, sa = 0.0;
+    out[0] = out[1] = out[2] = 0.0;
     for (int j = 0; j + 1 < n; ++j) {
         if (!(pts[j + 1] > pts[j])) continue;
         for (size_t i = 0; i < t->n; ++i) {
@@ -99,14 +99,11 @@ static void involute(const sd_tooth_beam *b, const sd_tooth_cut *c, const gsl_in
             double ca = cos(a), d = a2 - a, D = sin(a) + d * ca;
             double T = c ? D + cut_half(c, rb * D, pit_at(c, rb, a2, a)) / rb : 2.0 * D;
             double lever = 1.0 + c1 * (d * sin(a) - ca), w = wq * d * ca;
-            sb += w * 12.0 * lever * lever / (T * T * T);
-            ss += w * sh / T;
-            sa += w * ax / T;
+            out[0] += w * 12.0 * lever * lever / (T * T * T);
+            out[1] += w * sh / T;
+            out[2] += w * ax / T;
         }
     }
-    out[0] = sb;
-    out[1] = ss;
-    out[2] = sa;
 }
 
 /* Root-to-base segment, y from the base chord (0) to the root chord. */

@@ -187,12 +187,17 @@ static size_t locate(const sd_cycle_table *t, double s, double *shifted)
     return i;
 }
 
+double sd_cycle_table_eval_in(const sd_cycle_table *t, size_t seg, double s)
+{
+    const segment *g = &t->seg[seg];
+    return clenshaw(g->c, g->n, (2.0 * s - g->lo - g->hi) / (g->hi - g->lo));
+}
+
 double sd_cycle_table_eval(const sd_cycle_table *t, double s)
 {
     double r;
-    const segment *g = &t->seg[locate(t, s, &r)];
-    double u = (2.0 * r - g->lo - g->hi) / (g->hi - g->lo);
-    return clenshaw(g->c, g->n, u);
+    size_t i = locate(t, s, &r);
+    return sd_cycle_table_eval_in(t, i, r);
 }
 
 double sd_cycle_table_eval_deriv(const sd_cycle_table *t, double s, double *dfds)
@@ -202,12 +207,6 @@ double sd_cycle_table_eval_deriv(const sd_cycle_table *t, double s, double *dfds
     double u = (2.0 * r - g->lo - g->hi) / (g->hi - g->lo);
     *dfds = clenshaw(g->dc, g->n, u) * 2.0 / (g->hi - g->lo);
     return clenshaw(g->c, g->n, u);
-}
-
-double sd_cycle_table_eval_in(const sd_cycle_table *t, size_t seg, double s)
-{
-    const segment *g = &t->seg[seg];
-    return clenshaw(g->c, g->n, (2.0 * s - g->lo - g->hi) / (g->hi - g->lo));
 }
 
 size_t sd_cycle_table_nsegments(const sd_cycle_table *t) { return t->nseg; }
