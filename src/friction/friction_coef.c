@@ -138,15 +138,9 @@ int sd_friction_ehl_eval(const sd_friction *f, const sd_geometry *g, int flank, 
 double sd_friction_mu(const sd_friction *f, const sd_geometry *g, int flank, double eta, double L)
 {
     if (flank != SD_FLANK_DRIVE && flank != SD_FLANK_BACK) return NAN;
-    switch (f->spec.model) {
-    case SD_FRICTION_CONSTANT:
-        return f->spec.mu;
-    case SD_FRICTION_EHL: {
-        sd_ehl_state st;
-        sd_friction_ehl_eval(f, g, flank, eta, L, &st);
-        return st.mu;
-    }
-    default:
-        return 0.0;
-    }
+    if (f->spec.model == SD_FRICTION_CONSTANT) return f->spec.mu;
+    if (f->spec.model != SD_FRICTION_EHL) return 0.0;
+    sd_ehl_state st;
+    sd_friction_ehl_eval(f, g, flank, eta, L, &st);
+    return st.mu;
 }

@@ -13,7 +13,6 @@
 
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include <gsl/gsl_integration.h>
 
@@ -321,28 +320,19 @@ static size_t table_find(const sd_stiffness *k, double r)
 
 double sd_stiffness_eval_deriv(const sd_stiffness *k, double s, double *dkds)
 {
-    double v, d;
-    switch (k->model) {
-    case SD_STIFFNESS_PE:
-        v = sd_cycle_table_eval_deriv(k->pe, s, &d);
-        v *= k->inv_pe_mean;
+    double v, d = 0.0;
+    if (k->model == SD_STIFFNESS_PE) {
+        v = sd_cycle_table_eval_deriv(k->pe, s, &d) * k->inv_pe_mean;
         d *= k->inv_pe_mean;
-        break;
-    case SD_STIFFNESS_RECTANGULAR:
+    } else if (k->model == SD_STIFFNESS_RECTANGULAR) {
         v = sd_phase(s) < k->eps1 ? k->k_double : k->k_single;
-        d = 0.0;
-        break;
-    case SD_STIFFNESS_FOURIER:
+    } else if (k->model == SD_STIFFNESS_FOURIER) {
         fourier_eval(k, s, &v, &d);
-        break;
-    default: {
+    } else {
         double r = sd_phase(s);
         size_t i = table_find(k, r);
-        double w = k->ts[i + 1] - k->ts[i];
-        d = (k->tk[i + 1] - k->tk[i]) / w;
+        d = (k->tk[i + 1] - k->tk[i]) / (k->ts[i + 1] - k->ts[i]);
         v = k->tk[i] + d * (r - k->ts[i]);
-        break;
-    }
     }
     if (dkds) *dkds = d;
     return v;
