@@ -239,12 +239,7 @@ static void faulty_tooth(const sd_geometry *g, const sd_tooth_fault *f, const sd
         if (!(v > u)) continue;
         int pitted = pit && mid < f->pit_width;
         if (pitted && in_pit) continue;
-        sd_tooth_cut cut = {INFINITY, 0.0, 0.0, 0.0};
-        if (pitted) {
-            cut.pit_lo = lo;
-            cut.pit_hi = hi;
-            cut.pit_depth = f->pit_depth;
-        }
+        sd_tooth_cut cut = {INFINITY, pitted ? lo : 0.0, pitted ? hi : 0.0, pitted ? f->pit_depth : 0.0};
         if (linear && mid < wc && tw) {
             for (size_t k = 0; k < tw->n; ++k) {
                 double w, wq;

@@ -285,17 +285,16 @@ sd_tca_cycle *sd_tca_cycle_alloc(const sd_geometry *g, const sd_pe_options *pe, 
         sd_err(err, errlen, "loaded STE tabulation failed: %s", cerr[0] ? cerr : "pair stiffness undefined");
         goto fail;
     }
-    /* Extremes from both one-sided limits of every segment plus its
-     * interior, so that the jumps of an unrelieved mesh count. */
+    /* Extremes from both one-sided limits of every segment (the table's
+     * segments are the breaks') plus its interior, so that the jumps of an
+     * unrelieved mesh count. */
     c->dmin = INFINITY;
     c->dmax = -INFINITY;
     size_t nseg = sd_cycle_table_nsegments(c->ste);
     for (size_t i = 0; i < nseg; ++i) {
-        double lo, hi;
-        double mid = i + 1 < nseg ? 0.5 * (c->breaks[i] + c->breaks[i + 1]) : 0.5 * (c->breaks[i] + 1.0 + c->breaks[0]);
-        size_t si = sd_cycle_table_segment(c->ste, mid, &lo, &hi);
+        double lo = c->breaks[i], hi = i + 1 < nseg ? c->breaks[i + 1] : c->breaks[0] + 1.0;
         for (int k = 0; k <= 256; ++k) {
-            double v = sd_cycle_table_eval_in(c->ste, si, lo + (hi - lo) * k / 256.0);
+            double v = sd_cycle_table_eval_in(c->ste, i, lo + (hi - lo) * k / 256.0);
             c->dmin = fmin(c->dmin, v);
             c->dmax = fmax(c->dmax, v);
         }
