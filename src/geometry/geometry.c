@@ -7,7 +7,6 @@
 #include "../util/err.h"
 
 #include <math.h>
-#include <string.h>
 
 static const double SD_PI = 3.14159265358979323846;
 
@@ -79,8 +78,7 @@ int sd_geometry_init(sd_geometry *g, const sd_pair_design *d, char *err, size_t 
     if (fabs(p->pressure_angle - w->pressure_angle) > 1e-12)
         return sd_err(err, errlen, "pinion and gear pressure angles differ");
 
-    sd_geometry out;
-    memset(&out, 0, sizeof out);
+    sd_geometry out = {0};
     out.design = *d;
     const double m = p->module, a0 = p->pressure_angle;
     for (int i = 0; i < 2; ++i) {

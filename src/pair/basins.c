@@ -18,9 +18,7 @@ _Static_assert(SD_FAMILY_FREE_POINTS == SD_BASINS_CHAOTIC_POINTS, "the non-perio
 
 sd_basins_options sd_basins_options_default(void)
 {
-    sd_basins_options o;
-    memset(&o, 0, sizeof o);
-    return o;
+    return (sd_basins_options){0};
 }
 
 #define ARG_FAIL(...) do { snprintf(err, errlen, __VA_ARGS__); return SD_BASINS_ERR_ARG; } while (0)

@@ -15,8 +15,7 @@
 
 sd_continue_run_options sd_continue_run_options_default(void)
 {
-    sd_continue_run_options o;
-    memset(&o, 0, sizeof o);
+    sd_continue_run_options o = {0};
     o.period = 1;
     o.sweep_points = 41;
     o.pd_depth = 3;

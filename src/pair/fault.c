@@ -10,8 +10,7 @@
 int sd_fault_from_config(const sd_config *c, const sd_geometry *g, const sd_pe_options *pe, int gear,
                          sd_tooth_fault *f, char *err, size_t errlen)
 {
-    sd_tooth_fault r;
-    memset(&r, 0, sizeof r);
+    sd_tooth_fault r = {0};
     r.gear = gear;
     r.crack_depth = sd_config_get_double(c, "fault.crack_depth") * 1e-3;
     r.crack_angle = sd_config_get_double(c, "fault.crack_angle") * (M_PI / 180.0);

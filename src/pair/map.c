@@ -28,8 +28,7 @@ static int set_value(sd_config *c, const char *key, double v, char *err, size_t 
 
 sd_map_options sd_map_options_default(void)
 {
-    sd_map_options o;
-    memset(&o, 0, sizeof o);
+    sd_map_options o = {0};
     o.impact = -1;
     return o;
 }

@@ -197,8 +197,7 @@ static size_t at_most(size_t n, size_t cap) { return n < cap ? n : cap; }
 
 sd_pe_options sd_pe_options_from_config(const sd_config *c)
 {
-    sd_pe_options pe;
-    memset(&pe, 0, sizeof pe);
+    sd_pe_options pe = {0};
     pe.no_fillet_foundation = !sd_config_get_bool(c, "stiffness.fillet_foundation");
     pe.bore_radius[SD_PINION] = sd_config_get_double(c, "pinion.bore_radius") * 1e-3;
     pe.bore_radius[SD_GEAR] = sd_config_get_double(c, "gear.bore_radius") * 1e-3;
@@ -312,8 +311,7 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
         p->op.inertia[i] = p->geom.design.gear[i].inertia;
     }
 
-    sd_stiffness_spec ks;
-    memset(&ks, 0, sizeof ks);
+    sd_stiffness_spec ks = {0};
     ks.model = (sd_stiffness_model)sd_config_get_enum(c, "stiffness.model");
     ks.pe = sd_pe_options_from_config(c);
     ks.ratio = sd_config_get_double(c, "stiffness.ratio");
@@ -462,8 +460,7 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
     p->fric = sd_mesh_friction_alloc(&p->geom, &fs, why, sizeof why);
     if (!p->fric) FAIL_KEY(fs.model == SD_FRICTION_CONSTANT ? "friction.mu" : "friction.model", "%s", why);
 
-    sd_gear_params gp;
-    memset(&gp, 0, sizeof gp);
+    sd_gear_params gp = {0};
     gp.omega = p->op.omega;
     gp.load = load;
     gp.damping = p->op.damping;

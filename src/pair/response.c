@@ -8,14 +8,12 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "spurdyn/gear_family.h"
 
 sd_response_options sd_response_options_default(void)
 {
-    sd_response_options o;
-    memset(&o, 0, sizeof o);
+    sd_response_options o = {0};
     o.directions = SD_SWEEP_UP;
     return o;
 }
