@@ -22,9 +22,7 @@ static const double SD_PI = 3.14159265358979323846;
 
 sd_friction_spec sd_friction_spec_none(void)
 {
-    sd_friction_spec s = {0};
-    s.model = SD_FRICTION_NONE;
-    return s;
+    return (sd_friction_spec){.model = SD_FRICTION_NONE};
 }
 
 double sd_friction_composite_roughness(const sd_geometry *g)

@@ -182,12 +182,7 @@ double sd_mesh_friction_factor(const sd_mesh_friction *mf, int flank, double s)
 
 double sd_mesh_friction_factor_deriv(const sd_mesh_friction *mf, int flank, double s, double *dhds)
 {
-    if (!flank_ok(flank)) {
-        if (dhds) *dhds = NAN;
-        return NAN;
-    }
-    double d;
-    double h = sd_cycle_table_eval_deriv(mf->tab[flank], s, &d);
+    double d = NAN, h = flank_ok(flank) ? sd_cycle_table_eval_deriv(mf->tab[flank], s, &d) : NAN;
     if (dhds) *dhds = d;
     return h;
 }

@@ -191,35 +191,33 @@ const char *sd_tooth_fault_check(const sd_geometry *g, const sd_pe_options *opt,
 }
 #undef BAD
 
-typedef struct {
-    double k, kb, ks, ka, rb_, rs_, ra_; /* sums of width / compliance */
-} slice_sum;
-
 /* num / x, INFINITY for a zero compliance (no segment, alpha_1 = 0). */
 static double over(double num, double x)
 {
     return x > 0.0 ? num / x : INFINITY;
 }
 
-static void add_slice(slice_sum *acc, const sd_tooth_beam *b, const sd_tooth_cut *cut,
+/* Sums of width / compliance over a tooth's slices, in the order of
+ * sd_pair_stiffness: tooth, bending, shear, axial, root bending, shear, axial. */
+enum { NSUMS = 7 };
+
+static void add_slice(double acc[NSUMS], const sd_tooth_beam *b, const sd_tooth_cut *cut,
                       const gsl_integration_glfixed_table *t, double width)
 {
     double inv[3], seg[3];
     sd_tooth_energy(b, cut, t, inv, seg);
-    acc->k += width / (inv[0] + inv[1] + inv[2]);
-    acc->kb += over(width, inv[0]);
-    acc->ks += over(width, inv[1]);
-    acc->ka += over(width, inv[2]);
-    acc->rb_ += over(width, seg[0]);
-    acc->rs_ += over(width, seg[1]);
-    acc->ra_ += over(width, seg[2]);
+    acc[0] += width / (inv[0] + inv[1] + inv[2]);
+    for (int m = 0; m < 3; ++m) {
+        acc[1 + m] += over(width, inv[m]);
+        acc[4 + m] += over(width, seg[m]);
+    }
 }
 
 /* The faulty tooth as slices across the face in parallel (Chen & Shao
  * 2011): each slice carries its own crack depth and pit; slices under a pit
  * that the contact line crosses carry no load. */
 static void faulty_tooth(const sd_geometry *g, const sd_tooth_fault *f, const sd_tooth_beam *b, int in_pit,
-                         const gsl_integration_glfixed_table *t, slice_sum *acc)
+                         const gsl_integration_glfixed_table *t, double acc[NSUMS])
 {
     const double L = g->face_width, nu = f->crack_angle;
     const double h0 = clamp_half(b);
@@ -300,21 +298,16 @@ int sd_stiffness_pair_faulty(const sd_geometry *g, const sd_pe_options *opt, con
         beam_of(g, opt, i, a1, &b);
         /* A healthy tooth is one slice of width E L (times 1): the same
          * arithmetic as E L / compliance, bit for bit. */
-        slice_sum acc = {0, 0, 0, 0, 0, 0, 0};
-        double scale = 1.0;
+        double acc[NSUMS] = {0}, scale = 1.0;
         if (fault && fault->gear == i) {
-            faulty_tooth(g, fault, &b, in_pit, t, &acc);
+            faulty_tooth(g, fault, &b, in_pit, t, acc);
             scale = E;
         } else {
-            add_slice(&acc, &b, NULL, t, EL);
+            add_slice(acc, &b, NULL, t, EL);
         }
-        r.k_tooth[i] = scale * acc.k;
-        r.k_bending[i] = scale * acc.kb;
-        r.k_shear[i] = scale * acc.ks;
-        r.k_axial[i] = scale * acc.ka;
-        r.k_root_bending[i] = scale * acc.rb_;
-        r.k_root_shear[i] = scale * acc.rs_;
-        r.k_root_axial[i] = scale * acc.ra_;
+        double *k[NSUMS] = {r.k_tooth, r.k_bending, r.k_shear, r.k_axial,
+                            r.k_root_bending, r.k_root_shear, r.k_root_axial};
+        for (int m = 0; m < NSUMS; ++m) k[m][i] = scale * acc[m];
         compliance += 1.0 / r.k_tooth[i];
         r.fillet_h[i] = 0.0;
         r.fillet_theta[i] = 0.0;

@@ -340,14 +340,9 @@ double sd_stiffness_eval_deriv(const sd_stiffness *k, double s, double *dkds)
 
 double sd_stiffness_eval(const sd_stiffness *k, double s)
 {
-    switch (k->model) {
-    case SD_STIFFNESS_PE:
-        return sd_cycle_table_eval(k->pe, s) * k->inv_pe_mean;
-    case SD_STIFFNESS_RECTANGULAR:
-        return sd_phase(s) < k->eps1 ? k->k_double : k->k_single;
-    default:
-        return sd_stiffness_eval_deriv(k, s, NULL);
-    }
+    if (k->model == SD_STIFFNESS_PE) return sd_cycle_table_eval(k->pe, s) * k->inv_pe_mean;
+    if (k->model == SD_STIFFNESS_RECTANGULAR) return sd_phase(s) < k->eps1 ? k->k_double : k->k_single;
+    return sd_stiffness_eval_deriv(k, s, NULL);
 }
 
 double sd_stiffness_mean(const sd_stiffness *k) { return k->k_mean; }
