@@ -15,15 +15,6 @@
 #include "spurdyn/schema.h"
 #include "spurdyn/sweep.h"
 
-/* ----- configuration ------------------------------------------------------- */
-
-static int set_value(sd_config *c, const char *key, double v, char *err, size_t errlen)
-{
-    char a[160];
-    snprintf(a, sizeof a, "%s=%.17g", key, v);
-    return sd_config_set(c, a, err, errlen);
-}
-
 /* ----- checks -------------------------------------------------------------- */
 
 sd_map_options sd_map_options_default(void)
@@ -77,14 +68,17 @@ int sd_map_check(const sd_config *c, const sd_map_options *o, char *err, size_t 
     int rc = 0;
     for (int corner = 0; corner < 4 && !rc; ++corner) {
         double at[2] = {corner & 1 ? o->x.to : o->x.from, corner & 2 ? o->y.to : o->y.from};
-        for (int j = 0; j < 2 && !rc; ++j)
-            if (set_value(d, axis[j]->key, at[j], why, sizeof why)) {
+        for (int j = 0; j < 2 && !rc; ++j) {
+            char a[160];
+            snprintf(a, sizeof a, "%s=%.17g", axis[j]->key, at[j]);
+            if (sd_config_set(d, a, why, sizeof why)) {
                 /* "--set model.omega=0: out of range ..." -> "--x model.omega 0: model.omega=0: ..." */
                 char vb[40];
                 snprintf(err, errlen, "%s %s %s: %s", j ? "--y" : "--x", axis[j]->key,
                          sd_sweep_format(at[j], vb, sizeof vb), strncmp(why, "--set ", 6) ? why : why + 6);
                 rc = SD_MAP_ERR_ARG;
             }
+        }
         sd_pair *p = rc ? NULL : sd_pair_from_config(d, why, sizeof why);
         if (!rc && !p) {
             char xb[40], yb[40];

@@ -18,7 +18,8 @@ sd_response_options sd_response_options_default(void)
     return o;
 }
 
-static sd_sweep_options as_sweep(const sd_response_options *o)
+/* The response's options are a sweep's: the sweep's checks apply. */
+int sd_response_check(const sd_config *c, const sd_response_options *o, char *err, size_t errlen)
 {
     sd_sweep_options s = sd_sweep_options_default();
     s.param = o->param;
@@ -28,12 +29,6 @@ static sd_sweep_options as_sweep(const sd_response_options *o)
     s.directions = o->directions;
     s.impact = o->impact;
     s.threads = o->threads;
-    return s;
-}
-
-int sd_response_check(const sd_config *c, const sd_response_options *o, char *err, size_t errlen)
-{
-    sd_sweep_options s = as_sweep(o);
     return sd_sweep_check(c, &s, err, errlen) ? SD_RESPONSE_ERR_ARG : SD_RESPONSE_OK;
 }
 
