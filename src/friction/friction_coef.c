@@ -6,7 +6,6 @@
 
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 
 /* Xu, Kahraman, Anderson, Maddock (2007), J. Mech. Des. 129:58-68; units:
  * P_h GPa, nu0 mPa s, V_e m/s, R m, S um. */
@@ -83,10 +82,7 @@ int sd_friction_ehl_eval(const sd_friction *f, const sd_geometry *g, int flank, 
                          double L, sd_ehl_state *out)
 {
     if (flank != SD_FLANK_DRIVE && flank != SD_FLANK_BACK) {
-        if (out) {
-            memset(out, 0, sizeof *out);
-            out->mu = NAN;
-        }
+        if (out) *out = (sd_ehl_state){.mu = NAN};
         return SD_ERR_INPUT;
     }
     const sd_ehl_conditions *c = &f->spec.ehl;

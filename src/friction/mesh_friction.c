@@ -32,20 +32,15 @@ static int flank_ok(int flank) { return flank == SD_FLANK_DRIVE || flank == SD_F
 int sd_mesh_friction_pairs(const sd_mesh_friction *mf, int flank, double s, sd_pair_friction out[2])
 {
     const sd_geometry *g = &mf->geo;
-    if (!flank_ok(flank)) {
-        memset(out, 0, 2 * sizeof *out);
-        out[0].eta = out[1].eta = NAN;
-        return 0;
-    }
+    memset(out, 0, 2 * sizeof *out);
+    out[0].eta = out[1].eta = NAN;
+    if (!flank_ok(flank)) return 0;
     double r = sd_phase(s);
     double dz = g->eta_D[flank] - g->eta_A[flank] - 1.0;
     double sp = g->eta_P[flank] - g->eta_A[flank]; /* pair 1 crosses the pitch point at r = sp */
     int n = r < dz ? 2 : 1;
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < n; ++j) {
         sd_pair_friction *p = &out[j];
-        memset(p, 0, sizeof *p);
-        p->eta = NAN;
-        if (j >= n) continue;
         p->in_contact = 1;
         p->eta = g->eta_A[flank] + r + j;
         /* L from the phase rather than from eta, so that L1 + L2 = 1 and the

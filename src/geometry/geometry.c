@@ -18,10 +18,8 @@ static double involute(double a) { return tan(a) - a; }
 static int inverse_involute(double target, double guess, double *out)
 {
     double a = guess;
-    if (involute(a) < target) {
-        /* climb until we are above the root so the monotone argument holds */
-        while (involute(a) < target && a < 1.5) a = 0.5 * (a + 1.5707963267948966);
-    }
+    /* climb until we are above the root so the monotone argument holds */
+    while (involute(a) < target && a < 1.5) a = 0.5 * (a + 1.5707963267948966);
     for (int it = 0; it < 100; ++it) {
         double t = tan(a);
         double f = t - a - target;
