@@ -169,22 +169,15 @@ static int build_table(sd_stiffness *k, const char *path, char *err, size_t errl
     /* Exact mean of the piecewise-linear curve; jumps have zero width. */
     double area = 0.0, lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i + 1 < n; ++i) area += 0.5 * (ts[i + 1] - ts[i]) * (tk[i] + tk[i + 1]);
-    size_t nb = 0;
-    for (size_t i = 0; i < n; ++i) {
-        lo = fmin(lo, tk[i]);
-        hi = fmax(hi, tk[i]);
-        if (i + 1 < n && ts[i + 1] == ts[i]) ++nb;
-    }
-    double *jumps = nb ? malloc(nb * sizeof *jumps) : NULL;
-    if (nb && !jumps) {
+    if (!(k->breaks = malloc(n * sizeof *k->breaks))) { /* fewer than n jumps */
         sd_err(err, errlen, "%s: out of memory", path);
         goto done;
     }
-    nb = 0;
-    for (size_t i = 0; i + 1 < n; ++i)
-        if (ts[i + 1] == ts[i]) jumps[nb++] = ts[i];
-    k->breaks = jumps;
-    k->nbreaks = nb;
+    for (size_t i = 0; i < n; ++i) {
+        lo = fmin(lo, tk[i]);
+        hi = fmax(hi, tk[i]);
+        if (i + 1 < n && ts[i + 1] == ts[i]) k->breaks[k->nbreaks++] = ts[i];
+    }
     k->k_mean = area;
     for (size_t i = 0; i < n; ++i) tk[i] /= area;
     k->min = lo / area;
