@@ -541,8 +541,8 @@ const char *sd_config_period_unit(const sd_config *c, char *buf, size_t n)
     } else {
         const char *gear = fg == 1 ? "pinion" : "gear";
         char key[32];
-        snprintf(key, sizeof key, "%s.teeth", gear);
-        snprintf(buf, n, "revolutions of the %s (1 revolution = %ld mesh periods)", gear, sd_config_get_int(c, key));
+        snprintf(buf, n, "revolutions of the %s (1 revolution = %ld mesh periods)", gear,
+                 sd_config_get_int(c, key_of(key, sizeof key, gear, "teeth")));
     }
     return buf;
 }

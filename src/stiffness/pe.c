@@ -317,13 +317,8 @@ int sd_stiffness_pair_faulty(const sd_geometry *g, const sd_pe_options *opt, con
             double rf = g->r_root[i];
             double rint = opt->rim_radius[i] > 0.0 ? opt->rim_radius[i]
                         : opt->bore_radius[i] > 0.0 ? opt->bore_radius[i] : rf / 3.0;
-            double rho = rack_coef(opt, d, i);
-            if (!(rint < rf) || !isfinite(rho)) {
-                bad = 1;
-                break;
-            }
-            double tf = root_angle(d, rho);
-            double cf = fillet_compliance(a1, g->r_base[i], rf, tf, rf / rint);
+            double rho = rack_coef(opt, d, i), tf = root_angle(d, rho);
+            double cf = rint < rf && isfinite(rho) ? fillet_compliance(a1, g->r_base[i], rf, tf, rf / rint) : NAN;
             if (!(cf > 0.0)) {
                 bad = 1;
                 break;

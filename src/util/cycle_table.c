@@ -64,11 +64,8 @@ static void chebyshev_fit(sd_cycle_fn f, void *params, double lo, double hi, siz
 /* d/dt of sum c_k T_k: the standard backward recurrence. */
 static void chebyshev_derivative(const double *c, size_t n, double *dc)
 {
-    if (n == 1) {
-        dc[0] = 0.0;
-        return;
-    }
     dc[n - 1] = 0.0;
+    if (n == 1) return;
     dc[n - 2] = 2.0 * (double)(n - 1) * c[n - 1];
     for (size_t k = n - 2; k-- > 0;) dc[k] = dc[k + 2] + 2.0 * (double)(k + 1) * c[k + 1];
     dc[0] *= 0.5;
