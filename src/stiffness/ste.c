@@ -146,12 +146,9 @@ sd_ste_fit *sd_ste_fit_read(const char *path, size_t harmonics, char *err, size_
     if (sd_csv_rows_read(path, "s, e", &r, err, errlen)) return NULL;
     sd_ste_fit *f = NULL;
     if (!table_check(&r, err, errlen)) {
-        f = sd_ste_fit_samples(r.a, r.b, r.n - 1, harmonics, err, errlen);
-        if (!f) {
-            char why[200];
-            snprintf(why, sizeof why, "%s", err ? err : "");
-            sd_err(err, errlen, "%s:%zu: %s", path, r.line[r.n - 1], why);
-        }
+        char why[200] = "";
+        f = sd_ste_fit_samples(r.a, r.b, r.n - 1, harmonics, why, sizeof why);
+        if (!f) sd_err(err, errlen, "%s:%zu: %s", path, r.line[r.n - 1], why);
     }
     sd_csv_rows_free(&r);
     return f;

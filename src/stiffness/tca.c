@@ -257,15 +257,13 @@ sd_tca_cycle *sd_tca_cycle_alloc(const sd_geometry *g, const sd_pe_options *pe, 
     double z = g->contact_ratio - 1.0;
     /* Relief starts: kinks of the gap (linear) or of its curvature
      * (parabolic), seen by slot 0 at s and slot 1 at s + 1. */
-    if (r && r->amount > 0.0) {
-        double starts[2] = {-1.0, -1.0};
-        if (relieves(r, SD_PINION)) starts[0] = (g->pos_Mo - r->length) / g->base_pitch - g->eta_A[SD_FLANK_DRIVE];
-        if (relieves(r, SD_GEAR)) starts[1] = (g->pos_A + r->length) / g->base_pitch - g->eta_A[SD_FLANK_DRIVE];
-        for (int i = 0; i < 2; ++i) {
-            if (starts[i] < 0.0) continue;
-            add_break(c, starts[i]);
-            if (starts[i] - 1.0 < z) add_break(c, starts[i] - 1.0);
-        }
+    double starts[2] = {-1.0, -1.0};
+    if (relieves(r, SD_PINION)) starts[0] = (g->pos_Mo - r->length) / g->base_pitch - g->eta_A[SD_FLANK_DRIVE];
+    if (relieves(r, SD_GEAR)) starts[1] = (g->pos_A + r->length) / g->base_pitch - g->eta_A[SD_FLANK_DRIVE];
+    for (int i = 0; i < 2; ++i) {
+        if (starts[i] < 0.0) continue;
+        add_break(c, starts[i]);
+        if (starts[i] - 1.0 < z) add_break(c, starts[i] - 1.0);
     }
     int ok = 1;
     double loaded = 1.0 - z; /* the single pair always carries the whole load */

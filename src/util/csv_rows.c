@@ -24,11 +24,9 @@ static int parse_row(const char *line, double *a, double *b)
     *b = strtod(q, &end);
     if (end == q || errno) return 1;
     while (isspace((unsigned char)*end)) ++end;
-    if (*end == ',') {
-        /* allow one trailing empty field ("0.5, 1e8,") from spreadsheets */
-        ++end;
-        while (isspace((unsigned char)*end)) ++end;
-    }
+    /* allow one trailing empty field ("0.5, 1e8,") from spreadsheets; the
+     * caller has cut the line's trailing space */
+    if (*end == ',') ++end;
     return *end != '\0';
 }
 

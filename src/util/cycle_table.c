@@ -80,12 +80,11 @@ sd_cycle_table *sd_cycle_table_alloc(sd_cycle_fn f, void *params, const double *
                                      size_t nbreaks, double tol, char *err, size_t errlen)
 {
     size_t nseg = nbreaks ? nbreaks : 1;
-    for (size_t i = 0; i < nbreaks; ++i) {
+    for (size_t i = 0; i < nbreaks; ++i)
         if (!(breaks[i] >= 0.0 && breaks[i] < 1.0) || (i && !(breaks[i] > breaks[i - 1]))) {
             set_err(err, errlen, "breakpoints must be sorted, distinct and in [0, 1)", 0, 1);
             return NULL;
         }
-    }
     sd_cycle_table *t = calloc(1, sizeof *t);
     if (!t) return NULL;
     segment *seg = t->seg = calloc(nseg, sizeof *seg);
