@@ -6,6 +6,8 @@
 #include "spurdyn/revolution.h"
 #include "spurdyn/blank.h"
 
+#include "../util/err.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -44,16 +46,21 @@ static const char *const pair_keys[] = {"pair.module", "pair.pressure_angle", "p
 static const char *const gear_keys[] = {"teeth", "profile_shift", "face_width", "youngs_modulus", "poisson",
                                         "bore_radius", "density", "rim_radius", "web_width"};
 
+static const char *key_of(char *buf, size_t n, const char *sec, const char *name)
+{
+    snprintf(buf, n, "%s.%s", sec, name);
+    return buf;
+}
+
 int sd_config_is_paper_pair(const sd_config *c)
 {
     for (size_t i = 0; i < sizeof pair_keys / sizeof *pair_keys; ++i)
         if (!sd_config_at_default(c, pair_keys[i])) return 0;
     char key[64];
     for (int g = 0; g < 2; ++g)
-        for (size_t i = 0; i < sizeof gear_keys / sizeof *gear_keys; ++i) {
-            snprintf(key, sizeof key, "%s.%s", g ? "gear" : "pinion", gear_keys[i]);
-            if (!sd_config_at_default(c, key)) return 0;
-        }
+        for (size_t i = 0; i < sizeof gear_keys / sizeof *gear_keys; ++i)
+            if (!sd_config_at_default(c, key_of(key, sizeof key, g ? "gear" : "pinion", gear_keys[i])))
+                return 0;
     return 1;
 }
 
@@ -120,12 +127,6 @@ void sd_pair_free(sd_pair *p)
     sd_revolution_free(p->rev);
     sd_stiffness_free(p->stiff);
     free(p);
-}
-
-static const char *key_of(char *buf, size_t n, const char *sec, const char *name)
-{
-    snprintf(buf, n, "%s.%s", sec, name);
-    return buf;
 }
 
 static void gear_design(const sd_config *c, const char *sec, sd_gear_design *d)
@@ -267,10 +268,7 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
 {
     sd_pair *p = calloc(1, sizeof *p);
     char why[300];
-    if (!p) {
-        snprintf(err, errlen, "out of memory");
-        return NULL;
-    }
+    if (!p) return sd_err_null(err, errlen, "out of memory");
     sd_pair_design d;
     gear_design(c, "pinion", &d.gear[SD_PINION]);
     gear_design(c, "gear", &d.gear[SD_GEAR]);

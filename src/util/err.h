@@ -1,5 +1,5 @@
 /* err.h — the one writer of a message into a caller's err buffer for the
- * lower layers (util, geometry, stiffness, friction): formatted, cut to
+ * library's functions that return a status or an object: formatted, cut to
  * errlen, nothing written when the buffer is NULL or empty. */
 #ifndef SPURDYN_UTIL_ERR_H
 #define SPURDYN_UTIL_ERR_H
@@ -7,7 +7,6 @@
 #include "spurdyn/status.h"
 
 #include <stdarg.h>
-#include <stddef.h>
 #include <stdio.h>
 
 /* Returns SD_ERR_INPUT, so that a check can end in `return sd_err(...)`. */
