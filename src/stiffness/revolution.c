@@ -32,10 +32,13 @@ typedef struct {
     int bad;                      /* a pair value was not finite or not positive */
 } cycle_fn_ctx;
 
-static double pair_value(const sd_revolution_spec *sp, int faulty, double eta)
+/* A pair's stiffness; the cycle is bad where one is not positive and finite. */
+static double pair_value(cycle_fn_ctx *c, int faulty, double eta)
 {
-    if (faulty && sp->faulty) return sp->faulty(eta, sp->faulty_ctx);
-    return sp->healthy(eta, sp->healthy_ctx);
+    const sd_revolution_spec *sp = c->spec;
+    double k = faulty && sp->faulty ? sp->faulty(eta, sp->faulty_ctx) : sp->healthy(eta, sp->healthy_ctx);
+    if (!(k > 0.0) || !isfinite(k)) c->bad = 1;
+    return k;
 }
 
 /* The mesh stiffness of one cycle at in-cycle phase u, summed in the order
@@ -44,16 +47,9 @@ static double pair_value(const sd_revolution_spec *sp, int faulty, double eta)
 static double cycle_fn(double u, void *params)
 {
     cycle_fn_ctx *c = params;
-    const sd_revolution_spec *sp = c->spec;
-    double ph = sd_phase(u);
-    double eta = sp->eta_A + ph;
-    double k = pair_value(sp, c->kind & KIND_NEW_FAULTY, eta);
-    if (!(k > 0.0) || !isfinite(k)) c->bad = 1;
-    if (ph < sp->contact_ratio - 1.0) {
-        double k2 = pair_value(sp, c->kind & KIND_OLD_FAULTY, eta + 1.0);
-        if (!(k2 > 0.0) || !isfinite(k2)) c->bad = 1;
-        k += k2;
-    }
+    double ph = sd_phase(u), eta = c->spec->eta_A + ph;
+    double k = pair_value(c, c->kind & KIND_NEW_FAULTY, eta);
+    if (ph < c->spec->contact_ratio - 1.0) k += pair_value(c, c->kind & KIND_OLD_FAULTY, eta + 1.0);
     return k;
 }
 
