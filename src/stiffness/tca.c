@@ -143,22 +143,18 @@ static double delta_fn(double s, void *params)
 {
     tca_ctx *c = params;
     sd_tca_point p;
-    if (sd_tca_at(c->g, c->pe, c->r, c->W, s, &p)) {
-        c->failed = 1;
-        return NAN;
-    }
-    return p.delta;
+    if (!sd_tca_at(c->g, c->pe, c->r, c->W, s, &p)) return p.delta;
+    c->failed = 1;
+    return NAN;
 }
 
 /* delta - gap of slot j in the double zone: > 0 while that pair is loaded. */
 static double load_margin(tca_ctx *c, size_t j, double s, int *ok)
 {
     sd_tca_point p;
-    if (sd_tca_at(c->g, c->pe, c->r, c->W, s, &p) || p.npairs < 2) {
-        *ok = 0;
-        return NAN;
-    }
-    return p.delta - p.gap[j];
+    if (!sd_tca_at(c->g, c->pe, c->r, c->W, s, &p) && p.npairs >= 2) return p.delta - p.gap[j];
+    *ok = 0;
+    return NAN;
 }
 
 static void add_break(sd_tca_cycle *c, double s)
