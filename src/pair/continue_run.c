@@ -15,14 +15,8 @@
 
 sd_continue_run_options sd_continue_run_options_default(void)
 {
-    sd_continue_run_options o = {0};
-    o.period = 1;
-    o.sweep_points = 41;
-    o.pd_depth = 3;
-    o.ds = 0.01;
-    o.max_points = 2000;
-    o.tol = 1e-11;
-    return o;
+    return (sd_continue_run_options){.period = 1, .sweep_points = 41, .pd_depth = 3,
+                                     .ds = 0.01, .max_points = 2000, .tol = 1e-11};
 }
 
 int sd_continue_run_check(const sd_config *c, const sd_continue_run_options *o, char *err, size_t errlen)

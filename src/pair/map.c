@@ -19,9 +19,7 @@
 
 sd_map_options sd_map_options_default(void)
 {
-    sd_map_options o = {0};
-    o.impact = -1;
-    return o;
+    return (sd_map_options){.impact = -1};
 }
 
 #define ARG_FAIL(...) do { snprintf(err, errlen, __VA_ARGS__); return SD_MAP_ERR_ARG; } while (0)
@@ -112,9 +110,7 @@ static void gear_point(const sd_family_map_point *q, sd_map_point *r)
 
 static void family_point(const sd_map_point *r, sd_family_map_point *q)
 {
-    memset(q, 0, sizeof *q);
-    q->x_value = r->x_value;
-    q->y_value = r->y_value;
+    *q = (sd_family_map_point){.x_value = r->x_value, .y_value = r->y_value};
     q->r.period = r->period;
     q->r.tle = r->tle;
     q->r.tle_error = r->tle_error;

@@ -13,9 +13,7 @@
 
 sd_response_options sd_response_options_default(void)
 {
-    sd_response_options o = {0};
-    o.directions = SD_SWEEP_UP;
-    return o;
+    return (sd_response_options){.directions = SD_SWEEP_UP};
 }
 
 /* The response's options are a sweep's: the sweep's checks apply. */

@@ -85,13 +85,8 @@ static void beam_of(const sd_geometry *g, const sd_pe_options *opt, int i, doubl
 {
     const sd_gear_design *d = &g->design.gear[i];
     double rb = g->r_base[i], rf = g->r_root[i], a2 = half_angle_base(d);
-    b->a1 = a1;
-    b->a2 = a2;
-    b->rb = rb;
-    b->nu = d->poisson;
-    b->alpha_hi = a2;
-    b->seg_len = 0.0;
-    b->h_base = rb * sin(a2);
+    /* the base-circle beam: clamped at the base chord, no segment */
+    *b = (sd_tooth_beam){.a1 = a1, .a2 = a2, .rb = rb, .nu = d->poisson, .alpha_hi = a2, .h_base = rb * sin(a2)};
     b->h_root = b->h_base;
     if (opt->tooth == SD_TOOTH_BASE_CIRCLE) return;
     if (rf >= rb) {
@@ -343,8 +338,7 @@ int sd_stiffness_pair(const sd_geometry *g, const sd_pe_options *opt, double eta
 
 double sd_stiffness_mesh_direct(const sd_geometry *g, const sd_pe_options *opt, double s)
 {
-    double ph = sd_phase(s);
-    double eta = g->eta_A[SD_FLANK_DRIVE] + ph;
+    double ph = sd_phase(s), eta = g->eta_A[SD_FLANK_DRIVE] + ph;
     sd_pair_stiffness p;
     if (sd_stiffness_pair(g, opt, eta, &p)) return NAN;
     double k = p.k_total;
