@@ -214,8 +214,7 @@ static void add_slice(double acc[NSUMS], const sd_tooth_beam *b, const sd_tooth_
 static void faulty_tooth(const sd_geometry *g, const sd_tooth_fault *f, const sd_tooth_beam *b, int in_pit,
                          const gsl_integration_glfixed_table *t, double acc[NSUMS])
 {
-    const double L = g->face_width, nu = f->crack_angle;
-    const double h0 = clamp_half(b);
+    const double L = g->face_width, nu = f->crack_angle, h0 = clamp_half(b);
     const int linear = f->crack_depth > 0.0 && f->crack_profile == SD_CRACK_LINEAR;
     const double wc = linear ? (f->crack_width > 0.0 ? f->crack_width : L) : L;
     const int pit = pit_active(f);

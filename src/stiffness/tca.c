@@ -313,11 +313,9 @@ double sd_tca_cycle_unloaded_ste(const sd_tca_cycle *c, double s) { return unloa
 
 double sd_tca_cycle_kinematic(const sd_tca_cycle *c, double s, double *d2)
 {
-    if (!c->kin) {
-        if (d2) *d2 = 0.0;
-        return 0.0;
-    }
-    return sd_ste_fit_eval(c->kin, s, NULL, d2);
+    if (c->kin) return sd_ste_fit_eval(c->kin, s, NULL, d2);
+    if (d2) *d2 = 0.0;
+    return 0.0;
 }
 
 double sd_tca_cycle_stiffness(const sd_tca_cycle *c, double s)
