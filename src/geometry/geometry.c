@@ -21,9 +21,7 @@ static int inverse_involute(double target, double guess, double *out)
     /* climb until we are above the root so the monotone argument holds */
     while (involute(a) < target && a < 1.5) a = 0.5 * (a + 1.5707963267948966);
     for (int it = 0; it < 100; ++it) {
-        double t = tan(a);
-        double f = t - a - target;
-        double step = f / (t * t);
+        double t = tan(a), step = (t - a - target) / (t * t);
         a -= step;
         if (!(a > 0.0 && a < 1.5707963267948966)) return 1;
         if (fabs(step) <= 1e-15 * a) {

@@ -86,7 +86,8 @@ static void beam_of(const sd_geometry *g, const sd_pe_options *opt, int i, doubl
     const sd_gear_design *d = &g->design.gear[i];
     double rb = g->r_base[i], rf = g->r_root[i], a2 = half_angle_base(d);
     /* the base-circle beam: clamped at the base chord, no segment */
-    *b = (sd_tooth_beam){.a1 = a1, .a2 = a2, .rb = rb, .nu = d->poisson, .alpha_hi = a2, .h_base = rb * sin(a2)};
+    *b = (sd_tooth_beam){.a1 = a1, .a2 = a2, .rb = rb, .nu = d->poisson, .alpha_hi = a2,
+                         .h_base = rb * sin(a2)};
     b->h_root = b->h_base;
     if (opt->tooth == SD_TOOTH_BASE_CIRCLE) return;
     if (rf >= rb) {
@@ -312,7 +313,8 @@ int sd_stiffness_pair_faulty(const sd_geometry *g, const sd_pe_options *opt, con
             double rint = opt->rim_radius[i] > 0.0 ? opt->rim_radius[i]
                         : opt->bore_radius[i] > 0.0 ? opt->bore_radius[i] : rf / 3.0;
             double rho = rack_coef(opt, d, i), tf = root_angle(d, rho);
-            double cf = rint < rf && isfinite(rho) ? fillet_compliance(a1, g->r_base[i], rf, tf, rf / rint) : NAN;
+            double cf = rint < rf && isfinite(rho) ? fillet_compliance(a1, g->r_base[i], rf, tf, rf / rint)
+                                                   : NAN;
             if (!(cf > 0.0)) {
                 bad = 1;
                 break;
