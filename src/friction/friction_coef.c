@@ -1,12 +1,11 @@
 /* friction_coef.c — friction-coefficient models (none, constant, and the
  * Xu-Kahraman EHL regression) evaluated at one tooth contact. */
 #include "spurdyn/friction.h"
-#include "spurdyn/status.h"
+
+#include "../util/err.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 /* Xu, Kahraman, Anderson, Maddock (2007), J. Mech. Des. 129:58-68; units:
  * P_h GPa, nu0 mPa s, V_e m/s, R m, S um. */
@@ -22,9 +21,7 @@ static const double SD_PI = 3.14159265358979323846;
 
 sd_friction_spec sd_friction_spec_none(void)
 {
-    sd_friction_spec s = {0};
-    s.model = SD_FRICTION_NONE;
-    return s;
+    return (sd_friction_spec){.model = SD_FRICTION_NONE};
 }
 
 double sd_friction_composite_roughness(const sd_geometry *g)
@@ -44,39 +41,33 @@ sd_friction_spec sd_friction_spec_ehl(const sd_geometry *g, double load, double 
     return s;
 }
 
-static sd_friction *fail(char *err, size_t errlen, const char *msg)
-{
-    if (err && errlen) snprintf(err, errlen, "%s", msg);
-    return NULL;
-}
-
 sd_friction *sd_friction_alloc(const sd_friction_spec *spec, char *err, size_t errlen)
 {
-    if (!spec) return fail(err, errlen, "friction: no spec");
+    if (!spec) return sd_err_null(err, errlen, "friction: no spec");
     switch (spec->model) {
     case SD_FRICTION_NONE:
         break;
     case SD_FRICTION_CONSTANT:
         if (!(isfinite(spec->mu) && spec->mu >= 0.0))
-            return fail(err, errlen, "friction: constant mu must be finite and >= 0");
+            return sd_err_null(err, errlen, "friction: constant mu must be finite and >= 0");
         break;
     case SD_FRICTION_EHL:
         if (!(isfinite(spec->ehl.load) && spec->ehl.load >= 0.0))
-            return fail(err, errlen, "friction: EHL load must be finite and >= 0 N");
+            return sd_err_null(err, errlen, "friction: EHL load must be finite and >= 0 N");
         if (!(isfinite(spec->ehl.pinion_speed) && spec->ehl.pinion_speed > 0.0))
-            return fail(err, errlen, "friction: EHL pinion speed must be finite and > 0 rad/s");
+            return sd_err_null(err, errlen, "friction: EHL pinion speed must be finite and > 0 rad/s");
         if (!(isfinite(spec->ehl.viscosity) && spec->ehl.viscosity > 0.0))
-            return fail(err, errlen, "friction: EHL viscosity must be finite and > 0 Pa s");
+            return sd_err_null(err, errlen, "friction: EHL viscosity must be finite and > 0 Pa s");
         if (!(isfinite(spec->ehl.roughness) && spec->ehl.roughness >= 0.0))
-            return fail(err, errlen, "friction: EHL roughness must be finite and >= 0 m");
+            return sd_err_null(err, errlen, "friction: EHL roughness must be finite and >= 0 m");
         break;
     default:
-        return fail(err, errlen, "friction: unknown model");
+        return sd_err_null(err, errlen, "friction: unknown model");
     }
     if (spec->paper_back_sign != 0 && spec->paper_back_sign != 1)
-        return fail(err, errlen, "friction: paper_back_sign must be 0 or 1");
+        return sd_err_null(err, errlen, "friction: paper_back_sign must be 0 or 1");
     sd_friction *f = malloc(sizeof *f);
-    if (!f) return fail(err, errlen, "friction: out of memory");
+    if (!f) return sd_err_null(err, errlen, "friction: out of memory");
     f->spec = *spec;
     return f;
 }
@@ -91,10 +82,7 @@ int sd_friction_ehl_eval(const sd_friction *f, const sd_geometry *g, int flank, 
                          double L, sd_ehl_state *out)
 {
     if (flank != SD_FLANK_DRIVE && flank != SD_FLANK_BACK) {
-        if (out) {
-            memset(out, 0, sizeof *out);
-            out->mu = NAN;
-        }
+        if (out) *out = (sd_ehl_state){.mu = NAN};
         return SD_ERR_INPUT;
     }
     const sd_ehl_conditions *c = &f->spec.ehl;
@@ -105,9 +93,9 @@ int sd_friction_ehl_eval(const sd_friction *f, const sd_geometry *g, int flank, 
     double up = wp * rho_p, ug = wg * rho_g;
 
     sd_ehl_state st = {0};
+    int ok = rho_p > 0.0 && rho_g > 0.0;
+    if (ok) st.radius = rho_p * rho_g / (rho_p + rho_g);
     if (f->spec.model != SD_FRICTION_EHL) {
-        int pos = rho_p > 0.0 && rho_g > 0.0;
-        st.radius = pos ? rho_p * rho_g / (rho_p + rho_g) : 0.0;
         st.mu = f->spec.model == SD_FRICTION_CONSTANT ? f->spec.mu : 0.0;
         if (out) *out = st;
         return 0;
@@ -115,9 +103,7 @@ int sd_friction_ehl_eval(const sd_friction *f, const sd_geometry *g, int flank, 
     st.nu0 = c->viscosity * 1e3;
     st.s_um = c->roughness * 1e6;
     st.ve = 0.5 * (up + ug);
-    int ok = rho_p > 0.0 && rho_g > 0.0;
     if (ok) {
-        st.radius = rho_p * rho_g / (rho_p + rho_g);
         /* u_p - u_g = (w_p + w_g) p_b (eta - eta_P) on the drive flank (and
          * the negative on the back flank) — the same algebra as
          * sd_sliding_sign, so SR is exactly 0 at eta_P instead of a
@@ -146,15 +132,9 @@ int sd_friction_ehl_eval(const sd_friction *f, const sd_geometry *g, int flank, 
 double sd_friction_mu(const sd_friction *f, const sd_geometry *g, int flank, double eta, double L)
 {
     if (flank != SD_FLANK_DRIVE && flank != SD_FLANK_BACK) return NAN;
-    switch (f->spec.model) {
-    case SD_FRICTION_CONSTANT:
-        return f->spec.mu;
-    case SD_FRICTION_EHL: {
-        sd_ehl_state st;
-        sd_friction_ehl_eval(f, g, flank, eta, L, &st);
-        return st.mu;
-    }
-    default:
-        return 0.0;
-    }
+    if (f->spec.model == SD_FRICTION_CONSTANT) return f->spec.mu;
+    if (f->spec.model != SD_FRICTION_EHL) return 0.0;
+    sd_ehl_state st;
+    sd_friction_ehl_eval(f, g, flank, eta, L, &st);
+    return st.mu;
 }

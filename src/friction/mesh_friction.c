@@ -5,8 +5,10 @@
 #include "spurdyn/friction.h"
 #include "spurdyn/cycle_table.h"
 
+#include "../util/err.h"
+#include "../util/phase.h"
+
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,29 +29,18 @@ struct sd_mesh_friction {
 
 static int flank_ok(int flank) { return flank == SD_FLANK_DRIVE || flank == SD_FLANK_BACK; }
 
-static double reduce(double s)
-{
-    double r = s - floor(s);
-    return r >= 1.0 ? 0.0 : r;
-}
-
 int sd_mesh_friction_pairs(const sd_mesh_friction *mf, int flank, double s, sd_pair_friction out[2])
 {
     const sd_geometry *g = &mf->geo;
-    if (!flank_ok(flank)) {
-        memset(out, 0, 2 * sizeof *out);
-        out[0].eta = out[1].eta = NAN;
-        return 0;
-    }
-    double r = reduce(s);
+    memset(out, 0, 2 * sizeof *out);
+    out[0].eta = out[1].eta = NAN;
+    if (!flank_ok(flank)) return 0;
+    double r = sd_phase(s);
     double dz = g->eta_D[flank] - g->eta_A[flank] - 1.0;
     double sp = g->eta_P[flank] - g->eta_A[flank]; /* pair 1 crosses the pitch point at r = sp */
     int n = r < dz ? 2 : 1;
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < n; ++j) {
         sd_pair_friction *p = &out[j];
-        memset(p, 0, sizeof *p);
-        p->eta = NAN;
-        if (j >= n) continue;
         p->in_contact = 1;
         p->eta = g->eta_A[flank] + r + j;
         /* L from the phase rather than from eta, so that L1 + L2 = 1 and the
@@ -95,16 +86,10 @@ static double table_fn(double s, void *params)
     return h;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Sorted distinct values of v[0..n), dropping ones closer than 1e-13. */
 static size_t sort_unique(double *v, size_t n)
 {
-    qsort(v, n, sizeof *v, cmp_double);
+    qsort(v, n, sizeof *v, sd_cmp_double);
     size_t m = 0;
     for (size_t i = 0; i < n; ++i)
         if (m == 0 || v[i] - v[m - 1] > 1e-13) v[m++] = v[i];
@@ -113,39 +98,31 @@ static size_t sort_unique(double *v, size_t n)
     return m;
 }
 
-static int set_err(char *err, size_t errlen, const char *msg)
-{
-    if (err && errlen) snprintf(err, errlen, "%s", msg);
-    return -1;
-}
-
 static int build_flank(sd_mesh_friction *mf, int flank, char *err, size_t errlen)
 {
     const sd_geometry *g = &mf->geo;
     double eps = g->eta_D[flank] - g->eta_A[flank];
-    if (!(eps > 1.0 && eps < 2.0)) return set_err(err, errlen, "mesh friction: contact ratio not in (1, 2)");
+    if (!(eps > 1.0 && eps < 2.0)) return sd_err(err, errlen, "mesh friction: contact ratio not in (1, 2)");
     double sp = sd_mesh_pitch_phase(g, flank);
-    double phys[3] = {0.0, eps - 1.0, sp};
-    mf->nbreaks[flank] = sort_unique(phys, 3);
-    memcpy(mf->breaks[flank], phys, mf->nbreaks[flank] * sizeof(double));
-
-    double tb[3 + 2 * PITCH_GRADING];
-    size_t nb = mf->nbreaks[flank];
-    memcpy(tb, phys, nb * sizeof(double));
+    double *phys = mf->breaks[flank], tb[3 + 2 * PITCH_GRADING];
+    phys[0] = 0.0;
+    phys[1] = eps - 1.0;
+    phys[2] = sp;
+    size_t nb = mf->nbreaks[flank] = sort_unique(phys, 3);
+    memcpy(tb, phys, nb * sizeof *tb);
     if (sd_friction_get_model(mf->fric) == SD_FRICTION_EHL) {
         /* Neighbouring physical breaks of sp on the circle. */
         double left = 1.0, right = 1.0;
         for (size_t i = 0; i < mf->nbreaks[flank]; ++i) {
-            double b = phys[i];
-            if (b == sp) continue;
-            double dl = reduce(sp - b), dr = reduce(b - sp);
+            if (phys[i] == sp) continue;
+            double dl = sd_phase(sp - phys[i]), dr = sd_phase(phys[i] - sp);
             if (dl < left) left = dl;
             if (dr < right) right = dr;
         }
         for (int k = 1; k <= PITCH_GRADING; ++k) {
             double w = ldexp(1.0, -k);
-            tb[nb++] = reduce(sp - left * w);
-            tb[nb++] = reduce(sp + right * w);
+            tb[nb++] = sd_phase(sp - left * w);
+            tb[nb++] = sd_phase(sp + right * w);
         }
         nb = sort_unique(tb, nb);
     }
@@ -158,31 +135,18 @@ static int build_flank(sd_mesh_friction *mf, int flank, char *err, size_t errlen
     /* The fit samples only interior points; check a dense grid too. */
     for (int i = 0; i < 4096 && !ctx.bad && !ctx.unit; ++i) table_fn((i + 0.5) / 4096.0, &ctx);
     for (size_t i = 0; i < nb && !ctx.bad; ++i) table_fn(tb[i], &ctx);
-    if (ctx.bad) {
-        return set_err(err, errlen,
-                       flank == SD_FLANK_DRIVE
-                           ? "mesh friction: drive-flank friction factor not finite or not positive"
-                           : "mesh friction: back-flank friction factor not finite or not positive");
-    }
-    if (!mf->tab[flank]) {
-        if (err && errlen) snprintf(err, errlen, "mesh friction: table: %s", terr);
-        return -1;
-    }
-    return 0;
+    if (ctx.bad)
+        return sd_err(err, errlen, "mesh friction: %s-flank friction factor not finite or not positive",
+                      flank == SD_FLANK_DRIVE ? "drive" : "back");
+    return mf->tab[flank] ? 0 : sd_err(err, errlen, "mesh friction: table: %s", terr);
 }
 
 sd_mesh_friction *sd_mesh_friction_alloc(const sd_geometry *g, const sd_friction_spec *spec,
                                          char *err, size_t errlen)
 {
-    if (!g || !spec) {
-        set_err(err, errlen, "mesh friction: NULL geometry or spec");
-        return NULL;
-    }
+    if (!g || !spec) return sd_err_null(err, errlen, "mesh friction: NULL geometry or spec");
     sd_mesh_friction *mf = calloc(1, sizeof *mf);
-    if (!mf) {
-        set_err(err, errlen, "mesh friction: out of memory");
-        return NULL;
-    }
+    if (!mf) return sd_err_null(err, errlen, "mesh friction: out of memory");
     mf->geo = *g;
     mf->fric = sd_friction_alloc(spec, err, errlen);
     if (!mf->fric || build_flank(mf, SD_FLANK_DRIVE, err, errlen) ||
@@ -213,12 +177,7 @@ double sd_mesh_friction_factor(const sd_mesh_friction *mf, int flank, double s)
 
 double sd_mesh_friction_factor_deriv(const sd_mesh_friction *mf, int flank, double s, double *dhds)
 {
-    if (!flank_ok(flank)) {
-        if (dhds) *dhds = NAN;
-        return NAN;
-    }
-    double d;
-    double h = sd_cycle_table_eval_deriv(mf->tab[flank], s, &d);
+    double d = NAN, h = flank_ok(flank) ? sd_cycle_table_eval_deriv(mf->tab[flank], s, &d) : NAN;
     if (dhds) *dhds = d;
     return h;
 }

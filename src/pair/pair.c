@@ -6,6 +6,8 @@
 #include "spurdyn/revolution.h"
 #include "spurdyn/blank.h"
 
+#include "../util/err.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -44,16 +46,21 @@ static const char *const pair_keys[] = {"pair.module", "pair.pressure_angle", "p
 static const char *const gear_keys[] = {"teeth", "profile_shift", "face_width", "youngs_modulus", "poisson",
                                         "bore_radius", "density", "rim_radius", "web_width"};
 
+static const char *key_of(char *buf, size_t n, const char *sec, const char *name)
+{
+    snprintf(buf, n, "%s.%s", sec, name);
+    return buf;
+}
+
 int sd_config_is_paper_pair(const sd_config *c)
 {
     for (size_t i = 0; i < sizeof pair_keys / sizeof *pair_keys; ++i)
         if (!sd_config_at_default(c, pair_keys[i])) return 0;
     char key[64];
     for (int g = 0; g < 2; ++g)
-        for (size_t i = 0; i < sizeof gear_keys / sizeof *gear_keys; ++i) {
-            snprintf(key, sizeof key, "%s.%s", g ? "gear" : "pinion", gear_keys[i]);
-            if (!sd_config_at_default(c, key)) return 0;
-        }
+        for (size_t i = 0; i < sizeof gear_keys / sizeof *gear_keys; ++i)
+            if (!sd_config_at_default(c, key_of(key, sizeof key, g ? "gear" : "pinion", gear_keys[i])))
+                return 0;
     return 1;
 }
 
@@ -122,18 +129,11 @@ void sd_pair_free(sd_pair *p)
     free(p);
 }
 
-static const char *key_of(char *buf, size_t n, const char *sec, const char *name)
-{
-    snprintf(buf, n, "%s.%s", sec, name);
-    return buf;
-}
-
 static void gear_design(const sd_config *c, const char *sec, sd_gear_design *d)
 {
     char key[64];
-#define GET(name) (snprintf(key, sizeof key, "%s.%s", sec, name), sd_config_get_double(c, key))
-    snprintf(key, sizeof key, "%s.teeth", sec);
-    d->teeth = (int)sd_config_get_int(c, key);
+#define GET(name) sd_config_get_double(c, key_of(key, sizeof key, sec, name))
+    d->teeth = (int)sd_config_get_int(c, key_of(key, sizeof key, sec, "teeth"));
     d->module = sd_config_get_double(c, "pair.module") * 1e-3;
     d->pressure_angle = sd_config_get_double(c, "pair.pressure_angle") * DEG;
     d->addendum_coef = sd_config_get_double(c, "pair.addendum");
@@ -192,12 +192,13 @@ static int parse_list(const char *text, double *out, int max)
     return n;
 }
 
+static size_t at_most(size_t n, size_t cap) { return n < cap ? n : cap; }
+
 #define FAIL_KEY(key, ...) do { sd_config_error(c, key, err, errlen, __VA_ARGS__); sd_pair_free(p); return NULL; } while (0)
 
 sd_pe_options sd_pe_options_from_config(const sd_config *c)
 {
-    sd_pe_options pe;
-    memset(&pe, 0, sizeof pe);
+    sd_pe_options pe = {0};
     pe.no_fillet_foundation = !sd_config_get_bool(c, "stiffness.fillet_foundation");
     pe.bore_radius[SD_PINION] = sd_config_get_double(c, "pinion.bore_radius") * 1e-3;
     pe.bore_radius[SD_GEAR] = sd_config_get_double(c, "gear.bore_radius") * 1e-3;
@@ -208,17 +209,16 @@ sd_pe_options sd_pe_options_from_config(const sd_config *c)
 }
 
 /* [modification] and [ste]: the tip relief, and the transmission error the
- * model is excited by. On failure p is freed and err names the key. */
-#define FAIL_TE(key, ...) do { sd_config_error(c, key, err, errlen, __VA_ARGS__); sd_pair_free(p); return 1; } while (0)
-static int transmission_error(sd_pair *p, const sd_config *c, const sd_stiffness_spec *ks, double load, char *err,
-                              size_t errlen)
+ * model is excited by. Returns p, or NULL with p freed and err naming the key. */
+static sd_pair *transmission_error(sd_pair *p, const sd_config *c, const sd_stiffness_spec *ks, double load,
+                                   char *err, size_t errlen)
 {
     char why[300];
     p->relief.amount = sd_config_get_double(c, "modification.tip_relief") * 1e-6;
     p->relief.length = sd_config_get_double(c, "modification.relief_length") * 1e-3;
     p->relief.shape = (sd_relief_shape)sd_config_get_enum(c, "modification.shape");
     p->relief.gear = (sd_relief_gear)sd_config_get_enum(c, "modification.gear");
-    if (sd_tip_relief_check(&p->geom, &p->relief, why, sizeof why)) FAIL_TE("modification.relief_length", "%s", why);
+    if (sd_tip_relief_check(&p->geom, &p->relief, why, sizeof why)) FAIL_KEY("modification.relief_length", "%s", why);
     p->ste_model = (sd_ste_model)sd_config_get_enum(c, "ste.model");
     p->ste_cycles = 1;
     long harmonics = sd_config_get_int(c, "ste.harmonics");
@@ -228,15 +228,15 @@ static int transmission_error(sd_pair *p, const sd_config *c, const sd_stiffness
         int fg = (int)sd_config_get_enum(c, "fault.gear");
         /* the model repeats after one revolution of one gear only */
         if (fg && fg != period)
-            FAIL_TE("ste.table_period", "a table over a revolution of the %s with the faulty tooth on the %s: the "
+            FAIL_KEY("ste.table_period", "a table over a revolution of the %s with the faulty tooth on the %s: the "
                     "model's period is a revolution of the faulty gear (allowed: mesh or %s)",
                     names[period], names[fg], names[fg]);
         p->ste_cycles = p->geom.design.gear[period == 1 ? SD_PINION : SD_GEAR].teeth;
         if (p->ste_cycles > SD_MESH_MAX_CYCLES)
-            FAIL_TE("ste.table_period", "the %s has %d teeth (allowed: at most %d for a table over its revolution)",
+            FAIL_KEY("ste.table_period", "the %s has %d teeth (allowed: at most %d for a table over its revolution)",
                     names[period], p->ste_cycles, SD_MESH_MAX_CYCLES);
     } else if (p->ste_model != SD_STE_HARMONIC && harmonics > SD_STE_MAX_HARMONICS) {
-        FAIL_TE("ste.harmonics", "%ld harmonics of the mesh frequency (allowed: 1 to %d; up to %d for a table over "
+        FAIL_KEY("ste.harmonics", "%ld harmonics of the mesh frequency (allowed: 1 to %d; up to %d for a table over "
                 "a revolution, ste.table_period = pinion or gear)", harmonics, SD_STE_MAX_HARMONICS,
                 SD_STE_MAX_FIT_HARMONICS);
     }
@@ -245,34 +245,30 @@ static int transmission_error(sd_pair *p, const sd_config *c, const sd_stiffness
     /* A relief acts through the loaded contact only; under the other
      * excitations it would be ignored without a word. */
     if (p->relief.amount > 0.0 && p->ste_model != SD_STE_LOADED)
-        FAIL_TE("modification.tip_relief", "a tip relief needs ste.model = loaded, the contact analysis that carries it "
+        FAIL_KEY("modification.tip_relief", "a tip relief needs ste.model = loaded, the contact analysis that carries it "
                 "into the model (allowed: 0, or ste.model = loaded)");
     if (p->ste_model == SD_STE_LOADED) {
         if (ks->model != SD_STIFFNESS_PE)
-            FAIL_TE("ste.model", "loaded needs stiffness.model = potential-energy: the contact analysis shares the load "
+            FAIL_KEY("ste.model", "loaded needs stiffness.model = potential-energy: the contact analysis shares the load "
                     "by the pair compliances (allowed: harmonic or table with other stiffness models)");
         double W = sd_scales_mean_force(&p->scales, load);
-        if (!(W > 0.0)) FAIL_TE("model.load", "ste.model = loaded needs a positive load (allowed: > 0)");
-        p->tca = sd_tca_cycle_alloc(&p->geom, &p->pe, &p->relief, W, (size_t)sd_config_get_int(c, "ste.harmonics"), 0.0,
-                                    why, sizeof why);
-        if (!p->tca) FAIL_TE("ste.model", "%s", why);
+        if (!(W > 0.0)) FAIL_KEY("model.load", "ste.model = loaded needs a positive load (allowed: > 0)");
+        p->tca = sd_tca_cycle_alloc(&p->geom, &p->pe, &p->relief, W, (size_t)harmonics, 0.0, why, sizeof why);
+        if (!p->tca) FAIL_KEY("ste.model", "%s", why);
     } else if (p->ste_model == SD_STE_TABLE) {
         const char *path = sd_config_get_string(c, "ste.table");
-        if (!path[0]) FAIL_TE("ste.model", "table needs a file in ste.table (allowed: path of a CSV file)");
-        p->ste = sd_ste_fit_read(path, (size_t)sd_config_get_int(c, "ste.harmonics"), why, sizeof why);
-        if (!p->ste) FAIL_TE("ste.table", "%s", why);
+        if (!path[0]) FAIL_KEY("ste.model", "table needs a file in ste.table (allowed: path of a CSV file)");
+        p->ste = sd_ste_fit_read(path, (size_t)harmonics, why, sizeof why);
+        if (!p->ste) FAIL_KEY("ste.table", "%s", why);
     }
-    return 0;
+    return p;
 }
 
 sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
 {
     sd_pair *p = calloc(1, sizeof *p);
     char why[300];
-    if (!p) {
-        snprintf(err, errlen, "out of memory");
-        return NULL;
-    }
+    if (!p) return sd_err_null(err, errlen, "out of memory");
     sd_pair_design d;
     gear_design(c, "pinion", &d.gear[SD_PINION]);
     gear_design(c, "gear", &d.gear[SD_GEAR]);
@@ -313,8 +309,7 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
         p->op.inertia[i] = p->geom.design.gear[i].inertia;
     }
 
-    sd_stiffness_spec ks;
-    memset(&ks, 0, sizeof ks);
+    sd_stiffness_spec ks = {0};
     ks.model = (sd_stiffness_model)sd_config_get_enum(c, "stiffness.model");
     ks.pe = sd_pe_options_from_config(c);
     ks.ratio = sd_config_get_double(c, "stiffness.ratio");
@@ -445,7 +440,7 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
     }
 
     double load = p->op.load;
-    if (transmission_error(p, c, &ks, load, err, errlen)) return NULL;
+    if (!transmission_error(p, c, &ks, load, err, errlen)) return NULL;
     sd_friction_spec fs = sd_friction_spec_none();
     fs.model = (sd_friction_model)sd_config_get_enum(c, "friction.model");
     fs.mu = sd_config_get_double(c, "friction.mu");
@@ -463,8 +458,7 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
     p->fric = sd_mesh_friction_alloc(&p->geom, &fs, why, sizeof why);
     if (!p->fric) FAIL_KEY(fs.model == SD_FRICTION_CONSTANT ? "friction.mu" : "friction.model", "%s", why);
 
-    sd_gear_params gp;
-    memset(&gp, 0, sizeof gp);
+    sd_gear_params gp = {0};
     gp.omega = p->op.omega;
     gp.load = load;
     gp.damping = p->op.damping;
@@ -489,22 +483,15 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
         FAIL_KEY("impact.boundary", "compliant boundary impacts need an event-locating solver.method (allowed: "
                                     "instantaneous with rk4-paper, or compliant with dopri5 or rk4)");
 
-    double breaks[48];
+    /* Each source writes at most its cap and returns its full count. */
+    double breaks[2 * 3 + 8 + 32];
     size_t nb = 0;
-    for (int flank = 0; flank < 2; ++flank) {
-        double b[8];
-        size_t n = sd_mesh_friction_breaks(p->fric, flank, b, 8);
-        for (size_t i = 0; i < n && i < 8 && nb < 16; ++i) breaks[nb++] = b[i];
-    }
-    double kb[8];
-    size_t nk = sd_stiffness_breaks(p->stiff, kb, 8);
+    for (int flank = 0; flank < 2; ++flank)
+        nb += at_most(sd_mesh_friction_breaks(p->fric, flank, breaks + nb, 3), 3);
+    size_t nk = sd_stiffness_breaks(p->stiff, breaks + nb, 8);
     if (nk > 8) FAIL_KEY("stiffness.table", "more than 8 jumps in the stiffness table (allowed: at most 8)");
-    for (size_t i = 0; i < nk && nb < 16; ++i) breaks[nb++] = kb[i];
-    if (p->tca) {
-        double tb[32];
-        size_t nt = sd_tca_cycle_breaks(p->tca, tb, 32);
-        for (size_t i = 0; i < nt && i < 32 && nb < 48; ++i) breaks[nb++] = tb[i];
-    }
+    nb += nk;
+    if (p->tca) nb += at_most(sd_tca_cycle_breaks(p->tca, breaks + nb, 32), 32);
     /* friction none: h = 1 exactly, the model's own unit factor (no table look-ups) */
     int unit = fs.model == SD_FRICTION_NONE;
     sd_mesh_cycle cyc = {p->geom.contact_ratio, p->tca ? loaded_stiffness_fn : stiffness_fn,
@@ -554,8 +541,8 @@ const char *sd_config_period_unit(const sd_config *c, char *buf, size_t n)
     } else {
         const char *gear = fg == 1 ? "pinion" : "gear";
         char key[32];
-        snprintf(key, sizeof key, "%s.teeth", gear);
-        snprintf(buf, n, "revolutions of the %s (1 revolution = %ld mesh periods)", gear, sd_config_get_int(c, key));
+        snprintf(buf, n, "revolutions of the %s (1 revolution = %ld mesh periods)", gear,
+                 sd_config_get_int(c, key_of(key, sizeof key, gear, "teeth")));
     }
     return buf;
 }
@@ -578,6 +565,15 @@ static int scale_free(const char *key)
     for (size_t i = 0; i < sizeof prefixes / sizeof *prefixes; ++i)
         if (!strncmp(key, prefixes[i], strlen(prefixes[i]))) return 1;
     return 0;
+}
+
+/* A row's force and length scales, speed [rpm] and mesh frequency [Hz]. */
+static void row_scales_of(const sd_pair *p, double out[4])
+{
+    out[0] = p->scales.force;
+    out[1] = p->scales.length;
+    out[2] = p->op.speed_rpm;
+    out[3] = sd_scales_mesh_frequency_hz(&p->scales, p->op.omega);
 }
 
 void sd_row_scales_init(sd_row_scales *r, const sd_config *c, const char *const *keys, int n)
@@ -603,10 +599,7 @@ int sd_row_scales_at(sd_row_scales *r, const double *values, double out[4])
             for (int i = 0; i < 4; ++i) r->base[i] = NAN;
             r->rpm_per_omega = r->hz_per_rpm = NAN;
             if (p) {
-                r->base[0] = p->scales.force;
-                r->base[1] = p->scales.length;
-                r->base[2] = p->op.speed_rpm;
-                r->base[3] = sd_scales_mesh_frequency_hz(&p->scales, p->op.omega);
+                row_scales_of(p, r->base);
                 r->rpm_per_omega = sd_scales_rpm_at_omega(&p->scales, 1.0);
                 r->hz_per_rpm = p->scales.teeth_pinion / 60.0;
             }
@@ -643,13 +636,7 @@ int sd_pair_row_scales(const sd_config *c, const char *const *keys, const double
         rc = sd_config_set(d, a, err, sizeof err);
     }
     sd_pair *p = rc ? NULL : sd_pair_from_config(d, err, sizeof err);
-    if (p) {
-        const sd_scales *sc = &p->scales;
-        out[0] = sc->force;
-        out[1] = sc->length;
-        out[2] = p->op.speed_rpm;
-        out[3] = sd_scales_mesh_frequency_hz(sc, p->op.omega);
-    }
+    if (p) row_scales_of(p, out);
     sd_pair_free(p);
     sd_config_free(d);
     return p ? 0 : 1;

@@ -8,19 +8,16 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "spurdyn/gear_family.h"
 
 sd_response_options sd_response_options_default(void)
 {
-    sd_response_options o;
-    memset(&o, 0, sizeof o);
-    o.directions = SD_SWEEP_UP;
-    return o;
+    return (sd_response_options){.directions = SD_SWEEP_UP};
 }
 
-static sd_sweep_options as_sweep(const sd_response_options *o)
+/* The response's options are a sweep's: the sweep's checks apply. */
+int sd_response_check(const sd_config *c, const sd_response_options *o, char *err, size_t errlen)
 {
     sd_sweep_options s = sd_sweep_options_default();
     s.param = o->param;
@@ -30,12 +27,6 @@ static sd_sweep_options as_sweep(const sd_response_options *o)
     s.directions = o->directions;
     s.impact = o->impact;
     s.threads = o->threads;
-    return s;
-}
-
-int sd_response_check(const sd_config *c, const sd_response_options *o, char *err, size_t errlen)
-{
-    sd_sweep_options s = as_sweep(o);
     return sd_sweep_check(c, &s, err, errlen) ? SD_RESPONSE_ERR_ARG : SD_RESPONSE_OK;
 }
 

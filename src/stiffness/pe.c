@@ -7,6 +7,8 @@
 
 #include "tooth.h"
 
+#include "../util/phase.h"
+
 #include <gsl/gsl_integration.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,12 +23,6 @@ enum { GL_POINTS = 64 };
 /* Slices across the face width where a linear crack varies: its depth is
  * linear, the slice compliance smooth in it, so 16 points are plenty. */
 enum { WIDTH_POINTS = 16 };
-
-static int by_value_pe(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Sainsot et al. (2004) polynomial coefficients (A, B, C, D, E, F) of L*, M*,
  * P*, Q*: X = A/theta^2 + B h^2 + C h/theta + D/theta + E h + F. */
@@ -89,13 +85,9 @@ static void beam_of(const sd_geometry *g, const sd_pe_options *opt, int i, doubl
 {
     const sd_gear_design *d = &g->design.gear[i];
     double rb = g->r_base[i], rf = g->r_root[i], a2 = half_angle_base(d);
-    b->a1 = a1;
-    b->a2 = a2;
-    b->rb = rb;
-    b->nu = d->poisson;
-    b->alpha_hi = a2;
-    b->seg_len = 0.0;
-    b->h_base = rb * sin(a2);
+    /* the base-circle beam: clamped at the base chord, no segment */
+    *b = (sd_tooth_beam){.a1 = a1, .a2 = a2, .rb = rb, .nu = d->poisson, .alpha_hi = a2,
+                         .h_base = rb * sin(a2)};
     b->h_root = b->h_base;
     if (opt->tooth == SD_TOOTH_BASE_CIRCLE) return;
     if (rf >= rb) {
@@ -137,87 +129,63 @@ static int fault_active(const sd_tooth_fault *f)
     return f && (f->crack_depth > 0.0 || pit_active(f));
 }
 
+/* The message into why, and the field it concerns as the result. */
+#define BAD(field, ...) return snprintf(why, whylen, __VA_ARGS__), field
+
 const char *sd_tooth_fault_check(const sd_geometry *g, const sd_pe_options *opt, const sd_tooth_fault *f, char *why,
                                  size_t whylen)
 {
     static const sd_pe_options defaults;
     if (!f) return NULL;
     if (!opt) opt = &defaults;
-    if (f->gear != SD_PINION && f->gear != SD_GEAR) {
-        snprintf(why, whylen, "gear index %d (allowed: 0 pinion, 1 gear)", f->gear);
-        return "gear";
-    }
+    if (f->gear != SD_PINION && f->gear != SD_GEAR)
+        BAD("gear", "gear index %d (allowed: 0 pinion, 1 gear)", f->gear);
     const int i = f->gear;
     const double L = g->face_width;
-    if (!(f->crack_depth >= 0.0) || !isfinite(f->crack_depth)) {
-        snprintf(why, whylen, "crack depth %g m (allowed: >= 0)", f->crack_depth);
-        return "crack_depth";
-    }
+    if (!(f->crack_depth >= 0.0) || !isfinite(f->crack_depth))
+        BAD("crack_depth", "crack depth %g m (allowed: >= 0)", f->crack_depth);
     sd_tooth_beam b;
     beam_of(g, opt, i, 0.0, &b);
     if (f->crack_depth > 0.0) {
-        if (!(f->crack_angle > 0.0 && f->crack_angle <= 0.5 * SD_PI)) {
-            snprintf(why, whylen, "crack angle %g rad (allowed: (0, pi/2])", f->crack_angle);
-            return "crack_angle";
-        }
+        if (!(f->crack_angle > 0.0 && f->crack_angle <= 0.5 * SD_PI))
+            BAD("crack_angle", "crack angle %g rad (allowed: (0, pi/2])", f->crack_angle);
         double h0 = clamp_half(&b), qmax = h0 / sin(f->crack_angle);
-        if (!(f->crack_depth < qmax)) {
-            snprintf(why, whylen,
-                     "crack depth %.6g mm reaches the tooth centre line (allowed: < %.6g mm at this crack angle)",
-                     f->crack_depth * 1e3, qmax * 1e3);
-            return "crack_depth";
-        }
-        if (f->crack_profile != SD_CRACK_UNIFORM && f->crack_profile != SD_CRACK_LINEAR) {
-            snprintf(why, whylen, "crack profile %d (allowed: uniform, linear)", (int)f->crack_profile);
-            return "crack_width";
-        }
-        if (f->crack_profile == SD_CRACK_LINEAR && !(f->crack_width <= L) ) {
-            snprintf(why, whylen, "crack width %.6g mm (allowed: <= face width %.6g mm; 0: the face width)",
-                     f->crack_width * 1e3, L * 1e3);
-            return "crack_width";
-        }
+        if (!(f->crack_depth < qmax))
+            BAD("crack_depth",
+                "crack depth %.6g mm reaches the tooth centre line (allowed: < %.6g mm at this crack angle)",
+                f->crack_depth * 1e3, qmax * 1e3);
+        if (f->crack_profile != SD_CRACK_UNIFORM && f->crack_profile != SD_CRACK_LINEAR)
+            BAD("crack_width", "crack profile %d (allowed: uniform, linear)", (int)f->crack_profile);
+        if (f->crack_profile == SD_CRACK_LINEAR && !(f->crack_width <= L))
+            BAD("crack_width", "crack width %.6g mm (allowed: <= face width %.6g mm; 0: the face width)",
+                f->crack_width * 1e3, L * 1e3);
     }
     const char *names[3] = {"pit_length", "pit_width", "pit_depth"};
     const double vals[3] = {f->pit_length, f->pit_width, f->pit_depth};
     for (int k = 0; k < 3; ++k)
-        if (!(vals[k] >= 0.0) || !isfinite(vals[k])) {
-            snprintf(why, whylen, "%g m (allowed: >= 0)", vals[k]);
-            return names[k];
-        }
+        if (!(vals[k] >= 0.0) || !isfinite(vals[k])) BAD(names[k], "%g m (allowed: >= 0)", vals[k]);
     if (!pit_active(f)) return NULL;
-    if (!(f->pit_width < L)) {
-        snprintf(why, whylen, "pit width %.6g mm (allowed: < face width %.6g mm)", f->pit_width * 1e3, L * 1e3);
-        return "pit_width";
-    }
+    if (!(f->pit_width < L))
+        BAD("pit_width", "pit width %.6g mm (allowed: < face width %.6g mm)", f->pit_width * 1e3, L * 1e3);
     double rb = g->r_base[i], ra = g->r_tip[i], lo, hi;
     double alo = b.alpha_hi; /* start of the involute flank */
     double s0 = 0.5 * rb * (b.a2 - alo) * (b.a2 - alo), s1 = (ra * ra - rb * rb) / (2.0 * rb);
-    if (!(isfinite(f->pit_radius))) {
-        snprintf(why, whylen, "pit radius %g m (allowed: finite)", f->pit_radius);
-        return "pit_radius";
-    }
+    if (!(isfinite(f->pit_radius))) BAD("pit_radius", "pit radius %g m (allowed: finite)", f->pit_radius);
     pit_span(g, f, &lo, &hi);
-    if (!(lo >= s0 && hi <= s1)) {
-        snprintf(why, whylen,
-                 "pit of length %.6g mm at radius %.6g mm leaves the flank (allowed: inside the involute from "
-                 "radius %.6g to %.6g mm)",
-                 f->pit_length * 1e3, (f->pit_radius > 0.0 ? f->pit_radius : g->r_work[i]) * 1e3,
-                 hypot(rb, rb * (b.a2 - alo)) * 1e3, ra * 1e3);
-        return f->pit_radius > 0.0 ? "pit_radius" : "pit_length";
-    }
+    if (!(lo >= s0 && hi <= s1))
+        BAD(f->pit_radius > 0.0 ? "pit_radius" : "pit_length",
+            "pit of length %.6g mm at radius %.6g mm leaves the flank (allowed: inside the involute from "
+            "radius %.6g to %.6g mm)",
+            f->pit_length * 1e3, (f->pit_radius > 0.0 ? f->pit_radius : g->r_work[i]) * 1e3,
+            hypot(rb, rb * (b.a2 - alo)) * 1e3, ra * 1e3);
     double hmin = rb * fmin(sd_tooth_half_thickness(b.a2, b.a2 - sqrt(2.0 * lo / rb)),
                             sd_tooth_half_thickness(b.a2, b.a2 - sqrt(2.0 * hi / rb)));
-    if (!(f->pit_depth < hmin)) {
-        snprintf(why, whylen, "pit depth %.6g mm (allowed: < %.6g mm, the half thickness under the pit)",
-                 f->pit_depth * 1e3, hmin * 1e3);
-        return "pit_depth";
-    }
+    if (!(f->pit_depth < hmin))
+        BAD("pit_depth", "pit depth %.6g mm (allowed: < %.6g mm, the half thickness under the pit)",
+            f->pit_depth * 1e3, hmin * 1e3);
     return NULL;
 }
-
-typedef struct {
-    double k, kb, ks, ka, rb_, rs_, ra_; /* sums of width / compliance */
-} slice_sum;
+#undef BAD
 
 /* num / x, INFINITY for a zero compliance (no segment, alpha_1 = 0). */
 static double over(double num, double x)
@@ -225,28 +193,29 @@ static double over(double num, double x)
     return x > 0.0 ? num / x : INFINITY;
 }
 
-static void add_slice(slice_sum *acc, const sd_tooth_beam *b, const sd_tooth_cut *cut,
+/* Sums of width / compliance over a tooth's slices, in the order of
+ * sd_pair_stiffness: tooth, bending, shear, axial, root bending, shear, axial. */
+enum { NSUMS = 7 };
+
+static void add_slice(double acc[NSUMS], const sd_tooth_beam *b, const sd_tooth_cut *cut,
                       const gsl_integration_glfixed_table *t, double width)
 {
     double inv[3], seg[3];
     sd_tooth_energy(b, cut, t, inv, seg);
-    acc->k += width / (inv[0] + inv[1] + inv[2]);
-    acc->kb += over(width, inv[0]);
-    acc->ks += over(width, inv[1]);
-    acc->ka += over(width, inv[2]);
-    acc->rb_ += over(width, seg[0]);
-    acc->rs_ += over(width, seg[1]);
-    acc->ra_ += over(width, seg[2]);
+    acc[0] += width / (inv[0] + inv[1] + inv[2]);
+    for (int m = 0; m < 3; ++m) {
+        acc[1 + m] += over(width, inv[m]);
+        acc[4 + m] += over(width, seg[m]);
+    }
 }
 
 /* The faulty tooth as slices across the face in parallel (Chen & Shao
  * 2011): each slice carries its own crack depth and pit; slices under a pit
  * that the contact line crosses carry no load. */
 static void faulty_tooth(const sd_geometry *g, const sd_tooth_fault *f, const sd_tooth_beam *b, int in_pit,
-                         const gsl_integration_glfixed_table *t, slice_sum *acc)
+                         const gsl_integration_glfixed_table *t, double acc[NSUMS])
 {
-    const double L = g->face_width, nu = f->crack_angle;
-    const double h0 = clamp_half(b);
+    const double L = g->face_width, nu = f->crack_angle, h0 = clamp_half(b);
     const int linear = f->crack_depth > 0.0 && f->crack_profile == SD_CRACK_LINEAR;
     const double wc = linear ? (f->crack_width > 0.0 ? f->crack_width : L) : L;
     const int pit = pit_active(f);
@@ -256,19 +225,14 @@ static void faulty_tooth(const sd_geometry *g, const sd_tooth_fault *f, const sd
     int n = 2;
     if (pit) wb[n++] = f->pit_width;
     if (linear && wc < L) wb[n++] = wc;
-    qsort(wb, (size_t)n, sizeof *wb, by_value_pe);
+    qsort(wb, (size_t)n, sizeof *wb, sd_cmp_double);
     gsl_integration_glfixed_table *tw = linear ? gsl_integration_glfixed_table_alloc(WIDTH_POINTS) : NULL;
     for (int j = 0; j + 1 < n; ++j) {
         double u = wb[j], v = wb[j + 1], mid = 0.5 * (u + v);
         if (!(v > u)) continue;
         int pitted = pit && mid < f->pit_width;
         if (pitted && in_pit) continue;
-        sd_tooth_cut cut = {INFINITY, 0.0, 0.0, 0.0};
-        if (pitted) {
-            cut.pit_lo = lo;
-            cut.pit_hi = hi;
-            cut.pit_depth = f->pit_depth;
-        }
+        sd_tooth_cut cut = {INFINITY, pitted ? lo : 0.0, pitted ? hi : 0.0, pitted ? f->pit_depth : 0.0};
         if (linear && mid < wc && tw) {
             for (size_t k = 0; k < tw->n; ++k) {
                 double w, wq;
@@ -327,27 +291,18 @@ int sd_stiffness_pair_faulty(const sd_geometry *g, const sd_pe_options *opt, con
         r.alpha1[i] = a1;
         sd_tooth_beam b;
         beam_of(g, opt, i, a1, &b);
+        /* A healthy tooth is one slice of width E L (times 1): the same
+         * arithmetic as E L / compliance, bit for bit. */
+        double acc[NSUMS] = {0}, scale = 1.0;
         if (fault && fault->gear == i) {
-            slice_sum acc = {0, 0, 0, 0, 0, 0, 0};
-            faulty_tooth(g, fault, &b, in_pit, t, &acc);
-            r.k_tooth[i] = E * acc.k;
-            r.k_bending[i] = E * acc.kb;
-            r.k_shear[i] = E * acc.ks;
-            r.k_axial[i] = E * acc.ka;
-            r.k_root_bending[i] = E * acc.rb_;
-            r.k_root_shear[i] = E * acc.rs_;
-            r.k_root_axial[i] = E * acc.ra_;
+            faulty_tooth(g, fault, &b, in_pit, t, acc);
+            scale = E;
         } else {
-            double inv[3], seg[3];
-            sd_tooth_energy(&b, NULL, t, inv, seg);
-            r.k_tooth[i] = EL / (inv[0] + inv[1] + inv[2]);
-            r.k_bending[i] = over(EL, inv[0]);
-            r.k_shear[i] = over(EL, inv[1]);
-            r.k_axial[i] = over(EL, inv[2]);
-            r.k_root_bending[i] = over(EL, seg[0]);
-            r.k_root_shear[i] = over(EL, seg[1]);
-            r.k_root_axial[i] = over(EL, seg[2]);
+            add_slice(acc, &b, NULL, t, EL);
         }
+        double *k[NSUMS] = {r.k_tooth, r.k_bending, r.k_shear, r.k_axial,
+                            r.k_root_bending, r.k_root_shear, r.k_root_axial};
+        for (int m = 0; m < NSUMS; ++m) k[m][i] = scale * acc[m];
         compliance += 1.0 / r.k_tooth[i];
         r.fillet_h[i] = 0.0;
         r.fillet_theta[i] = 0.0;
@@ -357,13 +312,9 @@ int sd_stiffness_pair_faulty(const sd_geometry *g, const sd_pe_options *opt, con
             double rf = g->r_root[i];
             double rint = opt->rim_radius[i] > 0.0 ? opt->rim_radius[i]
                         : opt->bore_radius[i] > 0.0 ? opt->bore_radius[i] : rf / 3.0;
-            double rho = rack_coef(opt, d, i);
-            if (!(rint < rf) || !isfinite(rho)) {
-                bad = 1;
-                break;
-            }
-            double tf = root_angle(d, rho);
-            double cf = fillet_compliance(a1, g->r_base[i], rf, tf, rf / rint);
+            double rho = rack_coef(opt, d, i), tf = root_angle(d, rho);
+            double cf = rint < rf && isfinite(rho) ? fillet_compliance(a1, g->r_base[i], rf, tf, rf / rint)
+                                                   : NAN;
             if (!(cf > 0.0)) {
                 bad = 1;
                 break;
@@ -388,9 +339,7 @@ int sd_stiffness_pair(const sd_geometry *g, const sd_pe_options *opt, double eta
 
 double sd_stiffness_mesh_direct(const sd_geometry *g, const sd_pe_options *opt, double s)
 {
-    double ph = s - floor(s);
-    if (ph >= 1.0) ph = 0.0;
-    double eta = g->eta_A[SD_FLANK_DRIVE] + ph;
+    double ph = sd_phase(s), eta = g->eta_A[SD_FLANK_DRIVE] + ph;
     sd_pair_stiffness p;
     if (sd_stiffness_pair(g, opt, eta, &p)) return NAN;
     double k = p.k_total;

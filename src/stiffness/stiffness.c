@@ -8,14 +8,11 @@
 #include "spurdyn/cycle_table.h"
 
 #include "../util/csv_rows.h"
+#include "../util/err.h"
+#include "../util/phase.h"
 
-#include <ctype.h>
-#include <errno.h>
 #include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include <gsl/gsl_integration.h>
 
@@ -41,21 +38,6 @@ struct sd_stiffness {
     double *breaks;
 };
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
-static double reduce(double s)
-{
-    double r = s - floor(s);
-    return r >= 1.0 ? 0.0 : r;
-}
-
 typedef struct {
     const sd_geometry *g;
     const sd_pe_options *opt;
@@ -67,30 +49,42 @@ static double pe_fn(double s, void *params)
     return sd_stiffness_mesh_direct(p->g, p->opt, s);
 }
 
+/* The jumps of the PE and rectangular models: where the second pair
+ * enters (s = 0) and leaves (s = eps - 1). */
+static int set_breaks(sd_stiffness *k, double eps1, char *err, size_t errlen)
+{
+    if (!(k->breaks = malloc(2 * sizeof *k->breaks))) return sd_err(err, errlen, "out of memory");
+    k->breaks[0] = 0.0;
+    k->breaks[1] = eps1;
+    k->nbreaks = 2;
+    return 0;
+}
+
+/* Probes both zone ends: an invalid option fails here with a clear message
+ * instead of as a non-finite sample inside the table fit or the mean. */
+static int pe_undefined(const sd_stiffness_spec *spec, const sd_geometry *g, char *err, size_t errlen)
+{
+    if (isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.0)) &&
+        isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.999)))
+        return 0;
+    return sd_err(err, errlen, "potential-energy stiffness undefined (bore radius must be below the root radius)");
+}
+
 static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
                     size_t errlen)
 {
     pe_params par = {g, &spec->pe};
-    /* Probe both zone ends first: an invalid option fails here with a clear
-     * message instead of as a non-finite sample inside the table fit. */
-    if (!isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.0)) ||
-        !isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.999))) {
-        set_err(err, errlen, "potential-energy stiffness undefined (bore radius must be below the root radius)");
-        return 1;
-    }
+    if (pe_undefined(spec, g, err, errlen)) return 1;
     double breaks[2] = {0.0, g->contact_ratio - 1.0};
     double tol = spec->tol > 0.0 ? spec->tol : 1e-12;
     char cerr[160] = "";
     k->pe = sd_cycle_table_alloc(pe_fn, &par, breaks, 2, tol, cerr, sizeof cerr);
-    if (!k->pe) {
-        set_err(err, errlen, "stiffness tabulation failed: %s", cerr[0] ? cerr : "out of memory");
-        return 1;
-    }
-    double ref = sd_cycle_table_mean(k->pe);
-    if (spec->model == SD_STIFFNESS_PE && spec->norm == SD_STIFFNESS_NORM_MAXIMUM) {
-        double lo;
+    if (!k->pe)
+        return sd_err(err, errlen, "stiffness tabulation failed: %s", cerr[0] ? cerr : "out of memory");
+    double ref = sd_cycle_table_mean(k->pe), lo, hi;
+    if (spec->norm == SD_STIFFNESS_NORM_MAXIMUM) {
         sd_cycle_table_range(k->pe, &lo, &ref);
-    } else if (spec->model == SD_STIFFNESS_PE && spec->norm == SD_STIFFNESS_NORM_SINGLE_PAIR) {
+    } else if (spec->norm == SD_STIFFNESS_NORM_SINGLE_PAIR) {
         /* Midpoint rule over [eps - 1, 1]: the single-pair curve is smooth,
          * 4096 nodes put the mean far below the table tolerance's effect. */
         double a = breaks[1], w = (1.0 - a) / 4096.0, sum = 0.0;
@@ -99,7 +93,10 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
     }
     k->inv_pe_mean = 1.0 / ref;
     k->k_mean = ref;
-    return 0;
+    sd_cycle_table_range(k->pe, &lo, &hi);
+    k->min = lo * k->inv_pe_mean;
+    k->max = hi * k->inv_pe_mean;
+    return set_breaks(k, breaks[1], err, errlen);
 }
 
 /* The PE mesh stiffness's mean over the cycle by Gauss-Legendre on each
@@ -113,16 +110,9 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
 static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
                         size_t errlen)
 {
-    if (!isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.0)) ||
-        !isfinite(sd_stiffness_mesh_direct(g, &spec->pe, 0.999))) {
-        set_err(err, errlen, "potential-energy stiffness undefined (bore radius must be below the root radius)");
-        return 1;
-    }
+    if (pe_undefined(spec, g, err, errlen)) return 1;
     gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(PE_MEAN_NODES);
-    if (!t) {
-        set_err(err, errlen, "out of memory");
-        return 1;
-    }
+    if (!t) return sd_err(err, errlen, "out of memory");
     double zones[3] = {0.0, g->contact_ratio - 1.0, 1.0}, mean = 0.0;
     for (int z = 0; z < 2; ++z)
         for (size_t i = 0; i < PE_MEAN_NODES; ++i) {
@@ -131,103 +121,63 @@ static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd
             mean += w * sd_stiffness_mesh_direct(g, &spec->pe, s);
         }
     gsl_integration_glfixed_table_free(t);
-    if (!(isfinite(mean) && mean > 0.0)) {
-        set_err(err, errlen, "potential-energy stiffness: mean %g is not positive", mean);
-        return 1;
-    }
+    if (!(isfinite(mean) && mean > 0.0))
+        return sd_err(err, errlen, "potential-energy stiffness: mean %g is not positive", mean);
     k->inv_pe_mean = 1.0 / mean;
     k->k_mean = mean;
     return 0;
 }
 
-static int set_breaks(sd_stiffness *k, const double *b, size_t n)
+/* ---- CSV table ---------------------------------------------------------- */
+
+/* The value checks of the table's rows, in file order. */
+static int table_check(const sd_csv_rows *r, char *err, size_t errlen)
 {
-    k->breaks = n ? malloc(n * sizeof *b) : NULL;
-    if (n && !k->breaks) return 1;
-    if (n) memcpy(k->breaks, b, n * sizeof *b);
-    k->nbreaks = n;
+    const double *ts = r->a, *tk = r->b;
+    size_t n = r->n;
+    for (size_t i = 0; i < n; ++i) {
+        double s = ts[i], v = tk[i];
+        if (sd_csv_rows_phase(r, i, err, errlen)) return 1;
+        if (!isfinite(v) || v <= 0.0)
+            return sd_err(err, errlen, "%s:%zu: stiffness k = %g must be positive and finite", r->path, r->line[i], v);
+        if (i && s < ts[i - 1])
+            return sd_err(err, errlen, "%s:%zu: phase s = %g below the previous row's %g (rows must be sorted)",
+                          r->path, r->line[i], s, ts[i - 1]);
+        if (i >= 2 && s == ts[i - 1] && s == ts[i - 2])
+            return sd_err(err, errlen, "%s:%zu: third row at s = %g (a jump takes exactly two rows)", r->path,
+                          r->line[i], s);
+    }
+    if (sd_csv_rows_enough(r, "k", err, errlen) || sd_csv_rows_ends(r, err, errlen)) return 1;
+    if (ts[n - 2] == 1.0)
+        return sd_err(err, errlen, "%s:%zu: jump at s = 1; write it at s = 0 (the cycle is periodic)", r->path,
+                      r->line[n - 1]);
+    if (fabs(tk[0] - tk[n - 1]) > 1e-9 * fmax(fabs(tk[0]), fabs(tk[n - 1])))
+        return sd_err(err, errlen, "%s:%zu: k(1) = %.10g differs from k(0) = %.10g (line %zu); the cycle must close",
+                      r->path, r->line[n - 1], tk[n - 1], tk[0], r->line[0]);
     return 0;
 }
 
-/* ---- CSV table ---------------------------------------------------------- */
-
 static int build_table(sd_stiffness *k, const char *path, char *err, size_t errlen)
 {
-    if (!path) {
-        set_err(err, errlen, "stiffness table: no file given");
-        return 1;
-    }
+    if (!path) return sd_err(err, errlen, "stiffness table: no file given");
     sd_csv_rows r;
     if (sd_csv_rows_read(path, "s, k", &r, err, errlen)) return 1;
     size_t n = r.n;
     double *ts = r.a, *tk = r.b;
     int rc = 1;
-    for (size_t i = 0; i < n; ++i) {
-        double s = ts[i], v = tk[i];
-        if (!isfinite(s) || s < 0.0 || s > 1.0) {
-            set_err(err, errlen, "%s:%zu: phase s = %g outside [0, 1]", path, r.line[i], s);
-            goto done;
-        }
-        if (!isfinite(v) || v <= 0.0) {
-            set_err(err, errlen, "%s:%zu: stiffness k = %g must be positive and finite", path, r.line[i], v);
-            goto done;
-        }
-        if (i && s < ts[i - 1]) {
-            set_err(err, errlen, "%s:%zu: phase s = %g below the previous row's %g (rows must be sorted)", path,
-                    r.line[i], s, ts[i - 1]);
-            goto done;
-        }
-        if (i >= 2 && s == ts[i - 1] && s == ts[i - 2]) {
-            set_err(err, errlen, "%s:%zu: third row at s = %g (a jump takes exactly two rows)", path, r.line[i], s);
-            goto done;
-        }
-    }
-    if (n < 2) {
-        /* An empty file has no line to point at: name the file alone. */
-        if (r.lines)
-            set_err(err, errlen, "%s:%zu: need at least two data rows, found %zu (allowed: rows 's,k' with s from 0 to 1)",
-                    path, r.lines, n);
-        else
-            set_err(err, errlen, "%s: empty file: need at least two data rows (allowed: rows 's,k' with s from 0 to 1)",
-                    path);
-        goto done;
-    }
-    if (ts[0] != 0.0) {
-        set_err(err, errlen, "%s:%zu: first phase is %g, must be 0", path, r.line[0], ts[0]);
-        goto done;
-    }
-    if (ts[n - 1] != 1.0) {
-        set_err(err, errlen, "%s:%zu: last phase is %g, must be 1", path, r.line[n - 1], ts[n - 1]);
-        goto done;
-    }
-    if (ts[n - 2] == 1.0) {
-        set_err(err, errlen, "%s:%zu: jump at s = 1; write it at s = 0 (the cycle is periodic)", path, r.line[n - 1]);
-        goto done;
-    }
-    if (fabs(tk[0] - tk[n - 1]) > 1e-9 * fmax(fabs(tk[0]), fabs(tk[n - 1]))) {
-        set_err(err, errlen, "%s:%zu: k(1) = %.10g differs from k(0) = %.10g (line %zu); the cycle must close",
-                path, r.line[n - 1], tk[n - 1], tk[0], r.line[0]);
-        goto done;
-    }
+    if (table_check(&r, err, errlen)) goto done;
     /* Exact mean of the piecewise-linear curve; jumps have zero width. */
     double area = 0.0, lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i + 1 < n; ++i) area += 0.5 * (ts[i + 1] - ts[i]) * (tk[i] + tk[i + 1]);
-    size_t nb = 0;
+    if (!(k->breaks = malloc(n * sizeof *k->breaks))) { /* fewer than n jumps */
+        sd_err(err, errlen, "%s: out of memory", path);
+        goto done;
+    }
     for (size_t i = 0; i < n; ++i) {
         lo = fmin(lo, tk[i]);
         hi = fmax(hi, tk[i]);
-        if (i + 1 < n && ts[i + 1] == ts[i]) ++nb;
+        if (i + 1 < n && ts[i + 1] == ts[i]) k->breaks[k->nbreaks++] = ts[i];
     }
-    double *jumps = nb ? malloc(nb * sizeof *jumps) : NULL;
-    if (nb && !jumps) {
-        set_err(err, errlen, "%s: out of memory", path);
-        goto done;
-    }
-    nb = 0;
-    for (size_t i = 0; i + 1 < n; ++i)
-        if (ts[i + 1] == ts[i]) jumps[nb++] = ts[i];
-    k->breaks = jumps;
-    k->nbreaks = nb;
     k->k_mean = area;
     for (size_t i = 0; i < n; ++i) tk[i] /= area;
     k->min = lo / area;
@@ -262,97 +212,73 @@ static void fourier_eval(const sd_stiffness *k, double s, double *v, double *dv)
     if (dv) *dv = der;
 }
 
+static int build_rectangular(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
+                             size_t errlen)
+{
+    double r = spec->ratio;
+    if (!(isfinite(r) && r >= 1.0))
+        return sd_err(err, errlen, "rectangular stiffness: ratio k_double/k_single = %g must be >= 1", r);
+    if (pe_mean_only(k, spec, g, err, errlen)) return 1;
+    k->eps1 = g->contact_ratio - 1.0;
+    /* mean = (eps-1) r k_s + (2-eps) k_s = 1 */
+    k->k_single = 1.0 / (k->eps1 * r + 2.0 - g->contact_ratio);
+    k->k_double = r * k->k_single;
+    k->min = k->k_single;
+    k->max = k->k_double;
+    return set_breaks(k, k->eps1, err, errlen);
+}
+
+static int build_fourier(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
+                         size_t errlen)
+{
+    if (spec->nharmonics < 1 || spec->nharmonics > SD_STIFFNESS_MAX_HARMONICS)
+        return sd_err(err, errlen, "Fourier stiffness: %zu harmonics, need 1..%d", spec->nharmonics,
+                      SD_STIFFNESS_MAX_HARMONICS);
+    double sum = 0.0;
+    for (size_t j = 0; j < spec->nharmonics; ++j) {
+        if (!isfinite(spec->amplitude[j]) || !isfinite(spec->phase[j]))
+            return sd_err(err, errlen, "Fourier stiffness: harmonic %zu is not finite", j + 1);
+        sum += fabs(spec->amplitude[j]);
+        k->amp[j] = spec->amplitude[j];
+        k->cph[j] = cos(spec->phase[j]);
+        k->sph[j] = sin(spec->phase[j]);
+    }
+    if (!(sum < 1.0))
+        return sd_err(err, errlen, "Fourier stiffness: sum |k_j| = %g must be < 1 so that k stays positive (allowed: sum of |amplitudes| < 1)", sum);
+    k->nh = spec->nharmonics;
+    if (pe_mean_only(k, spec, g, err, errlen)) return 1;
+    k->min = INFINITY;
+    k->max = -INFINITY;
+    for (int i = 0; i < 16384; ++i) {
+        double v;
+        fourier_eval(k, i / 16384.0, &v, NULL);
+        k->min = fmin(k->min, v);
+        k->max = fmax(k->max, v);
+    }
+    return 0;
+}
+
 sd_stiffness *sd_stiffness_alloc(const sd_stiffness_spec *spec, const sd_geometry *g, char *err, size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
-    if (!spec) {
-        set_err(err, errlen, "no stiffness spec");
-        return NULL;
-    }
+    if (!spec) return sd_err_null(err, errlen, "no stiffness spec");
     sd_stiffness *k = calloc(1, sizeof *k);
-    if (!k) {
-        set_err(err, errlen, "out of memory");
-        return NULL;
-    }
+    if (!k) return sd_err_null(err, errlen, "out of memory");
     k->model = spec->model;
-    int needs_geometry = spec->model != SD_STIFFNESS_TABLE;
-    if (needs_geometry && !g) {
-        set_err(err, errlen, "stiffness model needs the gear geometry");
-        goto fail;
-    }
-    switch (spec->model) {
-    case SD_STIFFNESS_PE: {
-        if (build_pe(k, spec, g, err, errlen)) goto fail;
-        double lo, hi;
-        sd_cycle_table_range(k->pe, &lo, &hi);
-        k->min = lo * k->inv_pe_mean;
-        k->max = hi * k->inv_pe_mean;
-        double b[2] = {0.0, g->contact_ratio - 1.0};
-        if (set_breaks(k, b, 2)) goto oom;
-        break;
-    }
-    case SD_STIFFNESS_RECTANGULAR: {
-        double r = spec->ratio;
-        if (!(isfinite(r) && r >= 1.0)) {
-            set_err(err, errlen, "rectangular stiffness: ratio k_double/k_single = %g must be >= 1", r);
-            goto fail;
-        }
-        if (pe_mean_only(k, spec, g, err, errlen)) goto fail;
-        k->eps1 = g->contact_ratio - 1.0;
-        /* mean = (eps-1) r k_s + (2-eps) k_s = 1 */
-        k->k_single = 1.0 / (k->eps1 * r + 2.0 - g->contact_ratio);
-        k->k_double = r * k->k_single;
-        k->min = k->k_single;
-        k->max = k->k_double;
-        double b[2] = {0.0, k->eps1};
-        if (set_breaks(k, b, 2)) goto oom;
-        break;
-    }
-    case SD_STIFFNESS_FOURIER: {
-        if (spec->nharmonics < 1 || spec->nharmonics > SD_STIFFNESS_MAX_HARMONICS) {
-            set_err(err, errlen, "Fourier stiffness: %zu harmonics, need 1..%d", spec->nharmonics,
-                    SD_STIFFNESS_MAX_HARMONICS);
-            goto fail;
-        }
-        double sum = 0.0;
-        for (size_t j = 0; j < spec->nharmonics; ++j) {
-            if (!isfinite(spec->amplitude[j]) || !isfinite(spec->phase[j])) {
-                set_err(err, errlen, "Fourier stiffness: harmonic %zu is not finite", j + 1);
-                goto fail;
-            }
-            sum += fabs(spec->amplitude[j]);
-            k->amp[j] = spec->amplitude[j];
-            k->cph[j] = cos(spec->phase[j]);
-            k->sph[j] = sin(spec->phase[j]);
-        }
-        if (!(sum < 1.0)) {
-            set_err(err, errlen, "Fourier stiffness: sum |k_j| = %g must be < 1 so that k stays positive (allowed: sum of |amplitudes| < 1)", sum);
-            goto fail;
-        }
-        k->nh = spec->nharmonics;
-        if (pe_mean_only(k, spec, g, err, errlen)) goto fail;
-        double lo = INFINITY, hi = -INFINITY;
-        for (int i = 0; i < 16384; ++i) {
-            double v;
-            fourier_eval(k, i / 16384.0, &v, NULL);
-            lo = fmin(lo, v);
-            hi = fmax(hi, v);
-        }
-        k->min = lo;
-        k->max = hi;
-        break;
-    }
-    case SD_STIFFNESS_TABLE:
-        if (build_table(k, spec->table_path, err, errlen)) goto fail;
-        break;
-    default:
-        set_err(err, errlen, "unknown stiffness model %d", (int)spec->model);
-        goto fail;
-    }
-    return k;
-oom:
-    set_err(err, errlen, "out of memory");
-fail:
+    int rc;
+    if (spec->model != SD_STIFFNESS_TABLE && !g)
+        rc = sd_err(err, errlen, "stiffness model needs the gear geometry");
+    else if (spec->model == SD_STIFFNESS_PE)
+        rc = build_pe(k, spec, g, err, errlen);
+    else if (spec->model == SD_STIFFNESS_RECTANGULAR)
+        rc = build_rectangular(k, spec, g, err, errlen);
+    else if (spec->model == SD_STIFFNESS_FOURIER)
+        rc = build_fourier(k, spec, g, err, errlen);
+    else if (spec->model == SD_STIFFNESS_TABLE)
+        rc = build_table(k, spec->table_path, err, errlen);
+    else
+        rc = sd_err(err, errlen, "unknown stiffness model %d", (int)spec->model);
+    if (!rc) return k;
     sd_stiffness_free(k);
     return NULL;
 }
@@ -387,28 +313,19 @@ static size_t table_find(const sd_stiffness *k, double r)
 
 double sd_stiffness_eval_deriv(const sd_stiffness *k, double s, double *dkds)
 {
-    double v, d;
-    switch (k->model) {
-    case SD_STIFFNESS_PE:
-        v = sd_cycle_table_eval_deriv(k->pe, s, &d);
-        v *= k->inv_pe_mean;
+    double v, d = 0.0;
+    if (k->model == SD_STIFFNESS_PE) {
+        v = sd_cycle_table_eval_deriv(k->pe, s, &d) * k->inv_pe_mean;
         d *= k->inv_pe_mean;
-        break;
-    case SD_STIFFNESS_RECTANGULAR:
-        v = reduce(s) < k->eps1 ? k->k_double : k->k_single;
-        d = 0.0;
-        break;
-    case SD_STIFFNESS_FOURIER:
+    } else if (k->model == SD_STIFFNESS_RECTANGULAR) {
+        v = sd_phase(s) < k->eps1 ? k->k_double : k->k_single;
+    } else if (k->model == SD_STIFFNESS_FOURIER) {
         fourier_eval(k, s, &v, &d);
-        break;
-    default: {
-        double r = reduce(s);
+    } else {
+        double r = sd_phase(s);
         size_t i = table_find(k, r);
-        double w = k->ts[i + 1] - k->ts[i];
-        d = (k->tk[i + 1] - k->tk[i]) / w;
+        d = (k->tk[i + 1] - k->tk[i]) / (k->ts[i + 1] - k->ts[i]);
         v = k->tk[i] + d * (r - k->ts[i]);
-        break;
-    }
     }
     if (dkds) *dkds = d;
     return v;
@@ -416,14 +333,9 @@ double sd_stiffness_eval_deriv(const sd_stiffness *k, double s, double *dkds)
 
 double sd_stiffness_eval(const sd_stiffness *k, double s)
 {
-    switch (k->model) {
-    case SD_STIFFNESS_PE:
-        return sd_cycle_table_eval(k->pe, s) * k->inv_pe_mean;
-    case SD_STIFFNESS_RECTANGULAR:
-        return reduce(s) < k->eps1 ? k->k_double : k->k_single;
-    default:
-        return sd_stiffness_eval_deriv(k, s, NULL);
-    }
+    if (k->model == SD_STIFFNESS_PE) return sd_cycle_table_eval(k->pe, s) * k->inv_pe_mean;
+    if (k->model == SD_STIFFNESS_RECTANGULAR) return sd_phase(s) < k->eps1 ? k->k_double : k->k_single;
+    return sd_stiffness_eval_deriv(k, s, NULL);
 }
 
 double sd_stiffness_mean(const sd_stiffness *k) { return k->k_mean; }

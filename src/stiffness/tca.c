@@ -9,9 +9,10 @@
 #include "spurdyn/cycle_table.h"
 #include "spurdyn/ste.h"
 
+#include "../util/err.h"
+#include "../util/phase.h"
+
 #include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
 #include <stdlib.h>
 
 /* The two switching points, up to four relief starts (two gears, two
@@ -37,21 +38,6 @@ struct sd_tca_cycle {
     double breaks[MAX_TCA_BREAKS];
 };
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
-static double reduce(double s)
-{
-    double r = s - floor(s);
-    return r >= 1.0 ? 0.0 : r;
-}
-
 static int relieves(const sd_tip_relief *r, int gear)
 {
     return r && r->amount > 0.0 && (r->gear == SD_RELIEF_BOTH || (int)r->gear == gear);
@@ -61,23 +47,15 @@ int sd_tip_relief_check(const sd_geometry *g, const sd_tip_relief *r, char *err,
 {
     if (!r) return 0;
     double path = g->pos_Mo - g->pos_A;
-    if (!(isfinite(r->amount) && r->amount >= 0.0)) {
-        set_err(err, errlen, "tip relief %g m must be finite and >= 0", r->amount);
-        return SD_ERR_INPUT;
-    }
-    if (r->shape != SD_RELIEF_LINEAR && r->shape != SD_RELIEF_PARABOLIC) {
-        set_err(err, errlen, "unknown relief shape %d (allowed: linear, parabolic)", (int)r->shape);
-        return SD_ERR_INPUT;
-    }
-    if (r->gear != SD_RELIEF_PINION && r->gear != SD_RELIEF_GEAR && r->gear != SD_RELIEF_BOTH) {
-        set_err(err, errlen, "unknown relieved gear %d (allowed: pinion, gear, both)", (int)r->gear);
-        return SD_ERR_INPUT;
-    }
-    if (r->amount > 0.0 && !(isfinite(r->length) && r->length > 0.0 && r->length <= path)) {
-        set_err(err, errlen, "relief length %.6g mm outside (0, %.6g mm] (allowed: 0 < length <= the path of contact AMo)",
-                r->length * 1e3, path * 1e3);
-        return SD_ERR_INPUT;
-    }
+    if (!(isfinite(r->amount) && r->amount >= 0.0))
+        return sd_err(err, errlen, "tip relief %g m must be finite and >= 0", r->amount);
+    if (r->shape != SD_RELIEF_LINEAR && r->shape != SD_RELIEF_PARABOLIC)
+        return sd_err(err, errlen, "unknown relief shape %d (allowed: linear, parabolic)", (int)r->shape);
+    if (r->gear != SD_RELIEF_PINION && r->gear != SD_RELIEF_GEAR && r->gear != SD_RELIEF_BOTH)
+        return sd_err(err, errlen, "unknown relieved gear %d (allowed: pinion, gear, both)", (int)r->gear);
+    if (r->amount > 0.0 && !(isfinite(r->length) && r->length > 0.0 && r->length <= path))
+        return sd_err(err, errlen, "relief length %.6g mm outside (0, %.6g mm] (allowed: 0 < length <= the path of contact AMo)",
+                      r->length * 1e3, path * 1e3);
     return 0;
 }
 
@@ -133,7 +111,7 @@ int sd_tca_at(const sd_geometry *g, const sd_pe_options *pe, const sd_tip_relief
 {
     if (!g || !out || !(W > 0.0) || !isfinite(s)) return SD_ERR_INPUT;
     sd_tca_point p = {0};
-    p.s = reduce(s);
+    p.s = sd_phase(s);
     p.npairs = p.s < g->contact_ratio - 1.0 ? 2 : 1;
     for (size_t j = 0; j < p.npairs; ++j) {
         sd_pair_stiffness ps;
@@ -165,22 +143,18 @@ static double delta_fn(double s, void *params)
 {
     tca_ctx *c = params;
     sd_tca_point p;
-    if (sd_tca_at(c->g, c->pe, c->r, c->W, s, &p)) {
-        c->failed = 1;
-        return NAN;
-    }
-    return p.delta;
+    if (!sd_tca_at(c->g, c->pe, c->r, c->W, s, &p)) return p.delta;
+    c->failed = 1;
+    return NAN;
 }
 
 /* delta - gap of slot j in the double zone: > 0 while that pair is loaded. */
 static double load_margin(tca_ctx *c, size_t j, double s, int *ok)
 {
     sd_tca_point p;
-    if (sd_tca_at(c->g, c->pe, c->r, c->W, s, &p) || p.npairs < 2) {
-        *ok = 0;
-        return NAN;
-    }
-    return p.delta - p.gap[j];
+    if (!sd_tca_at(c->g, c->pe, c->r, c->W, s, &p) && p.npairs >= 2) return p.delta - p.gap[j];
+    *ok = 0;
+    return NAN;
 }
 
 static void add_break(sd_tca_cycle *c, double s)
@@ -189,12 +163,6 @@ static void add_break(sd_tca_cycle *c, double s)
     for (size_t i = 0; i < c->nbreaks; ++i)
         if (fabs(c->breaks[i] - s) < 1e-12) return;
     c->breaks[c->nbreaks++] = s;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 /* Load-change roots of slot j over the double zone [0, z): adds them as
@@ -238,7 +206,7 @@ static double slot_loaded_measure(sd_tca_cycle *c, tca_ctx *ctx, size_t j, doubl
 /* Unloaded STE: with no load the pair of smallest gap touches first. */
 static double unloaded(const sd_geometry *g, const sd_tip_relief *r, double s)
 {
-    double ph = reduce(s), eta = g->eta_A[SD_FLANK_DRIVE] + ph;
+    double ph = sd_phase(s), eta = g->eta_A[SD_FLANK_DRIVE] + ph;
     double e = sd_tip_relief_gap(g, r, eta);
     if (ph < g->contact_ratio - 1.0) e = fmin(e, sd_tip_relief_gap(g, r, eta + 1.0));
     return e;
@@ -251,10 +219,7 @@ enum { KIN_SAMPLES = 2048 };
 static int fit_kinematic(sd_tca_cycle *c, size_t harmonics, char *err, size_t errlen)
 {
     double *buf = malloc(2 * KIN_SAMPLES * sizeof *buf);
-    if (!buf) {
-        set_err(err, errlen, "out of memory");
-        return 1;
-    }
+    if (!buf) return sd_err(err, errlen, "out of memory");
     double *s = buf, *e = buf + KIN_SAMPLES;
     for (int i = 0; i < KIN_SAMPLES; ++i) {
         s[i] = (i + 0.5) / KIN_SAMPLES;
@@ -265,11 +230,9 @@ static int fit_kinematic(sd_tca_cycle *c, size_t harmonics, char *err, size_t er
     if (!c->kin) return 1;
     for (int i = 0; i < 4 * KIN_SAMPLES; ++i) {
         double x = (i + 0.25) / (4.0 * KIN_SAMPLES);
-        if (!(sd_cycle_table_eval(c->ste, x) - sd_ste_fit_eval(c->kin, x, NULL, NULL) > 0.0)) {
-            set_err(err, errlen, "the %zu-harmonic fit of the unloaded STE reaches the loaded STE at s = %.4f "
-                    "(allowed: more harmonics)", harmonics, x);
-            return 1;
-        }
+        if (!(sd_cycle_table_eval(c->ste, x) - sd_ste_fit_eval(c->kin, x, NULL, NULL) > 0.0))
+            return sd_err(err, errlen, "the %zu-harmonic fit of the unloaded STE reaches the loaded STE at s = %.4f "
+                          "(allowed: more harmonics)", harmonics, x);
     }
     return 0;
 }
@@ -278,16 +241,11 @@ sd_tca_cycle *sd_tca_cycle_alloc(const sd_geometry *g, const sd_pe_options *pe, 
                                  double W, size_t harmonics, double tol, char *err, size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
-    if (!g || !(W > 0.0) || !isfinite(W)) {
-        set_err(err, errlen, "tooth-contact analysis needs a positive load (W = %g N)", W);
-        return NULL;
-    }
+    if (!g || !(W > 0.0) || !isfinite(W))
+        return sd_err_null(err, errlen, "tooth-contact analysis needs a positive load (W = %g N)", W);
     if (sd_tip_relief_check(g, r, err, errlen)) return NULL;
     sd_tca_cycle *c = calloc(1, sizeof *c);
-    if (!c) {
-        set_err(err, errlen, "out of memory");
-        return NULL;
-    }
+    if (!c) return sd_err_null(err, errlen, "out of memory");
     c->W = W;
     c->g = *g;
     if (r) c->relief = *r;
@@ -295,56 +253,50 @@ sd_tca_cycle *sd_tca_cycle_alloc(const sd_geometry *g, const sd_pe_options *pe, 
     double z = g->contact_ratio - 1.0;
     /* Relief starts: kinks of the gap (linear) or of its curvature
      * (parabolic), seen by slot 0 at s and slot 1 at s + 1. */
-    if (r && r->amount > 0.0) {
-        double starts[2] = {-1.0, -1.0};
-        if (relieves(r, SD_PINION)) starts[0] = (g->pos_Mo - r->length) / g->base_pitch - g->eta_A[SD_FLANK_DRIVE];
-        if (relieves(r, SD_GEAR)) starts[1] = (g->pos_A + r->length) / g->base_pitch - g->eta_A[SD_FLANK_DRIVE];
-        for (int i = 0; i < 2; ++i) {
-            if (starts[i] < 0.0) continue;
-            add_break(c, starts[i]);
-            if (starts[i] - 1.0 < z) add_break(c, starts[i] - 1.0);
-        }
+    double starts[2] = {-1.0, -1.0};
+    if (relieves(r, SD_PINION)) starts[0] = (g->pos_Mo - r->length) / g->base_pitch - g->eta_A[SD_FLANK_DRIVE];
+    if (relieves(r, SD_GEAR)) starts[1] = (g->pos_A + r->length) / g->base_pitch - g->eta_A[SD_FLANK_DRIVE];
+    for (int i = 0; i < 2; ++i) {
+        if (starts[i] < 0.0) continue;
+        add_break(c, starts[i]);
+        if (starts[i] - 1.0 < z) add_break(c, starts[i] - 1.0);
     }
     int ok = 1;
     double loaded = 1.0 - z; /* the single pair always carries the whole load */
     for (size_t j = 0; j < 2 && ok; ++j) loaded += slot_loaded_measure(c, &ctx, j, z, &ok);
     if (!ok) {
-        set_err(err, errlen, "tooth-contact analysis failed (pair stiffness undefined on the path of contact)");
-        sd_tca_cycle_free(c);
-        return NULL;
+        sd_err(err, errlen, "tooth-contact analysis failed (pair stiffness undefined on the path of contact)");
+        goto fail;
     }
     c->eps_loaded = loaded;
     add_break(c, z);
     if (c->nbreaks == MAX_TCA_BREAKS) --c->nbreaks; /* room for s = 0, which every table needs */
     c->breaks[c->nbreaks++] = 0.0;
-    qsort(c->breaks, c->nbreaks, sizeof(double), cmp_double);
+    qsort(c->breaks, c->nbreaks, sizeof(double), sd_cmp_double);
     char cerr[160] = "";
     c->ste = sd_cycle_table_alloc(delta_fn, &ctx, c->breaks, c->nbreaks, tol > 0.0 ? tol : 1e-12, cerr, sizeof cerr);
     if (!c->ste || ctx.failed) {
-        set_err(err, errlen, "loaded STE tabulation failed: %s", cerr[0] ? cerr : "pair stiffness undefined");
-        sd_tca_cycle_free(c);
-        return NULL;
+        sd_err(err, errlen, "loaded STE tabulation failed: %s", cerr[0] ? cerr : "pair stiffness undefined");
+        goto fail;
     }
-    /* Extremes from both one-sided limits of every segment plus its
-     * interior, so that the jumps of an unrelieved mesh count. */
+    /* Extremes from both one-sided limits of every segment (the table's
+     * segments are the breaks') plus its interior, so that the jumps of an
+     * unrelieved mesh count. */
     c->dmin = INFINITY;
     c->dmax = -INFINITY;
     size_t nseg = sd_cycle_table_nsegments(c->ste);
     for (size_t i = 0; i < nseg; ++i) {
-        double lo, hi;
-        double mid = i + 1 < nseg ? 0.5 * (c->breaks[i] + c->breaks[i + 1]) : 0.5 * (c->breaks[i] + 1.0 + c->breaks[0]);
-        size_t si = sd_cycle_table_segment(c->ste, mid, &lo, &hi);
+        double lo = c->breaks[i], hi = i + 1 < nseg ? c->breaks[i + 1] : c->breaks[0] + 1.0;
         for (int k = 0; k <= 256; ++k) {
-            double v = sd_cycle_table_eval_in(c->ste, si, lo + (hi - lo) * k / 256.0);
+            double v = sd_cycle_table_eval_in(c->ste, i, lo + (hi - lo) * k / 256.0);
             c->dmin = fmin(c->dmin, v);
             c->dmax = fmax(c->dmax, v);
         }
     }
-    if (harmonics && fit_kinematic(c, harmonics, err, errlen)) {
-        sd_tca_cycle_free(c);
-        return NULL;
-    }
-    return c;
+    if (!harmonics || !fit_kinematic(c, harmonics, err, errlen)) return c;
+fail:
+    sd_tca_cycle_free(c);
+    return NULL;
 }
 
 void sd_tca_cycle_free(sd_tca_cycle *c)
@@ -361,11 +313,9 @@ double sd_tca_cycle_unloaded_ste(const sd_tca_cycle *c, double s) { return unloa
 
 double sd_tca_cycle_kinematic(const sd_tca_cycle *c, double s, double *d2)
 {
-    if (!c->kin) {
-        if (d2) *d2 = 0.0;
-        return 0.0;
-    }
-    return sd_ste_fit_eval(c->kin, s, NULL, d2);
+    if (c->kin) return sd_ste_fit_eval(c->kin, s, NULL, d2);
+    if (d2) *d2 = 0.0;
+    return 0.0;
 }
 
 double sd_tca_cycle_stiffness(const sd_tca_cycle *c, double s)
