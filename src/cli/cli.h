@@ -35,6 +35,12 @@ typedef struct {
  * one line. */
 int cli_parse(int argc, char **argv, const char *cmd, const char *extra, cli_options *o);
 
+/* cli_parse, then --help: CLI_GO_ON to go on; else the command's exit
+ * status (EXIT_OK after the help text on stdout, EXIT_USAGE after one
+ * line). */
+enum { CLI_GO_ON = -1 };
+int cli_start(int argc, char **argv, const char *cmd, const char *extra, const char *help, cli_options *o);
+
 /* The effective configuration: defaults, then the file, then each --set.
  * NULL after printing the one-line error. On the workers of a distributed
  * run (o->dist, dist.h) it is rank 0's effective configuration instead;
@@ -50,6 +56,12 @@ void cli_error(const char *fmt, ...);
  * calibrated values (sd_config_preset_warning) on stderr — here, so that
  * bad input stays one line; not with -q, nor on MPI workers. */
 int cli_input_accepted(const cli_options *o, const sd_config *c);
+/* After the command's own check of c (bad: its message, printed as
+ * "cmd: bad"; NULL: passed): cli_input_accepted, then the output directory
+ * *dir (-o DIR, default out/) made, except on MPI workers. CLI_GO_ON to
+ * run, else the exit status (EXIT_OK for --check, EXIT_USAGE after one
+ * line); c stays the caller's. */
+int cli_ready(const cli_options *o, const char *cmd, const sd_config *c, const char *bad, const char **dir);
 /* A library's message (a configuration error names its own file and line)
  * on stderr, as one line in the same way. */
 void cli_message(const char *msg);
@@ -101,16 +113,30 @@ int cli_parse_real(const char *s, double *v);
 #include "spurdyn/continue_run.h"
 #include "spurdyn/orbit.h"
 typedef struct {
-    const char *period, *start, *depth, *ds, *max_points, *tol, *sweep_points; /* option texts, NULL: not given */
-    int start_sweep;                                                          /* --start-sweep */
+    const char *param, *from, *to, *from2, *to2; /* option texts, NULL: not given (from2, to2: continue2) */
+    const char *period, *start, *depth, *ds, *max_points, *tol, *sweep_points;
+    int start_sweep;                             /* --start-sweep */
 } cli_continue_texts;
-/* Parses them into co (its defaults kept where an option is not given;
- * --period 1 when not given, --tol into the orbit's solver tolerances,
- * --ds also sets ds_max = 5 ds) and ro (period, start, x, v, sweep_points,
- * pd_depth, ds, max_points, tol). Returns 0, or EXIT_USAGE after one line
- * naming cmd and the option. */
-int cli_continue_options(const char *cmd, const cli_continue_texts *t, sd_continuation_options *co,
-                         sd_continue_run_options *ro);
+/* The cli_value_option rows of the options both take (all but --param2,
+ * --from2 and --to2). */
+#define CLI_CONTINUE_OPTIONS(t)                                                                                    \
+    {"--param", "a real-valued section.key", &(t).param}, {"--from", "real", &(t).from}, {"--to", "real", &(t).to},  \
+        {"--period", "integer in [1, 64]", &(t).period}, {"--start", "X,V (two reals)", &(t).start},                \
+        {"--pd-depth", "integer in [0, 8]", &(t).depth}, {"--ds", "real in (0, 1]", &(t).ds},                      \
+        {"--max-points", "integer in [2, 1000000]", &(t).max_points},                                              \
+        {"--tol", "real in [1e-14, 1e-8]", &(t).tol}, {"--sweep-points", "integer in [2, 100000]", &(t).sweep_points}
+/* Parses them for nkeys keys (2: from2, to2 too; v gets from, to[, from2,
+ * to2]) into co (its defaults kept where an option is not given; --period
+ * 1 when not given, --tol into the orbit's solver tolerances, --ds also
+ * sets ds_max = 5 ds) and ro (param, from, to, period, start, x, v,
+ * sweep_points, pd_depth, ds, max_points, tol). Returns 0, or EXIT_USAGE
+ * after one line naming cmd and the option. */
+int cli_continue_options(const char *cmd, const cli_continue_texts *t, int nkeys, double v[4],
+                         sd_continuation_options *co, sd_continue_run_options *ro);
+/* The exit status of a failed sd_continue_run (SD_CONTINUE_RUN_ERR_*). */
+int cli_continue_status(int status);
+/* The on_skip of both: "spurdyn: LABEL: message", ctx a cli_progress. */
+void cli_continue_skipped(void *ctx, const char *msg);
 /* An option "--name VALUE" of one command: *value gets VALUE (the last one
  * given wins); allowed is said when the value is missing. */
 typedef struct {
@@ -137,6 +163,11 @@ typedef struct {
     {"--param", "a real-valued section.key", &(t).param}, {"--from", "real", &(t).from}, {"--to", "real", &(t).to},  \
         {"--points", "integer >= 2", &(t).points}, {"--direction", "up|down|both", &(t).direction},                 \
         {"--impact", "on|off|both", &(t).impact}, {"--threads", "integer in [1, 1024]", &(t).threads}
+/* The range into an analysis' options o, whose fields have its names
+ * (sweep, response). */
+#define CLI_SET_PARAM_RANGE(o, r)                                                                                  \
+    ((o).param = (r).param, (o).from = (r).from, (o).to = (r).to, (o).points = (r).points,                          \
+     (o).directions = (r).directions, (o).impact = (r).impact, (o).threads = (r).threads)
 /* Checks the text (required options, numbers, choices). 0 or EXIT_USAGE
  * after one line. */
 int cli_parse_param_range(const char *cmd, const cli_param_range_text *t, cli_param_range *r);
@@ -155,17 +186,42 @@ int cmd_paper(int argc, char **argv);
 int cmd_plot_paper(const char *dir, int format, int quiet);
 const struct sd_report_kind *cli_paper_report_kind(void);
 
+/* ----- the result files and the closing status (files.c) ----- */
+#include <stdio.h>
+/* One result table of a command: DIR/name. */
+typedef struct {
+    const char *name, *what;      /* file name; the provenance's command, "WHAT: ARGS" */
+    const sd_config *period_unit; /* the '# period:' line (spurdyn/pair.h) first, or NULL */
+    const char *head;             /* more '#' lines before the column header, or NULL */
+    void (*rows)(FILE *f, const void *ctx);
+    const void *ctx;
+} cli_table;
+/* Writes each table atomically with its provenance (cfg: the configuration
+ * text), ended by "# INCOMPLETE: fault" unless fault is NULL, then
+ * DIR/config.ini, the full effective configuration of cmd ARGS. 0, or 1
+ * with err. */
+int cli_write_files(const char *dir, const char *cmd, const char *args, const sd_config *c, const char *cfg,
+                    const cli_table *t, size_t n, const char *fault, char *err, size_t errlen);
+/* DIR's pair tables (spurdyn/pair_output.h), then with plot every figure
+ * (PNG); 0, or 1 with err. */
+int cli_write_pair_and_plots(const char *dir, const sd_config *c, const char *cmd, int plot, char *err,
+                             size_t errlen);
+/* A result with a fault (status: its library status, fault: where): one
+ * line, "invalid configuration" for SD_ERR_BADARG (exit 2), else
+ * "numerical fault" (3); the exit status. */
+int cli_fault(const char *cmd, int status, const char *fault);
+/* After the files: a write error's one line "cmd: err" (werr; exit 1
+ * unless *rc already holds a failure), or the checkpoint's status frc
+ * (0: none) into *rc when it holds none. 1 when the summary line is due:
+ * neither of those, and not -q. */
+int cli_files_done(const cli_options *o, const char *cmd, int werr, const char *err, int frc, int *rc);
+
 /* ----- --resume of sweep and map (resume.c) ----- */
 #include "spurdyn/checkpoint.h"
-/* Checkpoint records are fsync'ed at most this often (spurdyn/checkpoint.h). */
-#define CLI_CHECKPOINT_SYNC_SECONDS 1.0
 /* SIGINT/SIGTERM set a flag (the second one ends the process at once). */
 void cli_stop_signals_install(void);
 void cli_stop_signals_restore(void);
 int cli_stop_signal(void);            /* the signal received, 0: none */
-const char *cli_signal_name(int sig);
-/* "spurdyn VERSION COMMAND\nARGS\nCONFIG" (malloc'd). */
-char *cli_run_identity(const char *command, const char *args, const char *config_text);
 /* Opens DIR/.checkpoint for cmd; 0, or the exit status after printing one
  * line (2: --resume with a checkpoint of another run). */
 int cli_checkpoint_open(const char *cmd, const char *dir, const char *args, const char *config_text, int resume,
@@ -185,13 +241,6 @@ int cli_checkpoint_sweep_value(void *ctx, size_t segment, size_t k, const sd_swe
 int cli_checkpoint_map_point(void *ctx, size_t index, const sd_map_point *p);
 int cli_checkpoint_basins_cell(void *ctx, size_t index, const sd_basins_cell_state *c);
 int cli_checkpoint_should_stop(void *ctx);
-/* After a stopped run: closes the checkpoint, prints one line, returns the
- * exit status (128 + signal, or 1 when the checkpoint could not be written). */
-int cli_checkpoint_stopped(const char *cmd, const char *dir, cli_checkpoint_hooks *h, size_t done, size_t total,
-                           const char *unit);
-/* After the final files: closes the checkpoint and removes it when they
- * were committed. 0 or the exit status after one line. */
-int cli_checkpoint_finish(const char *cmd, const char *dir, cli_checkpoint_hooks *h, int committed);
 
 /* ----- the run skeleton of sweep, map and basins (job.c) ----- */
 /* What a command supplies: load() puts the checkpoint's records into its
@@ -199,11 +248,9 @@ int cli_checkpoint_finish(const char *cmd, const char *dir, cli_checkpoint_hooks
  * *done: a mask of the finished items for the distributed hand-out, or
  * NULL) and returns 0 or an exit status after one line; run() runs the
  * analysis with items from src (NULL: all here) and threads (0: as the
- * command set them) and returns CLI_RUN_DONE (a result, complete or not),
- * CLI_RUN_STOPPED, or an exit status when there is no result at all
- * (after writing the reason to err, errlen bytes); discard() frees what
- * run and load made. */
-enum { CLI_RUN_DONE = 0, CLI_RUN_STOPPED = -2 };
+ * command set them) and returns its status: SD_OK or SD_ERR_FAULT with a
+ * result, SD_STOPPED, or another without a result (the reason in err,
+ * errlen bytes); discard() frees what run and load made. */
 typedef struct {
     int (*load)(void *ctx, const sd_checkpoint *ck, size_t *resumed, const unsigned char **done);
     int (*run)(void *ctx, const sd_work_source *src, int threads, char *err, size_t errlen);
@@ -211,7 +258,7 @@ typedef struct {
 } cli_job_ops;
 typedef struct {
     const char *cmd, *unit;       /* "map", "points" */
-    const char *dir, *args, *cfg; /* output directory; identity of the run (cli_run_identity) */
+    const char *dir, *args, *cfg; /* output directory; identity of the run (resume.c) */
     int resume, quiet, share_records;
     size_t items, total;          /* items handed out; progress units (both the same but for sweeps) */
     cli_dist *dist;

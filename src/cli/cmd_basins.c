@@ -5,17 +5,12 @@
  * provenance; --plot adds basins.png. */
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "cli.h"
 #include "dist.h"
 #include "spurdyn/basins.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/output.h"
-#include "spurdyn/pair_output.h"
-#include "spurdyn/pair.h"
-#include "spurdyn/plot.h"
-#include "spurdyn/solver.h"
 #include "spurdyn/sweep.h"
 #include "spurdyn/version.h"
 
@@ -97,13 +92,34 @@ static int basins_job_run(void *ctx, const sd_work_source *src, int threads, cha
     basins_job *b = ctx;
     b->o->source = src;
     if (threads) b->o->threads = threads;
-    b->rc = sd_basins_run(b->c, b->o, &b->r, err, errlen);
-    if (b->rc == SD_BASINS_STOPPED) return CLI_RUN_STOPPED;
-    if (!b->r) return cli_exit_status(b->rc);
-    return CLI_RUN_DONE;
+    return b->rc = sd_basins_run(b->c, b->o, &b->r, err, errlen);
 }
 
 static const cli_job_ops basins_job_ops = {basins_job_load, basins_job_run, basins_job_discard};
+
+static void write_cells(FILE *f, const void *ctx)
+{
+    const sd_basins_result *r = ((const basins_job *)ctx)->r;
+    fputs("x0,v0,attractor,period\n", f);
+    for (size_t i = 0; i < r->ncells; ++i) {
+        const sd_basins_cell *e = &r->cells[i];
+        char xb[40], vb[40];
+        fprintf(f, "%s,%s,%d,%d\n", sd_sweep_format(e->x0, xb, sizeof xb), sd_sweep_format(e->v0, vb, sizeof vb),
+                e->attractor, e->period);
+    }
+}
+
+static void write_attractors(FILE *f, const void *ctx)
+{
+    const sd_basins_result *r = ((const basins_job *)ctx)->r;
+    fputs("attractor,period,x,v\n", f);
+    for (size_t a = 0; a < r->nattractors; ++a) {
+        const sd_basins_attractor *t = &r->attractors[a];
+        const double *p = r->points + 2 * t->point_first;
+        for (size_t j = 0; j < t->point_count; ++j)
+            fprintf(f, "%zu,%d,%.15g,%.15g\n", a + 1, t->period, p[2 * j], p[2 * j + 1]);
+    }
+}
 
 int cmd_basins(int argc, char **argv, cli_dist *d)
 {
@@ -117,12 +133,9 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
                                      {NULL, NULL, NULL}};
     if (cli_take_values(&argc, argv, "basins", opts)) return EXIT_USAGE;
     cli_options o;
-    if (cli_parse(argc, argv, "basins", "o", &o)) return EXIT_USAGE;
+    int rc = cli_start(argc, argv, "basins", "o", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     o.dist = d;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
 #define USAGE(...) do { cli_error(__VA_ARGS__); return EXIT_USAGE; } while (0)
     if (!xs) USAGE("basins: --x0 is required (allowed: A:B:N, e.g. -1.5:1.5:31)");
     if (!vs) USAGE("basins: --v0 is required (allowed: A:B:N, e.g. -1:1:21)");
@@ -137,20 +150,10 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
     char err[1024];
-    if (sd_basins_check(c, &bo, err, sizeof err)) {
-        cli_error("basins: %s", err);
+    const char *dir = NULL;
+    if ((rc = cli_ready(&o, "basins", c, sd_basins_check(c, &bo, err, sizeof err) ? err : NULL, &dir)) != CLI_GO_ON) {
         sd_config_free(c);
-        return EXIT_USAGE;
-    }
-    if (cli_input_accepted(&o, c)) { /* --check: valid, nothing run or written (cli.h) */
-        sd_config_free(c);
-        return EXIT_OK;
-    }
-    const char *dir = o.outdir ? o.outdir : "out";
-    if (!cli_dist_worker(d) && sd_make_dir(dir, err, sizeof err)) {
-        cli_error("basins: -o %s: %s", dir, err);
-        sd_config_free(c);
-        return EXIT_USAGE;
+        return rc;
     }
     char args[300], b[4][40];
     snprintf(args, sizeof args, "--x0 %s:%s:%ld --v0 %s:%s:%ld", sd_sweep_format(bo.x0_from, b[0], sizeof b[0]),
@@ -169,73 +172,25 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
     bo.on_progress = cli_run_progress_update;
     bo.ctx = &job.progress;
     int jrc = cli_job_run(&job, &basins_job_ops, &bj);
-    sd_basins_result *r = bj.r;
-    int brc = bj.rc;
-    bj.r = NULL;
-    basins_job_discard(&bj);
-    if (jrc) {
-        sd_basins_result_free(r);
-        free(cfg);
-        sd_config_free(c);
-        return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    }
-    int rc = EXIT_OK;
-    if (brc == SD_BASINS_ERR_FAULT) {
+    rc = jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
+    if (jrc) goto done;
+    const sd_basins_result *r = bj.r;
+    int fault = bj.rc == SD_BASINS_ERR_FAULT;
+    if (fault) {
         cli_error("basins: numerical fault at %s", r->fault);
         rc = EXIT_NUMERICAL;
     }
-    static const char *names[3] = {"basins.csv", "attractors.csv", "config.ini"};
-    int werr = 0;
-    for (int k = 0; k < 3 && !werr; ++k) {
-        sd_outfile *f = sd_outfile_open(dir, names[k], err, sizeof err);
-        if (!f) {
-            werr = 1;
-            break;
-        }
-        FILE *s = sd_outfile_stream(f);
-        if (k < 2) {
-            char cmd[400];
-            snprintf(cmd, sizeof cmd, "basins %s: %s", k == 0 ? "cells" : "attractors", args);
-            sd_write_provenance(s, cmd, cfg);
-            sd_write_period_unit(s, c);
-            if (k == 0) {
-                fputs("x0,v0,attractor,period\n", s);
-                for (size_t i = 0; i < r->ncells; ++i) {
-                    const sd_basins_cell *e = &r->cells[i];
-                    char xb[40], vb[40];
-                    fprintf(s, "%s,%s,%d,%d\n", sd_sweep_format(e->x0, xb, sizeof xb),
-                            sd_sweep_format(e->v0, vb, sizeof vb), e->attractor, e->period);
-                }
-            } else {
-                fputs("attractor,period,x,v\n", s);
-                for (size_t a = 0; a < r->nattractors; ++a) {
-                    const sd_basins_attractor *t = &r->attractors[a];
-                    const double *p = r->points + 2 * t->point_first;
-                    for (size_t j = 0; j < t->point_count; ++j)
-                        fprintf(s, "%zu,%d,%.15g,%.15g\n", a + 1, t->period, p[2 * j], p[2 * j + 1]);
-                }
-            }
-            if (brc == SD_BASINS_ERR_FAULT) fprintf(s, "# INCOMPLETE: %s\n", r->fault);
-        } else {
-            fprintf(s, "# spurdyn %s basins: the full effective configuration (%s)\n", SPURDYN_VERSION, args);
-            sd_config_write(c, s, 1);
-        }
-        werr = sd_outfile_commit(f, err, sizeof err);
-    }
+    const cli_table tables[2] = {{"basins.csv", "basins cells", c, NULL, write_cells, &bj},
+                                 {"attractors.csv", "basins attractors", c, NULL, write_attractors, &bj}};
+    int werr = cli_write_files(dir, "basins", args, c, cfg, tables, 2, fault ? r->fault : NULL, err, sizeof err);
     if (!werr && sd_h5_write_basins(dir, r, args, cfg, err, sizeof err)) werr = 1;
     int frc = cli_job_finish(&job, !werr);
-    if (!werr && sd_pair_output_write(dir, c, NULL, "basins", err, sizeof err)) werr = 1;
-    if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
-    if (werr) {
-        cli_error("basins: %s", err);
-        if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
-    } else if (frc && rc == EXIT_OK) {
-        rc = frc;
-    } else if (!o.quiet) {
+    if (!werr) werr = cli_write_pair_and_plots(dir, c, "basins", plot, err, sizeof err);
+    if (cli_files_done(&o, "basins", werr, err, frc, &rc)) {
         char tail[400];
         cli_job_describe(&job, tail, sizeof tail);
         printf("spurdyn %s basins: %s (%zu of %zu cells, %zu attractor%s)%s\n", SPURDYN_VERSION,
-               brc == SD_BASINS_OK ? "complete" : "INCOMPLETE", r->ncells, r->total, r->nattractors,
+               bj.rc == SD_BASINS_OK ? "complete" : "INCOMPLETE", r->ncells, r->total, r->nattractors,
                r->nattractors == 1 ? "" : "s", tail);
         for (size_t a = 0; a < r->nattractors; ++a) {
             const sd_basins_attractor *t = &r->attractors[a];
@@ -247,7 +202,8 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
                    r->cells[t->first_cell].v0);
         }
     }
-    sd_basins_result_free(r);
+done:
+    basins_job_discard(&bj);
     free(cfg);
     sd_config_free(c);
     return rc;

@@ -12,11 +12,8 @@ static const char *help =
 int cmd_config(int argc, char **argv)
 {
     cli_options o;
-    if (cli_parse(argc, argv, "config", "dump", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
+    int rc = cli_start(argc, argv, "config", "dump", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     if (!o.dump) {
         cli_error("config: nothing to do (allowed: spurdyn config --dump [-c FILE] [--set ...])");
         return EXIT_USAGE;
@@ -27,7 +24,7 @@ int cmd_config(int argc, char **argv)
         sd_config_free(c);
         return EXIT_OK;
     }
-    int rc = sd_config_write(c, stdout, 1);
+    rc = sd_config_write(c, stdout, 1);
     sd_config_free(c);
     return rc ? EXIT_FAILURE_IO : EXIT_OK;
 }

@@ -3,20 +3,13 @@
  * continuation, with Floquet multipliers and every bifurcation located
  * (spurdyn/orbit.h over spurdyn/gear_family.h); writes branch.csv,
  * bifurcations.csv and branch.h5 (spurdyn/branch_output.h). */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "cli.h"
 #include "spurdyn/branch_output.h"
-#include "spurdyn/continue_run.h"
 #include "spurdyn/gear_family.h"
-#include "spurdyn/orbit.h"
 #include "spurdyn/output.h"
-#include "spurdyn/pair_output.h"
-#include "spurdyn/plot.h"
-#include "spurdyn/solver.h"
 #include "spurdyn/version.h"
 
 static const char *help =
@@ -60,82 +53,48 @@ static const char *help =
     "1 output error.\n";
 
 static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
-static void skipped(void *ctx, const char *msg)
-{
-    (void)ctx;
-    fprintf(stderr, "spurdyn: continue: %s\n", msg);
-}
 
 int cmd_continue(int argc, char **argv)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
-    int start_sweep = cli_take_flag(&argc, argv, "--start-sweep");
-    const char *param = NULL, *from = NULL, *to = NULL, *period = NULL, *start = NULL, *depth = NULL, *ds = NULL,
-               *maxp = NULL, *tol = NULL, *spts = NULL;
-    const cli_value_option opts[] = {{"--param", "a real-valued section.key", &param},
-                                     {"--from", "real", &from},
-                                     {"--to", "real", &to},
-                                     {"--period", "integer in [1, 64]", &period},
-                                     {"--start", "X,V (two reals)", &start},
-                                     {"--pd-depth", "integer in [0, 8]", &depth},
-                                     {"--ds", "real in (0, 1]", &ds},
-                                     {"--max-points", "integer in [2, 1000000]", &maxp},
-                                     {"--tol", "real in [1e-14, 1e-8]", &tol},
-                                     {"--sweep-points", "integer in [2, 100000]", &spts},
-                                     {NULL, NULL, NULL}};
+    cli_continue_texts t = {.start_sweep = cli_take_flag(&argc, argv, "--start-sweep")};
+    const cli_value_option opts[] = {CLI_CONTINUE_OPTIONS(t), {NULL, NULL, NULL}};
     if (cli_take_values(&argc, argv, "continue", opts)) return EXIT_USAGE;
     cli_options o;
-    if (cli_parse(argc, argv, "continue", "o", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
+    int rc = cli_start(argc, argv, "continue", "o", help, &o);
+    if (rc != CLI_GO_ON) return rc;
+    if (!t.param) return cli_error("continue: --param KEY is required (see 'spurdyn continue --help')"), EXIT_USAGE;
     sd_continuation_options co = sd_continuation_options_default();
     co.pd_depth = 3;
-    double a, b;
-    if (!param) return cli_error("continue: --param KEY is required (see 'spurdyn continue --help')"), EXIT_USAGE;
-    if (!from || cli_parse_real(from, &a)) return cli_error("continue: --from: '%s' (allowed: a real number)", from ? from : ""), EXIT_USAGE;
-    if (!to || cli_parse_real(to, &b)) return cli_error("continue: --to: '%s' (allowed: a real number)", to ? to : ""), EXIT_USAGE;
-    if (a == b) return cli_error("continue: --from and --to are both %g (allowed: different values)", a), EXIT_USAGE;
-    co.from = a, co.to = b;
     sd_continue_run_options ro = sd_continue_run_options_default();
-    const cli_continue_texts texts = {period, start, depth, ds, maxp, tol, spts, start_sweep};
-    if (cli_continue_options("continue", &texts, &co, &ro)) return EXIT_USAGE;
-    ro.param = param;
-    ro.from = a, ro.to = b;
-    ro.period_filter = start_sweep && period != NULL;
+    double v[4];
+    if (cli_continue_options("continue", &t, 1, v, &co, &ro)) return EXIT_USAGE;
+    ro.period_filter = t.start_sweep && t.period != NULL;
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
     char err[1024];
-    int rc = EXIT_OK;
     if (sd_continue_run_check(c, &ro, err, sizeof err)) {
         cli_error("%s", err);
         sd_config_free(c);
         return EXIT_USAGE;
     }
-    const char *keys[1] = {param};
-    sd_gear_family *gf = sd_gear_family_alloc(c, keys, 1, err, sizeof err);
+    sd_gear_family *gf = sd_gear_family_alloc(c, &t.param, 1, err, sizeof err);
     if (!gf) {
         cli_error("continue: --param %s", err);
         sd_config_free(c);
         return EXIT_USAGE;
     }
     sd_gear_family_free(gf);
-    if (cli_input_accepted(&o, c)) { /* --check: valid, nothing run or written (cli.h) */
+    const char *dir = NULL;
+    if ((rc = cli_ready(&o, "continue", c, NULL, &dir)) != CLI_GO_ON) {
         sd_config_free(c);
-        return EXIT_OK;
-    }
-    const char *dir = o.outdir ? o.outdir : "out";
-    if (sd_make_dir(dir, err, sizeof err)) {
-        cli_error("continue: -o %s: %s", dir, err);
-        sd_config_free(c);
-        return EXIT_USAGE;
+        return rc;
     }
     cli_progress bar;
     cli_progress_init(&bar, "continue", o.quiet);
     ro.on_progress = progress;
-    ro.on_skip = o.quiet ? NULL : skipped;
+    ro.on_skip = o.quiet ? NULL : cli_continue_skipped;
     ro.ctx = &bar;
     char args[700];
     sd_continuation_result *r = NULL;
@@ -144,31 +103,18 @@ int cmd_continue(int argc, char **argv)
     if (crc) {
         cli_error("%s", err);
         sd_config_free(c);
-        return crc == SD_CONTINUE_RUN_ERR_ARG ? EXIT_USAGE : crc == SD_CONTINUE_RUN_ERR_NUMERICAL ? EXIT_NUMERICAL
-                                                                                                : EXIT_FAILURE_IO;
+        return cli_continue_status(crc);
     }
+    rc = EXIT_OK;
     if (r->status) {
         cli_error("continue: %s", r->fault);
         rc = EXIT_NUMERICAL;
     }
     char *cfg = sd_config_text(c, 0);
-    int werr = sd_continuation_write(dir, r, param, args, cfg, err, sizeof err);
-    if (!werr) {
-        sd_outfile *f = sd_outfile_open(dir, "config.ini", err, sizeof err);
-        if (!f) werr = 1;
-        else {
-            fprintf(sd_outfile_stream(f), "# spurdyn %s continue: the full effective configuration (%s)\n",
-                    SPURDYN_VERSION, args);
-            sd_config_write(c, sd_outfile_stream(f), 1);
-            werr = sd_outfile_commit(f, err, sizeof err);
-        }
-    }
-    if (!werr && sd_pair_output_write(dir, c, NULL, "continue", err, sizeof err)) werr = 1;
-    if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
-    if (werr) {
-        cli_error("continue: %s", err);
-        if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
-    } else if (!o.quiet) {
+    int werr = sd_continuation_write(dir, r, t.param, args, cfg, err, sizeof err);
+    if (!werr) werr = cli_write_files(dir, "continue", args, c, cfg, NULL, 0, NULL, err, sizeof err);
+    if (!werr) werr = cli_write_pair_and_plots(dir, c, "continue", plot, err, sizeof err);
+    if (cli_files_done(&o, "continue", werr, err, 0, &rc)) {
         size_t counts[SD_BIF_TYPE_COUNT] = {0};
         for (size_t i = 0; i < r->nbifs; ++i) counts[r->bifs[i].type]++;
         printf("spurdyn %s continue: %s (%d branch%s, %zu points; %zu fold, %zu period-doubling, %zu neimark-sacker, "

@@ -13,13 +13,9 @@
 
 #include "cli.h"
 #include "spurdyn/branch_output.h"
-#include "spurdyn/continue_run.h"
 #include "spurdyn/curve_output.h"
 #include "spurdyn/gear_family.h"
-#include "spurdyn/orbit.h"
 #include "spurdyn/output.h"
-#include "spurdyn/pair_output.h"
-#include "spurdyn/plot.h"
 #include "spurdyn/version.h"
 
 static const char *help =
@@ -62,60 +58,33 @@ static void progress(void *ctx, double f) { cli_progress_update(ctx, 0.2 + 0.8 *
 /* Stage one's share of the bar: the first 20 %. */
 static void progress1(void *ctx, double f) { cli_progress_update(ctx, 0.2 * f); }
 
-static void skipped(void *ctx, const char *msg)
-{
-    (void)ctx;
-    fprintf(stderr, "spurdyn: continue2: %s\n", msg);
-}
-
 int cmd_continue2(int argc, char **argv)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
-    int start_sweep = cli_take_flag(&argc, argv, "--start-sweep");
-    const char *param = NULL, *param2 = NULL, *from = NULL, *to = NULL, *from2 = NULL, *to2 = NULL, *period = NULL,
-               *start = NULL, *depth = NULL, *ds = NULL, *maxp = NULL, *tol = NULL, *spts = NULL;
-    const cli_value_option opts[] = {{"--param", "a real-valued section.key", &param},
+    cli_continue_texts t = {.start_sweep = cli_take_flag(&argc, argv, "--start-sweep")};
+    const char *param2 = NULL;
+    const cli_value_option opts[] = {CLI_CONTINUE_OPTIONS(t),
                                      {"--param2", "a real-valued section.key", &param2},
-                                     {"--from", "real", &from},
-                                     {"--to", "real", &to},
-                                     {"--from2", "real", &from2},
-                                     {"--to2", "real", &to2},
-                                     {"--period", "integer in [1, 64]", &period},
-                                     {"--start", "X,V (two reals)", &start},
-                                     {"--pd-depth", "integer in [0, 8]", &depth},
-                                     {"--ds", "real in (0, 1]", &ds},
-                                     {"--max-points", "integer in [2, 1000000]", &maxp},
-                                     {"--tol", "real in [1e-14, 1e-8]", &tol},
-                                     {"--sweep-points", "integer in [2, 100000]", &spts},
+                                     {"--from2", "real", &t.from2},
+                                     {"--to2", "real", &t.to2},
                                      {NULL, NULL, NULL}};
     if (cli_take_values(&argc, argv, "continue2", opts)) return EXIT_USAGE;
     cli_options o;
-    if (cli_parse(argc, argv, "continue2", "o", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
-    double a, b, a2, b2, u0[2] = {NAN, NAN};
+    int rc = cli_start(argc, argv, "continue2", "o", help, &o);
+    if (rc != CLI_GO_ON) return rc;
+    const char *param = t.param;
     if (!param || !param2)
         return cli_error("continue2: --param KEY and --param2 KEY2 are required (see 'spurdyn continue2 --help')"),
                EXIT_USAGE;
     if (!strcmp(param, param2)) return cli_error("continue2: --param and --param2 are both %s (allowed: two different keys)", param), EXIT_USAGE;
-    const char *const names[4] = {"--from", "--to", "--from2", "--to2"};
-    const char *const vals[4] = {from, to, from2, to2};
-    double *dst[4] = {&a, &b, &a2, &b2};
-    for (int k = 0; k < 4; ++k)
-        if (!vals[k] || cli_parse_real(vals[k], dst[k]))
-            return cli_error("continue2: %s: '%s' (allowed: a real number)", names[k], vals[k] ? vals[k] : ""), EXIT_USAGE;
-    if (a == b) return cli_error("continue2: --from and --to are both %g (allowed: different values)", a), EXIT_USAGE;
-    if (a2 == b2) return cli_error("continue2: --from2 and --to2 are both %g (allowed: different values)", a2), EXIT_USAGE;
     sd_continuation_options co = sd_continuation_options_default();
     co.pd_depth = 1;
     co.max_points = 1000;
     sd_continue_run_options ro = sd_continue_run_options_default();
-    const cli_continue_texts texts = {period, start, depth, ds, maxp, tol, spts, start_sweep};
-    if (cli_continue_options("continue2", &texts, &co, &ro)) return EXIT_USAGE;
-    ro.param = param, ro.param2 = param2, ro.value2 = a2;
-    ro.from = a, ro.to = b;
+    double v[4], u0[2] = {NAN, NAN};
+    if (cli_continue_options("continue2", &t, 2, v, &co, &ro)) return EXIT_USAGE;
+    const double a = v[0], b = v[1], a2 = v[2], b2 = v[3];
+    ro.param2 = param2, ro.value2 = a2;
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
@@ -133,14 +102,8 @@ int cmd_continue2(int argc, char **argv)
         sd_config_free(c);
         return EXIT_USAGE;
     }
-    int rc = EXIT_OK;
-    const char *dir = o.outdir ? o.outdir : "out";
-    if (cli_input_accepted(&o, c)) goto done_config; /* --check: valid, nothing run or written (cli.h) */
-    if (sd_make_dir(dir, err, sizeof err)) {
-        cli_error("continue2: -o %s: %s", dir, err);
-        rc = EXIT_USAGE;
-        goto done_config;
-    }
+    const char *dir = NULL;
+    if ((rc = cli_ready(&o, "continue2", c, NULL, &dir)) != CLI_GO_ON) goto done_config;
     const sd_family *fam = sd_gear_family_get(gf);
     double base[2] = {a, a2};
     /* Stage 1: the branches in KEY at KEY2 = C, by `spurdyn continue`'s
@@ -148,7 +111,7 @@ int cmd_continue2(int argc, char **argv)
     cli_progress bar;
     cli_progress_init(&bar, "continue2", o.quiet);
     ro.on_progress = progress1;
-    ro.on_skip = o.quiet ? NULL : skipped;
+    ro.on_skip = o.quiet ? NULL : cli_continue_skipped;
     ro.ctx = &bar;
     char args1[700], args[900];
     sd_continuation_result *r1 = NULL;
@@ -157,15 +120,14 @@ int cmd_continue2(int argc, char **argv)
         cli_progress_done(&bar);
         /* The driver's messages name `continue`; this is continue2. */
         cli_error("continue2: %s", strncmp(err, "continue: ", 10) ? err : err + 10);
-        rc = drc == SD_CONTINUE_RUN_ERR_ARG ? EXIT_USAGE : drc == SD_CONTINUE_RUN_ERR_NUMERICAL ? EXIT_NUMERICAL
-                                                                                             : EXIT_FAILURE_IO;
+        rc = cli_continue_status(drc);
         goto done_config;
     }
     /* The driver's arguments name the start state at full precision (the
      * end of the start simulation when no --start was given). */
     const char *sa = strstr(args1, "--start ");
     if (sa && sscanf(sa, "--start %lf,%lf", &u0[0], &u0[1]) != 2) u0[0] = u0[1] = NAN;
-    if (start_sweep)
+    if (t.start_sweep)
         snprintf(args, sizeof args, "--param %s --param2 %s --from %.17g --to %.17g --from2 %.17g --to2 %.17g --start-sweep "
                  "--sweep-points %ld --pd-depth %d --ds %g --max-points %ld --tol %g", param, param2, a, b, a2, b2,
                  ro.sweep_points, co.pd_depth, co.ds, co.max_points, ro.tol);
@@ -173,6 +135,7 @@ int cmd_continue2(int argc, char **argv)
         snprintf(args, sizeof args, "--param %s --param2 %s --from %.17g --to %.17g --from2 %.17g --to2 %.17g --period %d "
                  "--start %.17g,%.17g --pd-depth %d --ds %g --max-points %ld --tol %g", param, param2, a, b, a2, b2, ro.period,
                  u0[0], u0[1], co.pd_depth, co.ds, co.max_points, ro.tol);
+    rc = EXIT_OK;
     int crc = SD_FAMILY_OK;
     /* Stage 2: the curves through its folds, doublings and grazings. */
     sd_curve_result *r2 = NULL;
@@ -185,7 +148,6 @@ int cmd_continue2(int argc, char **argv)
         cv.max_points = co.max_points;
         cv.orbit = co.orbit;
         cv.on_progress = progress, cv.ctx = &bar;
-        base[0] = a, base[1] = a2;
         for (size_t i = 0; i < r1->nbifs; ++i)
             usable += r1->bifs[i].type == SD_BIF_FOLD || r1->bifs[i].type == SD_BIF_PERIOD_DOUBLING ||
                       r1->bifs[i].type == SD_BIF_GRAZING;
@@ -208,23 +170,10 @@ int cmd_continue2(int argc, char **argv)
     char *cfg = sd_config_text(c, 0);
     int werr = sd_continuation_write(dir, r1, param, args, cfg, err, sizeof err);
     if (!werr) werr = sd_curves_write(dir, r2, param, param2, args, cfg, err, sizeof err);
-    if (!werr) {
-        sd_outfile *f = sd_outfile_open(dir, "config.ini", err, sizeof err);
-        if (!f) werr = 1;
-        else {
-            fprintf(sd_outfile_stream(f), "# spurdyn %s continue2: the full effective configuration (%s)\n",
-                    SPURDYN_VERSION, args);
-            sd_config_write(c, sd_outfile_stream(f), 1);
-            werr = sd_outfile_commit(f, err, sizeof err);
-        }
-    }
+    if (!werr) werr = cli_write_files(dir, "continue2", args, c, cfg, NULL, 0, NULL, err, sizeof err);
     free(cfg);
-    if (!werr && sd_pair_output_write(dir, c, NULL, "continue2", err, sizeof err)) werr = 1;
-    if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
-    if (werr) {
-        cli_error("continue2: %s", err);
-        if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
-    } else if (!o.quiet) {
+    if (!werr) werr = cli_write_pair_and_plots(dir, c, "continue2", plot, err, sizeof err);
+    if (cli_files_done(&o, "continue2", werr, err, 0, &rc)) {
         size_t counts[SD_BIF_TYPE_COUNT] = {0}, nc2[SD_CODIM2_TYPE_COUNT] = {0};
         for (size_t i = 0; i < r2->npoints; ++i) counts[r2->points[i].type]++;
         printf("spurdyn %s continue2: %s (%zu starting bifurcations, %d curve%s, %zu points: %zu fold, %zu "

@@ -61,11 +61,8 @@ static void print_operating_text(const sd_operating_point *op, const sd_scales *
 int cmd_info(int argc, char **argv)
 {
     cli_options o;
-    if (cli_parse(argc, argv, "info", "json", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
+    int rc = cli_start(argc, argv, "info", "json", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
     char err[1024];
@@ -80,7 +77,7 @@ int cmd_info(int argc, char **argv)
         sd_config_free(c);
         return EXIT_OK;
     }
-    int rc = EXIT_OK;
+    rc = EXIT_OK;
     const sd_operating_point *op = sd_pair_get_operating(p);
     const sd_scales *sc = sd_pair_get_scales(p);
     const sd_geometry *g = sd_pair_get_geometry(p);

@@ -1,26 +1,19 @@
 /* cmd_map.c — `spurdyn map`: a two-parameter map (spurdyn/map.h) written
  * to DIR/map.csv (one row per grid point, row-major with y outer),
  * DIR/config.ini and DIR/map.h5, atomically and with provenance (--plot:
- * map.png, map_tle.png); also the A:B:N range parser that `spurdyn basins`
- * shares. */
-#include <errno.h>
-#include <math.h>
+ * map.png, map_tle.png). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
-#include "spurdyn/schema.h"
-#include "spurdyn/pair.h"
 #include "dist.h"
 #include "spurdyn/classify.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/map.h"
 #include "spurdyn/output.h"
-#include "spurdyn/pair_output.h"
 #include "spurdyn/pair.h"
-#include "spurdyn/plot.h"
-#include "spurdyn/solver.h"
+#include "spurdyn/schema.h"
 #include "spurdyn/sweep.h"
 #include "spurdyn/version.h"
 
@@ -116,25 +109,24 @@ static int map_job_run(void *ctx, const sd_work_source *src, int threads, char *
     map_job *m = ctx;
     m->o->source = src;
     if (threads) m->o->threads = threads;
-    m->rc = sd_map_run(m->c, m->o, &m->r, err, errlen);
-    if (m->rc == SD_MAP_STOPPED) return CLI_RUN_STOPPED;
-    if (!m->r) return cli_exit_status(m->rc);
-    return CLI_RUN_DONE;
+    return m->rc = sd_map_run(m->c, m->o, &m->r, err, errlen);
 }
 
 static const cli_job_ops map_job_ops = {map_job_load, map_job_run, map_job_discard};
 
-static void write_rows(FILE *f, const sd_map_result *r, int tle, const sd_config *c, const char *xk, const char *yk)
+static void write_rows(FILE *f, const void *ctx)
 {
+    const map_job *m = ctx;
+    const sd_map_result *r = m->r;
     fputs("x_value,y_value,period,tle,x_min,x_max,disengaged_fraction,back_contact,tle_error,motion,"
           "speed_rpm,mesh_frequency_hz,x_min_um,x_max_um\n", f);
-    const char *keys[2] = {xk, yk};
+    const char *keys[2] = {m->o->x.key, m->o->y.key};
     sd_row_scales rs;
-    sd_row_scales_init(&rs, c, keys, 2);
+    sd_row_scales_init(&rs, m->c, keys, 2);
     for (size_t i = 0; i < r->npoints; ++i) {
         const sd_map_point *p = &r->points[i];
         char xb[40], yb[40], tb[40] = "", eb[40] = "";
-        if (tle) {
+        if (m->o->tle) {
             snprintf(tb, sizeof tb, "%.12g", p->tle);
             snprintf(eb, sizeof eb, "%.3g", p->tle_error);
         }
@@ -161,12 +153,9 @@ int cmd_map(int argc, char **argv, cli_dist *d)
                                      {NULL, NULL, NULL}};
     if (cli_take_values(&argc, argv, "map", opts)) return EXIT_USAGE;
     cli_options o;
-    if (cli_parse(argc, argv, "map", "o", &o)) return EXIT_USAGE;
+    int rc = cli_start(argc, argv, "map", "o", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     o.dist = d;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
 #define USAGE(...) do { cli_error(__VA_ARGS__); return EXIT_USAGE; } while (0)
     char xkey[128], ykey[128];
     if (!xs) USAGE("map: --x is required (allowed: KEY:A:B:N, e.g. model.omega:0.5:2:31)");
@@ -186,20 +175,10 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
     char err[1024];
-    if (sd_map_check(c, &mo, err, sizeof err)) {
-        cli_error("map: %s", err);
+    const char *dir = NULL;
+    if ((rc = cli_ready(&o, "map", c, sd_map_check(c, &mo, err, sizeof err) ? err : NULL, &dir)) != CLI_GO_ON) {
         sd_config_free(c);
-        return EXIT_USAGE;
-    }
-    if (cli_input_accepted(&o, c)) { /* --check: valid, nothing run or written (cli.h) */
-        sd_config_free(c);
-        return EXIT_OK;
-    }
-    const char *dir = o.outdir ? o.outdir : "out";
-    if (!cli_dist_worker(d) && sd_make_dir(dir, err, sizeof err)) {
-        cli_error("map: -o %s: %s", dir, err);
-        sd_config_free(c);
-        return EXIT_USAGE;
+        return rc;
     }
     /* Everything that shapes the output, but not --threads. */
     char args[600], b[4][40];
@@ -220,59 +199,27 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     mo.on_progress = cli_run_progress_update;
     mo.ctx = &job.progress;
     int jrc = cli_job_run(&job, &map_job_ops, &mj);
-    sd_map_result *r = mj.r;
-    int mrc = mj.rc;
-    mj.r = NULL;
-    map_job_discard(&mj);
-    if (jrc) {
-        sd_map_result_free(r);
-        free(cfg);
-        sd_config_free(c);
-        return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    }
-    int rc = EXIT_OK;
-    if (mrc == SD_MAP_ERR_FAULT) {
-        cli_error("map: %s at %s", r->status == SD_ERR_BADARG ? "invalid configuration" : "numerical fault", r->fault);
-        rc = r->status == SD_ERR_BADARG ? EXIT_USAGE : EXIT_NUMERICAL;
-    }
-    int werr = 0;
-    for (int k = 0; k < 2 && !werr; ++k) {
-        sd_outfile *f = sd_outfile_open(dir, k == 0 ? "map.csv" : "config.ini", err, sizeof err);
-        if (!f) {
-            werr = 1;
-            break;
-        }
-        FILE *s = sd_outfile_stream(f);
-        if (k == 0) {
-            char cmd[700];
-            snprintf(cmd, sizeof cmd, "map: %s", args);
-            sd_write_provenance(s, cmd, cfg);
-            sd_write_period_unit(s, c);
-            fprintf(s, "# x: %s [%s]\n# y: %s [%s]\n", mo.x.key, sd_schema_unit(mo.x.key), mo.y.key, sd_schema_unit(mo.y.key));
-            write_rows(s, r, mo.tle, c, mo.x.key, mo.y.key);
-            if (mrc == SD_MAP_ERR_FAULT) fprintf(s, "# INCOMPLETE: %s\n", r->fault);
-        } else {
-            fprintf(s, "# spurdyn %s map: the full effective configuration (%s)\n", SPURDYN_VERSION, args);
-            sd_config_write(c, s, 1);
-        }
-        werr = sd_outfile_commit(f, err, sizeof err);
-    }
+    rc = jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
+    if (jrc) goto done;
+    const sd_map_result *r = mj.r;
+    int fault = mj.rc == SD_MAP_ERR_FAULT;
+    if (fault) rc = cli_fault("map", r->status, r->fault);
+    char head[300];
+    snprintf(head, sizeof head, "# x: %s [%s]\n# y: %s [%s]\n", mo.x.key, sd_schema_unit(mo.x.key), mo.y.key,
+             sd_schema_unit(mo.y.key));
+    const cli_table table = {"map.csv", "map", c, head, write_rows, &mj};
+    int werr = cli_write_files(dir, "map", args, c, cfg, &table, 1, fault ? r->fault : NULL, err, sizeof err);
     if (!werr && sd_h5_write_map(dir, r, mo.x.key, mo.y.key, args, cfg, mo.tle, err, sizeof err)) werr = 1;
     int frc = cli_job_finish(&job, !werr);
-    if (!werr && sd_pair_output_write(dir, c, NULL, "map", err, sizeof err)) werr = 1;
-    if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
-    if (werr) {
-        cli_error("map: %s", err);
-        if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
-    } else if (frc && rc == EXIT_OK) {
-        rc = frc;
-    } else if (!o.quiet) {
+    if (!werr) werr = cli_write_pair_and_plots(dir, c, "map", plot, err, sizeof err);
+    if (cli_files_done(&o, "map", werr, err, frc, &rc)) {
         char tail[400];
         cli_job_describe(&job, tail, sizeof tail);
         printf("spurdyn %s map: %s (%zu of %zu points, %zu x %zu)%s\n", SPURDYN_VERSION,
-               mrc == SD_MAP_OK ? "complete" : "INCOMPLETE", r->npoints, r->total, r->nx, r->ny, tail);
+               mj.rc == SD_MAP_OK ? "complete" : "INCOMPLETE", r->npoints, r->total, r->nx, r->ny, tail);
     }
-    sd_map_result_free(r);
+done:
+    map_job_discard(&mj);
     free(cfg);
     sd_config_free(c);
     return rc;

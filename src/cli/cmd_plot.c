@@ -80,7 +80,7 @@ int cmd_plot(int argc, char **argv)
     char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
     if (!rest) return cli_error("plot: out of memory"), EXIT_FAILURE_IO;
     const char *pos[3] = {NULL, NULL, NULL}, *format = NULL, *outfile = NULL, *periods = NULL, *units = NULL;
-    int npos = 0, nrest = 0, help_only = 0;
+    int npos = 0, nrest = 0;
     for (int i = 0; i < argc; ++i) {
         const char *a = argv[i];
         const char **slot = !strcmp(a, "--format") ? &format
@@ -100,7 +100,6 @@ int cmd_plot(int argc, char **argv)
             rest[nrest++] = argv[i];
             if (i + 1 < argc) rest[nrest++] = argv[++i];
         } else if (a[0] == '-' && a[1] != '\0') {
-            if (!strcmp(a, "-h") || !strcmp(a, "--help")) help_only = 1;
             rest[nrest++] = argv[i];
         } else if (npos < 3) {
             pos[npos++] = a;
@@ -111,13 +110,9 @@ int cmd_plot(int argc, char **argv)
         }
     }
     cli_options o;
-    int prc = cli_parse(nrest, rest, "plot", "", &o);
+    int rc = cli_start(nrest, rest, "plot", "", help, &o);
     free(rest);
-    if (prc) return EXIT_USAGE;
-    if (o.help || help_only) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
+    if (rc != CLI_GO_ON) return rc;
 #define KINDS "phase, poincare, force, bifurcation, spectrum, stiffness, map, map_tle, basins, response, loadsharing, continuation, continuation2, paper"
     if (!pos[0]) {
         cli_error("plot: KIND is required (allowed: " KINDS ")");
@@ -176,14 +171,10 @@ int cmd_plot(int argc, char **argv)
         if (f >= 0) fmt = f;
     }
     r.format = (sd_plot_format)fmt;
-    if (periods) {
-        char *end;
-        errno = 0;
-        r.periods = strtod(periods, &end);
-        if (end == periods || *end || errno || !isfinite(r.periods) || r.periods <= 0.0) {
-            cli_error("plot: --periods '%s': invalid (allowed: real > 0)", periods);
-            return EXIT_USAGE;
-        }
+    errno = 0;
+    if (periods && (cli_parse_real(periods, &r.periods) || errno || r.periods <= 0.0)) {
+        cli_error("plot: --periods '%s': invalid (allowed: real > 0)", periods);
+        return EXIT_USAGE;
     }
     sd_config *c = NULL;
     if ((kind == SD_PLOT_STIFFNESS || kind == SD_PLOT_LOADSHARING) && (o.config_file || o.nsets || !r.dir)) {
@@ -203,7 +194,7 @@ int cmd_plot(int argc, char **argv)
                  sd_plot_format_name(r.format));
     }
     char err[1024];
-    int rc = 0;
+    rc = 0;
     /* A configuration of its own: the CLI writes the pair's tables
      * (spurdyn/pair_output.h) into a temporary directory for the figure,
      * which reads result files only. */

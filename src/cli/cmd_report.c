@@ -43,11 +43,8 @@ int cmd_report(int argc, char **argv)
         }
     }
     cli_options o;
-    if (cli_parse(nrest, rest, "report", "", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
+    int rc = cli_start(nrest, rest, "report", "", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     if (o.config_file || o.nsets) {
         cli_error("report: -c and --set do not apply (the report reads DIR/config.ini)");
         return EXIT_USAGE;
@@ -58,7 +55,7 @@ int cmd_report(int argc, char **argv)
     }
     if (o.check) return EXIT_OK; /* --check: valid, nothing read or written (cli.h) */
     char err[1024];
-    int rc = sd_report_write_with(dir, cli_paper_report_kind(), 1, err, sizeof err);
+    rc = sd_report_write_with(dir, cli_paper_report_kind(), 1, err, sizeof err);
     if (rc) {
         cli_error("report: %s", err);
         return cli_exit_status(rc);

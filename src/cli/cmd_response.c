@@ -2,19 +2,14 @@
  * response curve with continuation (spurdyn/response.h) written to
  * DIR/response.csv and DIR/config.ini, atomically and with provenance;
  * --plot adds response.png. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "cli.h"
-#include "spurdyn/schema.h"
 #include "spurdyn/output.h"
-#include "spurdyn/pair_output.h"
-#include "spurdyn/plot.h"
 #include "spurdyn/response.h"
-#include "spurdyn/solver.h"
+#include "spurdyn/schema.h"
 #include "spurdyn/version.h"
 
 static const char *help =
@@ -60,8 +55,9 @@ static void number(FILE *f, double v)
     else fputc(',', f);
 }
 
-static void write_rows(FILE *f, const sd_response_result *r)
+static void write_rows(FILE *f, const void *ctx)
 {
+    const sd_response_result *r = ctx;
     fputs("value,direction,impact,x_rms,x_peak,F_rms,F_peak,F_mean,dynamic_factor,dte_rms,dte_rms_m,F_impact_peak,"
           "speed_rpm,mesh_frequency_hz,dte_rms_um,F_rms_N,F_peak_N,F_mean_N\n", f);
     for (size_t i = 0; i < r->nrows; ++i) {
@@ -96,38 +92,20 @@ int cmd_response(int argc, char **argv)
     const cli_value_option opts[] = {CLI_PARAM_RANGE_OPTIONS(rt), {NULL, NULL, NULL}};
     if (cli_take_values(&argc, argv, "response", opts)) return EXIT_USAGE;
     cli_options o;
-    if (cli_parse(argc, argv, "response", "o", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
+    int rc = cli_start(argc, argv, "response", "o", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     cli_param_range pr;
     if (cli_parse_param_range("response", &rt, &pr)) return EXIT_USAGE;
-    ro.param = pr.param;
-    ro.from = pr.from;
-    ro.to = pr.to;
-    ro.points = pr.points;
-    ro.directions = pr.directions;
-    ro.impact = pr.impact;
-    ro.threads = pr.threads;
+    CLI_SET_PARAM_RANGE(ro, pr);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
     char err[1024];
-    if (sd_response_check(c, &ro, err, sizeof err)) {
-        cli_error("response: %s", err);
+    const char *dir = NULL;
+    if ((rc = cli_ready(&o, "response", c, sd_response_check(c, &ro, err, sizeof err) ? err : NULL, &dir)) !=
+        CLI_GO_ON) {
         sd_config_free(c);
-        return EXIT_USAGE;
-    }
-    if (cli_input_accepted(&o, c)) { /* --check: valid, nothing run or written (cli.h) */
-        sd_config_free(c);
-        return EXIT_OK;
-    }
-    const char *dir = o.outdir ? o.outdir : "out";
-    if (sd_make_dir(dir, err, sizeof err)) {
-        cli_error("response: -o %s: %s", dir, err);
-        sd_config_free(c);
-        return EXIT_USAGE;
+        return rc;
     }
     char args[512];
     cli_param_range_args(&rt, &pr, args, sizeof args);
@@ -140,49 +118,23 @@ int cmd_response(int argc, char **argv)
     sd_response_result *r = NULL;
     int src = sd_response_run(c, &ro, &r, err, sizeof err);
     cli_progress_done(&bar);
+    rc = cli_exit_status(src);
     if (!r) {
         cli_error("response: %s", err);
-        free(cfg);
-        sd_config_free(c);
-        return cli_exit_status(src);
+        goto done;
     }
-    int rc = EXIT_OK;
-    if (src == SD_RESPONSE_ERR_FAULT) {
-        cli_error("response: %s at %s", r->status == SD_ERR_BADARG ? "invalid configuration" : "numerical fault",
-                  r->fault);
-        rc = r->status == SD_ERR_BADARG ? EXIT_USAGE : EXIT_NUMERICAL;
-    }
-    int werr = 0;
-    for (int k = 0; k < 2 && !werr; ++k) {
-        sd_outfile *f = sd_outfile_open(dir, k == 0 ? "response.csv" : "config.ini", err, sizeof err);
-        if (!f) {
-            werr = 1;
-            break;
-        }
-        FILE *s = sd_outfile_stream(f);
-        if (k == 0) {
-            char cmd[600];
-            snprintf(cmd, sizeof cmd, "response: %s", args);
-            sd_write_provenance(s, cmd, cfg);
-            fprintf(s, "# param: %s [%s]\n", ro.param, sd_schema_unit(ro.param));
-            write_rows(s, r);
-            if (src == SD_RESPONSE_ERR_FAULT) fprintf(s, "# INCOMPLETE: %s\n", r->fault);
-        } else {
-            fprintf(s, "# spurdyn %s response: the full effective configuration (%s)\n", SPURDYN_VERSION, args);
-            sd_config_write(c, s, 1);
-        }
-        werr = sd_outfile_commit(f, err, sizeof err);
-    }
-    if (!werr && sd_pair_output_write(dir, c, NULL, "response", err, sizeof err)) werr = 1;
-    if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
-    if (werr) {
-        cli_error("response: %s", err);
-        if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
-    } else if (!o.quiet) {
+    int fault = src == SD_RESPONSE_ERR_FAULT;
+    rc = fault ? cli_fault("response", r->status, r->fault) : EXIT_OK;
+    char head[300];
+    snprintf(head, sizeof head, "# param: %s [%s]\n", ro.param, sd_schema_unit(ro.param));
+    const cli_table table = {"response.csv", "response", NULL, head, write_rows, r};
+    int werr = cli_write_files(dir, "response", args, c, cfg, &table, 1, fault ? r->fault : NULL, err, sizeof err);
+    if (!werr) werr = cli_write_pair_and_plots(dir, c, "response", plot, err, sizeof err);
+    if (cli_files_done(&o, "response", werr, err, 0, &rc))
         printf("spurdyn %s response: %s (%zu of %zu values, %zu segment%s) -> %s/\n", SPURDYN_VERSION,
                src == SD_RESPONSE_OK ? "complete" : "INCOMPLETE", r->nrows, r->values_total, r->segments,
                r->segments == 1 ? "" : "s", dir);
-    }
+done:
     sd_response_result_free(r);
     free(cfg);
     sd_config_free(c);

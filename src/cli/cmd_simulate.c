@@ -52,12 +52,8 @@ int cmd_simulate(int argc, char **argv)
 {
     cli_options o;
     int want_plot = cli_take_flag(&argc, argv, "--plot");
-    if (cli_parse(argc, argv, "simulate", "o", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
-    const char *dir = o.outdir ? o.outdir : "out";
+    int rc = cli_start(argc, argv, "simulate", "o", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
     char err[1024];
@@ -67,13 +63,9 @@ int cmd_simulate(int argc, char **argv)
         sd_config_free(c);
         return EXIT_USAGE;
     }
-    int rc = EXIT_OK;
-    if (cli_input_accepted(&o, c)) goto done; /* --check: valid, nothing run or written (cli.h) */
-    if (sd_make_dir(dir, err, sizeof err)) {
-        cli_error("simulate: -o %s: %s", dir, err);
-        rc = EXIT_USAGE;
-        goto done;
-    }
+    const char *dir = NULL;
+    if ((rc = cli_ready(&o, "simulate", c, NULL, &dir)) != CLI_GO_ON) goto done;
+    rc = EXIT_OK;
     cli_progress bar;
     cli_progress_init(&bar, "simulate", o.quiet);
     sd_simout_options so = {.command = "simulate", .on_progress = progress, .ctx = &bar};
@@ -95,10 +87,7 @@ int cmd_simulate(int argc, char **argv)
                sd_h5_write_timeseries(dir, cfg ? cfg : "", err, sizeof err);
     free(cfg);
     if (!werr && want_plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
-    if (werr) {
-        cli_error("simulate: %s", err);
-        if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
-    } else if (!o.quiet) {
+    if (cli_files_done(&o, "simulate", werr, err, 0, &rc))
         printf("spurdyn %s simulate: %s (period %d%s, x in [%.6g, %.6g], F_max %.6g, disengaged %.1f%%, "
                "%lu switching impacts, %lu boundary impacts) -> %s/\n",
                SPURDYN_VERSION, sum.status == SD_OK ? "complete" : "INCOMPLETE", sum.period,
@@ -107,7 +96,6 @@ int cmd_simulate(int argc, char **argv)
                sum.events[SD_EV_DRIVE_MESH_IN] + sum.events[SD_EV_DRIVE_SEPARATION] +
                    sum.events[SD_EV_BACK_CONTACT_IN] + sum.events[SD_EV_BACK_SEPARATION],
                dir);
-    }
 done:
     sd_pair_free(p);
     sd_config_free(c);

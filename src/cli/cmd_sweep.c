@@ -2,23 +2,19 @@
  * key (spurdyn/sweep.h) written to DIR/sweep.csv (one row per value,
  * direction and impact setting), DIR/bifurcation.csv (every recorded
  * Poincaré point) and DIR/config.ini, atomically and with provenance. */
-#include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
-#include "spurdyn/schema.h"
-#include "spurdyn/pair.h"
 #include "dist.h"
 #include "spurdyn/classify.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/output.h"
-#include "spurdyn/pair_output.h"
 #include "spurdyn/pair.h"
+#include "spurdyn/pair_output.h"
 #include "spurdyn/plot.h"
-#include "spurdyn/solver.h"
+#include "spurdyn/schema.h"
 #include "spurdyn/sweep.h"
 #include "spurdyn/version.h"
 
@@ -111,10 +107,7 @@ static int sweep_job_run(void *ctx, const sd_work_source *src, int threads, char
     sweep_job *w = ctx;
     w->o->source = src;
     if (threads) w->o->threads = threads;
-    w->rc = sd_sweep_run(w->c, w->o, &w->r, err, errlen);
-    if (w->rc == SD_SWEEP_STOPPED) return CLI_RUN_STOPPED;
-    if (!w->r) return cli_exit_status(w->rc);
-    return CLI_RUN_DONE;
+    return w->rc = sd_sweep_run(w->c, w->o, &w->r, err, errlen);
 }
 
 static const cli_job_ops sweep_job_ops = {sweep_job_load, sweep_job_run, sweep_job_discard};
@@ -122,17 +115,20 @@ static const cli_job_ops sweep_job_ops = {sweep_job_load, sweep_job_run, sweep_j
 static const char *impact_name(int i) { return i ? "on" : "off"; }
 static const char *direction_name(int d) { return d == SD_SWEEP_DOWN ? "down" : "up"; }
 
-static void write_rows(FILE *f, const sd_sweep_result *r, int tle, const sd_config *c, const char *param)
+static void write_rows(FILE *f, const void *ctx)
 {
+    const sweep_job *sj = ctx;
+    const sd_sweep_result *r = sj->r;
+    const char *param = sj->o->param;
     fputs("value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,disengaged_fraction,back_contact,tle_error,"
           "motion,speed_rpm,mesh_frequency_hz,x_min_um,x_max_um,x_rms_um,F_max_N,length_um\n",
           f);
     sd_row_scales rs;
-    sd_row_scales_init(&rs, c, &param, 1);
+    sd_row_scales_init(&rs, sj->c, &param, 1);
     for (size_t i = 0; i < r->nrows; ++i) {
         const sd_sweep_row *w = &r->rows[i];
         char vb[40], tb[40] = "", eb[40] = "";
-        if (tle) {
+        if (sj->o->tle) {
             snprintf(tb, sizeof tb, "%.12g", w->tle);
             snprintf(eb, sizeof eb, "%.3g", w->tle_error);
         }
@@ -146,8 +142,9 @@ static void write_rows(FILE *f, const sd_sweep_result *r, int tle, const sd_conf
     }
 }
 
-static void write_points(FILE *f, const sd_sweep_result *r)
+static void write_points(FILE *f, const void *ctx)
 {
+    const sd_sweep_result *r = ((const sweep_job *)ctx)->r;
     fputs("value,direction,impact,x,v\n", f);
     for (size_t i = 0; i < r->nrows; ++i) {
         const sd_sweep_row *w = &r->rows[i];
@@ -175,20 +172,12 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
                                      {NULL, NULL, NULL}};
     if (cli_take_values(&argc, argv, "sweep", opts)) return EXIT_USAGE;
     cli_options o;
-    if (cli_parse(argc, argv, "sweep", "o", &o)) return EXIT_USAGE;
+    int rc = cli_start(argc, argv, "sweep", "o", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     o.dist = d;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
     cli_param_range pr;
     if (cli_parse_param_range("sweep", &rt, &pr)) return EXIT_USAGE;
-    so.param = pr.param;
-    so.from = pr.from;
-    so.to = pr.to;
-    so.points = pr.points;
-    so.directions = pr.directions;
-    so.impact = pr.impact;
+    CLI_SET_PARAM_RANGE(so, pr);
     so.threads = cli_dist_threads(d, pr.threads);
     so.chunks = 1;
     so.overlap = 5;
@@ -209,20 +198,10 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
     char err[1024];
-    if (sd_sweep_check(c, &so, err, sizeof err)) {
-        cli_error("sweep: %s", err);
+    const char *dir = NULL;
+    if ((rc = cli_ready(&o, "sweep", c, sd_sweep_check(c, &so, err, sizeof err) ? err : NULL, &dir)) != CLI_GO_ON) {
         sd_config_free(c);
-        return EXIT_USAGE;
-    }
-    if (cli_input_accepted(&o, c)) { /* --check: valid, nothing run or written (cli.h) */
-        sd_config_free(c);
-        return EXIT_OK;
-    }
-    const char *dir = o.outdir ? o.outdir : "out";
-    if (!cli_dist_worker(d) && sd_make_dir(dir, err, sizeof err)) {
-        cli_error("sweep: -o %s: %s", dir, err);
-        sd_config_free(c);
-        return EXIT_USAGE;
+        return rc;
     }
 
     /* The sweep arguments for the provenance header: everything that
@@ -250,65 +229,31 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     so.on_progress = cli_run_progress_update;
     so.ctx = &job.progress;
     int jrc = cli_job_run(&job, &sweep_job_ops, &sj);
-    sd_sweep_result *r = sj.r;
-    int src = sj.rc;
-    sj.r = NULL;
-    sweep_job_discard(&sj);
-    if (jrc) {
-        sd_sweep_result_free(r);
-        free(cfg);
-        sd_config_free(c);
-        return jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    }
-    int rc = EXIT_OK;
-    if (src == SD_SWEEP_ERR_FAULT) {
-        cli_error("sweep: %s at %s", r->status == SD_ERR_BADARG ? "invalid configuration" : "numerical fault",
-                  r->fault);
-        rc = r->status == SD_ERR_BADARG ? EXIT_USAGE : EXIT_NUMERICAL;
-    }
+    rc = jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
+    if (jrc) goto done;
+    const sd_sweep_result *r = sj.r;
+    int fault = sj.rc == SD_SWEEP_ERR_FAULT;
+    if (fault) rc = cli_fault("sweep", r->status, r->fault);
 
-    static const char *names[3] = {"sweep.csv", "bifurcation.csv", "config.ini"};
-    int werr = 0;
-    for (int k = 0; k < 3 && !werr; ++k) {
-        sd_outfile *f = sd_outfile_open(dir, names[k], err, sizeof err);
-        if (!f) {
-            werr = 1;
-            break;
-        }
-        FILE *s = sd_outfile_stream(f);
-        if (k < 2) {
-            char cmd[600];
-            snprintf(cmd, sizeof cmd, "sweep %s: %s", k == 0 ? "rows" : "bifurcation", args);
-            sd_write_provenance(s, cmd, cfg);
-            if (k == 0) sd_write_period_unit(s, c);
-            fprintf(s, "# param: %s [%s]\n", so.param, sd_schema_unit(so.param));
-            if (k == 0) write_rows(s, r, so.tle, c, so.param);
-            else write_points(s, r);
-            if (src == SD_SWEEP_ERR_FAULT) fprintf(s, "# INCOMPLETE: %s\n", r->fault);
-        } else {
-            fprintf(s, "# spurdyn %s sweep: the full effective configuration (%s)\n", SPURDYN_VERSION, args);
-            sd_config_write(c, s, 1);
-        }
-        werr = sd_outfile_commit(f, err, sizeof err);
-    }
+    char head[300];
+    snprintf(head, sizeof head, "# param: %s [%s]\n", so.param, sd_schema_unit(so.param));
+    const cli_table tables[2] = {{"sweep.csv", "sweep rows", c, head, write_rows, &sj},
+                                 {"bifurcation.csv", "sweep bifurcation", NULL, head, write_points, &sj}};
+    int werr = cli_write_files(dir, "sweep", args, c, cfg, tables, 2, fault ? r->fault : NULL, err, sizeof err);
     /* HDF5 copy of the tables and the figures (spurdyn/h5out.h, plot.h) */
     if (!werr && sd_pair_output_write(dir, c, NULL, "sweep", err, sizeof err)) werr = 1;
     if (!werr && sd_h5_write_sweep(dir, r, so.param, NULL, args, cfg, err, sizeof err)) werr = 1;
     if (!werr && want_plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
     int frc = cli_job_finish(&job, !werr);
-    if (werr) {
-        cli_error("sweep: %s", err);
-        if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
-    } else if (frc && rc == EXIT_OK) {
-        rc = frc;
-    } else if (!o.quiet) {
+    if (cli_files_done(&o, "sweep", werr, err, frc, &rc)) {
         char tail[400];
         cli_job_describe(&job, tail, sizeof tail);
         printf("spurdyn %s sweep: %s (%zu of %zu values, %zu segment%s, %zu Poincare points)%s\n",
-               SPURDYN_VERSION, src == SD_SWEEP_OK ? "complete" : "INCOMPLETE", r->nrows, r->values_total,
+               SPURDYN_VERSION, sj.rc == SD_SWEEP_OK ? "complete" : "INCOMPLETE", r->nrows, r->values_total,
                r->segments, r->segments == 1 ? "" : "s", r->npoincare, tail);
     }
-    sd_sweep_result_free(r);
+done:
+    sweep_job_discard(&sj);
     free(cfg);
     sd_config_free(c);
     return rc;

@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "dist.h"
+#include "spurdyn/output.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
 
@@ -33,13 +34,10 @@ int cli_parse(int argc, char **argv, const char *cmd, const char *extra, cli_opt
         if (!strcmp(a, "-c") || !strcmp(a, "--config")) {
             if (i + 1 >= argc) return cli_error("%s: %s needs a file (allowed: -c FILE)", cmd, a), EXIT_USAGE;
             o->config_file = argv[++i];
-        } else if (!strcmp(a, "--set")) {
-            if (i + 1 >= argc) return cli_error("%s: --set needs section.key=value", cmd), EXIT_USAGE;
+        } else if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
+            if (!a[5] && i + 1 >= argc) return cli_error("%s: --set needs section.key=value", cmd), EXIT_USAGE;
             if (o->nsets == sizeof o->sets / sizeof o->sets[0]) return cli_error("%s: too many --set options (allowed: 256)", cmd), EXIT_USAGE;
-            o->sets[o->nsets++] = argv[++i];
-        } else if (!strncmp(a, "--set=", 6)) {
-            if (o->nsets == sizeof o->sets / sizeof o->sets[0]) return cli_error("%s: too many --set options (allowed: 256)", cmd), EXIT_USAGE;
-            o->sets[o->nsets++] = a + 6;
+            o->sets[o->nsets++] = a[5] ? a + 6 : argv[++i];
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             o->quiet = 1;
         } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -61,6 +59,14 @@ int cli_parse(int argc, char **argv, const char *cmd, const char *extra, cli_opt
     return 0;
 }
 
+int cli_start(int argc, char **argv, const char *cmd, const char *extra, const char *help, cli_options *o)
+{
+    if (cli_parse(argc, argv, cmd, extra, o)) return EXIT_USAGE;
+    if (!o->help) return CLI_GO_ON;
+    fputs(help, stdout);
+    return EXIT_OK;
+}
+
 sd_config *cli_load_config(const cli_options *o)
 {
     size_t n;
@@ -71,32 +77,20 @@ sd_config *cli_load_config(const cli_options *o)
         cli_error("internal error: invalid configuration schema");
         return NULL;
     }
-    if (cli_dist_active(o->dist)) {
-        char *text = cli_dist_receive_config(o->dist);
-        if (cli_dist_worker(o->dist)) {
-            int rc = text ? sd_config_load_text(c, "<configuration of rank 0>", text, err, sizeof err) : -1;
-            if (text && rc) cli_message(err);
-            free(text);
-            if (rc) {
-                sd_config_free(c);
-                return NULL;
-            }
-            return c;
-        }
+    char *text = cli_dist_receive_config(o->dist); /* rank 0's, on the workers of a distributed run */
+    int bad;
+    if (cli_dist_worker(o->dist)) {
+        bad = !text || sd_config_load_text(c, "<configuration of rank 0>", text, err, sizeof err);
+        if (text && bad) cli_message(err);
+        free(text);
+    } else {
+        bad = o->config_file && sd_config_load_file(c, o->config_file, err, sizeof err);
+        for (size_t i = 0; i < o->nsets && !bad; ++i) bad = sd_config_set(c, o->sets[i], err, sizeof err) != 0;
+        if (bad) cli_message(err);
     }
-    if (o->config_file && sd_config_load_file(c, o->config_file, err, sizeof err)) {
-        cli_message(err);
-        sd_config_free(c);
-        return NULL;
-    }
-    for (size_t i = 0; i < o->nsets; ++i) {
-        if (sd_config_set(c, o->sets[i], err, sizeof err)) {
-            cli_message(err);
-            sd_config_free(c);
-            return NULL;
-        }
-    }
-    return c;
+    if (!bad) return c;
+    sd_config_free(c);
+    return NULL;
 }
 
 int cli_input_accepted(const cli_options *o, const sd_config *c)
@@ -107,6 +101,21 @@ int cli_input_accepted(const cli_options *o, const sd_config *c)
     return 0;
 }
 
+int cli_ready(const cli_options *o, const char *cmd, const sd_config *c, const char *bad, const char **dir)
+{
+    char err[1024];
+    if (bad) {
+        cli_error("%s: %s", cmd, bad);
+        return EXIT_USAGE;
+    }
+    if (cli_input_accepted(o, c)) return EXIT_OK; /* --check: valid, nothing run or written (cli.h) */
+    *dir = o->outdir ? o->outdir : "out";
+    if (!cli_dist_worker(o->dist) && sd_make_dir(*dir, err, sizeof err)) {
+        cli_error("%s: -o %s: %s", cmd, *dir, err);
+        return EXIT_USAGE;
+    }
+    return CLI_GO_ON;
+}
 
 static double now(void)
 {

@@ -49,7 +49,6 @@ int cli_dist_finish(cli_dist *d, int status);
 
 int cli_dist_active(const cli_dist *d); /* more than one rank */
 int cli_dist_worker(const cli_dist *d); /* a rank > 0 of an active run */
-int cli_dist_ranks(const cli_dist *d);  /* 1 when not distributed */
 
 /* Workers: the effective configuration text broadcast by rank 0 (malloc'd;
  * NULL when rank 0 ended before starting the run — the command then

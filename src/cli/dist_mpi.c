@@ -94,7 +94,6 @@ cli_dist *cli_dist_init(int *argc, char ***argv)
 
 int cli_dist_active(const cli_dist *d) { return d && d->size > 1; }
 int cli_dist_worker(const cli_dist *d) { return d && d->size > 1 && d->rank > 0; }
-int cli_dist_ranks(const cli_dist *d) { return d ? d->size : 1; }
 
 int cli_dist_threads(const cli_dist *d, int threads)
 {

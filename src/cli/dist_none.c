@@ -20,7 +20,6 @@ int cli_dist_finish(cli_dist *d, int status)
 
 int cli_dist_active(const cli_dist *d) { return d != NULL; }
 int cli_dist_worker(const cli_dist *d) { return d != NULL; }
-int cli_dist_ranks(const cli_dist *d) { return d ? 2 : 1; }
 
 char *cli_dist_receive_config(cli_dist *d)
 {

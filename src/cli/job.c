@@ -5,10 +5,43 @@
  * run; afterwards remove the checkpoint once the final files are
  * committed. The commands keep only what differs: their options, how they
  * load the checkpoint's records into their analysis, and their files. */
+#include <signal.h>
 #include <stdio.h>
 
 #include "cli.h"
 #include "dist.h"
+#include "spurdyn/status.h"
+
+/* Ends a run that leaves no result on this rank: the signals restored,
+ * the checkpoint closed. rc. */
+static int job_close(cli_job *j, int rc)
+{
+    char err[1024];
+    cli_stop_signals_restore();
+    sd_checkpoint_close(j->hooks.ck, err, sizeof err);
+    j->hooks.ck = NULL;
+    return rc;
+}
+
+/* After a stopped run: closes the checkpoint, prints one line, returns the
+ * exit status (128 + signal, or 1 when the checkpoint could not be written). */
+static int job_stopped(cli_job *j)
+{
+    char err[1024];
+    cli_checkpoint_hooks *h = &j->hooks;
+    int sig = cli_stop_signal() ? cli_stop_signal() : h->signal;
+    cli_stop_signals_restore();
+    int crc = sd_checkpoint_close(h->ck, err, sizeof err);
+    h->ck = NULL;
+    if (h->failed || crc) {
+        cli_error("%s: checkpoint: %s", j->cmd, h->failed ? h->err : err);
+        return EXIT_FAILURE_IO;
+    }
+    cli_error("%s: interrupted by %s with %zu of %zu %s done; %s/%s keeps them (rerun with --resume)", j->cmd,
+              sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal", j->resumed + h->written, j->total,
+              j->unit, j->dir, SD_CHECKPOINT_NAME);
+    return sig > 0 ? 128 + sig : EXIT_FAILURE_IO;
+}
 
 int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
 {
@@ -20,11 +53,7 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
     if (rc) return rc;
     j->hooks = (cli_checkpoint_hooks){.ck = ck};
     const unsigned char *done = NULL;
-    if ((rc = ops->load(ctx, ck, &j->resumed, &done)) != 0) {
-        sd_checkpoint_close(ck, err, sizeof err);
-        j->hooks.ck = NULL;
-        return rc;
-    }
+    if ((rc = ops->load(ctx, ck, &j->resumed, &done)) != 0) return job_close(j, rc);
     const sd_work_source *src = cli_dist_source(d, j->items, done);
 
     cli_stop_signals_install();
@@ -32,7 +61,7 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
     cli_progress_init(&j->progress.bar, j->cmd, j->quiet);
     char rerr[1024] = "";
     int rrc = ops->run(ctx, src, 0, rerr, sizeof rerr);
-    int stopped = rrc == CLI_RUN_STOPPED;
+    int stopped = rrc == SD_STOPPED;
     size_t stored = 0;
     char derr[512];
     int dstop = cli_dist_end(d, stopped || cli_stop_signal(), &j->hooks.ck, &stored, cli_run_progress_tick,
@@ -53,45 +82,41 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
         if (!dstop) {
             if ((rc = ops->load(ctx, j->hooks.ck, &all, &done)) != 0) {
                 cli_progress_done(&j->progress.bar);
-                cli_stop_signals_restore();
-                sd_checkpoint_close(j->hooks.ck, err, sizeof err);
-                j->hooks.ck = NULL;
-                return rc;
+                return job_close(j, rc);
             }
             rrc = ops->run(ctx, NULL, 1, rerr, sizeof rerr);
-            stopped = rrc == CLI_RUN_STOPPED;
+            stopped = rrc == SD_STOPPED;
         }
     }
     cli_progress_done(&j->progress.bar);
-    if (cli_dist_worker(d)) {
-        cli_stop_signals_restore();
-        sd_checkpoint_close(j->hooks.ck, err, sizeof err);
-        j->hooks.ck = NULL;
-        return CLI_JOB_WORKER;
-    }
-    if (stopped || dstop || cli_stop_signal()) {
-        /* Ctrl-C, kill or a checkpoint write error: no final files; the
-         * checkpoint keeps every finished item. */
-        cli_stop_signals_restore();
-        return cli_checkpoint_stopped(j->cmd, j->dir, &j->hooks, j->resumed + j->hooks.written, j->total, j->unit);
-    }
-    if (rrc != CLI_RUN_DONE) {
+    if (cli_dist_worker(d)) return job_close(j, CLI_JOB_WORKER);
+    /* Ctrl-C, kill or a checkpoint write error: no final files; the
+     * checkpoint keeps every finished item. */
+    if (stopped || dstop || cli_stop_signal()) return job_stopped(j);
+    if (rrc != SD_OK && rrc != SD_ERR_FAULT) {
         /* no result at all (bad options found late, out of memory): the
          * checkpoint stays for a --resume */
         cli_error("%s: %s", j->cmd, rerr);
         cli_job_finish(j, 0);
-        return rrc;
+        return cli_exit_status(rrc);
     }
     return 0;
 }
 
 int cli_job_finish(cli_job *j, int committed)
 {
-    /* The checkpoint goes only after the final files are committed; a
-     * signal while they were written is ignored (they are finished). */
-    int rc = cli_checkpoint_finish(j->cmd, j->dir, &j->hooks, committed);
+    /* The checkpoint goes only after the final files are committed (a
+     * rerun with --resume then only writes the files); a signal while they
+     * were written is ignored (they are finished). */
+    char err[1024];
+    int rc = sd_checkpoint_close(j->hooks.ck, err, sizeof err);
+    j->hooks.ck = NULL;
     cli_stop_signals_restore();
-    return rc;
+    if (committed && (rc || sd_checkpoint_remove(j->dir, err, sizeof err))) {
+        cli_error("%s: checkpoint: %s", j->cmd, err);
+        return EXIT_FAILURE_IO;
+    }
+    return 0;
 }
 
 void cli_job_describe(const cli_job *j, char *buf, size_t n)

@@ -2,7 +2,8 @@
  * basins share (cli.h): taking "--name VALUE" options out of argv before
  * the common parser sees it, and reading the one-parameter range of a
  * sweep or response (--param --from --to --points --direction --impact),
- * --threads and the "A:B:N" ranges, each with the same one-line errors. */
+ * --threads, the "A:B:N" ranges and the numbers, each with the same
+ * one-line errors. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -43,12 +44,18 @@ int cli_take_values(int *argc, char **argv, const char *cmd, const cli_value_opt
     return 0;
 }
 
-static int parse_double(const char *s, double *v)
+int cli_parse_real(const char *s, double *v)
 {
     char *end;
-    errno = 0;
     *v = strtod(s, &end);
-    return end != s && *end == '\0' && errno == 0 && isfinite(*v);
+    return end == s || *end || !isfinite(*v);
+}
+
+/* cli_parse_real, refusing an out-of-range (ERANGE) value too; 1 on success. */
+static int parse_double(const char *s, double *v)
+{
+    errno = 0;
+    return !cli_parse_real(s, v) && errno == 0;
 }
 
 int cli_parse_long(const char *s, long *v)
