@@ -50,6 +50,8 @@ sd_config *cli_load_config(const cli_options *o);
 /* "spurdyn: " and the formatted message on stderr, as one line (control
  * bytes, e.g. of an echoed argument, written as \xNN). */
 void cli_error(const char *fmt, ...);
+/* cli_error, then return EXIT_USAGE from the calling function. */
+#define CLI_USAGE(...) do { cli_error(__VA_ARGS__); return EXIT_USAGE; } while (0)
 /* Called once a command's input has passed its checks. 1 with --check
  * (valid: the command runs and writes nothing more). Otherwise 0, after the
  * one-line warning of a pair other than the paper's that keeps its
@@ -80,7 +82,7 @@ typedef struct {
     const char *label;
 } cli_progress;
 void cli_progress_init(cli_progress *p, const char *label, int quiet);
-void cli_progress_update(cli_progress *p, double fraction);
+void cli_progress_update(void *progress, double fraction); /* progress: a cli_progress (an on_progress) */
 void cli_progress_done(cli_progress *p);
 /* The bar of a sweep, map or basins run; in a distributed run (dist.h)
  * rank 0 shows the items stored by all ranks (resumed ones included) out
@@ -267,11 +269,15 @@ typedef struct {
     cli_run_progress progress;    /* the analysis' on_progress ctx (cli_run_progress_update) */
     size_t resumed;
 } cli_job;
-#define CLI_JOB_WORKER (-1)
-/* 0: the result is ready, write the files and call cli_job_finish;
- * CLI_JOB_WORKER: a worker rank, whose part is done (return EXIT_OK);
- * otherwise the exit status (an interrupted run or an analysis without a
- * result has been reported in one line). */
+/* The checkpoint hooks and the progress bar of j into an analysis' options
+ * o (sweep, map and basins name the fields alike). */
+#define CLI_JOB_HOOKS(o, j)                                                                                        \
+    ((o).should_stop = cli_checkpoint_should_stop, (o).hook_ctx = &(j).hooks,                                      \
+     (o).on_progress = cli_run_progress_update, (o).ctx = &(j).progress)
+/* CLI_GO_ON: the result is ready, write the files and call cli_job_finish;
+ * otherwise the exit status: EXIT_OK on a worker rank whose part is done
+ * (its process's status is rank 0's, cli_dist_finish), or an interrupted
+ * run or an analysis without a result, reported in one line. */
 int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx);
 /* After the files (committed: all written): removes the checkpoint. 0 or
  * the exit status after one line. */

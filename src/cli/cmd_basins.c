@@ -66,10 +66,7 @@ static void basins_job_discard(void *ctx)
     free(b->done);
     free(b->cells);
     free(b->pts);
-    b->r = NULL;
-    b->done = NULL;
-    b->cells = NULL;
-    b->pts = NULL;
+    *b = (basins_job){.c = b->c, .o = b->o};
     b->o->resume_done = NULL;
     b->o->resume_cells = NULL;
 }
@@ -136,50 +133,40 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
     int rc = cli_start(argc, argv, "basins", "o", help, &o);
     if (rc != CLI_GO_ON) return rc;
     o.dist = d;
-#define USAGE(...) do { cli_error(__VA_ARGS__); return EXIT_USAGE; } while (0)
-    if (!xs) USAGE("basins: --x0 is required (allowed: A:B:N, e.g. -1.5:1.5:31)");
-    if (!vs) USAGE("basins: --v0 is required (allowed: A:B:N, e.g. -1:1:21)");
+    if (!xs) CLI_USAGE("basins: --x0 is required (allowed: A:B:N, e.g. -1.5:1.5:31)");
+    if (!vs) CLI_USAGE("basins: --v0 is required (allowed: A:B:N, e.g. -1:1:21)");
     if (!cli_parse_range(xs, &bo.x0_from, &bo.x0_to, &bo.x0_points))
-        USAGE("basins: --x0 '%s': invalid (allowed: A:B:N with real A, B and integer N >= 1)", xs);
+        CLI_USAGE("basins: --x0 '%s': invalid (allowed: A:B:N with real A, B and integer N >= 1)", xs);
     if (!cli_parse_range(vs, &bo.v0_from, &bo.v0_to, &bo.v0_points))
-        USAGE("basins: --v0 '%s': invalid (allowed: A:B:N with real A, B and integer N >= 1)", vs);
+        CLI_USAGE("basins: --v0 '%s': invalid (allowed: A:B:N with real A, B and integer N >= 1)", vs);
     int nt = 0;
     if (cli_parse_threads("basins", threads, &nt)) return EXIT_USAGE;
     bo.threads = cli_dist_threads(d, nt);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
-    char err[1024];
+    char err[1024], *cfg = NULL;
     const char *dir = NULL;
-    if ((rc = cli_ready(&o, "basins", c, sd_basins_check(c, &bo, err, sizeof err) ? err : NULL, &dir)) != CLI_GO_ON) {
-        sd_config_free(c);
-        return rc;
-    }
+    basins_job bj = {.c = c, .o = &bo};
+    const char *bad = sd_basins_check(c, &bo, err, sizeof err) ? err : NULL;
+    if ((rc = cli_ready(&o, "basins", c, bad, &dir)) != CLI_GO_ON) goto done;
     char args[300], b[4][40];
     snprintf(args, sizeof args, "--x0 %s:%s:%ld --v0 %s:%s:%ld", sd_sweep_format(bo.x0_from, b[0], sizeof b[0]),
              sd_sweep_format(bo.x0_to, b[1], sizeof b[1]), bo.x0_points, sd_sweep_format(bo.v0_from, b[2], sizeof b[2]),
              sd_sweep_format(bo.v0_to, b[3], sizeof b[3]), bo.v0_points);
-    char *cfg = sd_config_text(c, 0);
+    cfg = sd_config_text(c, 0);
 
     /* Checkpoint, --resume and MPI: the shared skeleton (job.c). */
-    basins_job bj = {.c = c, .o = &bo};
     cli_job job = {.cmd = "basins", .unit = "cells", .dir = dir, .args = args, .cfg = cfg, .resume = resume,
                    .quiet = o.quiet, .items = (size_t)bo.x0_points * (size_t)bo.v0_points, .dist = d};
     job.total = job.items;
     bo.on_cell = cli_checkpoint_basins_cell;
-    bo.should_stop = cli_checkpoint_should_stop;
-    bo.hook_ctx = &job.hooks;
-    bo.on_progress = cli_run_progress_update;
-    bo.ctx = &job.progress;
-    int jrc = cli_job_run(&job, &basins_job_ops, &bj);
-    rc = jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    if (jrc) goto done;
+    CLI_JOB_HOOKS(bo, job);
+    if ((rc = cli_job_run(&job, &basins_job_ops, &bj)) != CLI_GO_ON) goto done;
     const sd_basins_result *r = bj.r;
     int fault = bj.rc == SD_BASINS_ERR_FAULT;
-    if (fault) {
-        cli_error("basins: numerical fault at %s", r->fault);
-        rc = EXIT_NUMERICAL;
-    }
+    rc = fault ? EXIT_NUMERICAL : EXIT_OK;
+    if (fault) cli_error("basins: numerical fault at %s", r->fault);
     const cli_table tables[2] = {{"basins.csv", "basins cells", c, NULL, write_cells, &bj},
                                  {"attractors.csv", "basins attractors", c, NULL, write_attractors, &bj}};
     int werr = cli_write_files(dir, "basins", args, c, cfg, tables, 2, fault ? r->fault : NULL, err, sizeof err);

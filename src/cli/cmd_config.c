@@ -20,11 +20,8 @@ int cmd_config(int argc, char **argv)
     }
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
-    if (o.check) { /* --check: valid, nothing printed (cli.h) */
-        sd_config_free(c);
-        return EXIT_OK;
-    }
-    rc = sd_config_write(c, stdout, 1);
+    /* --check: valid, nothing printed (cli.h) */
+    rc = !o.check && sd_config_write(c, stdout, 1) ? EXIT_FAILURE_IO : EXIT_OK;
     sd_config_free(c);
-    return rc ? EXIT_FAILURE_IO : EXIT_OK;
+    return rc;
 }

@@ -52,8 +52,6 @@ static const char *help =
     "numerical failure (its points are kept; the CSVs end with '# INCOMPLETE: ...'),\n"
     "1 output error.\n";
 
-static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
-
 int cmd_continue(int argc, char **argv)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
@@ -93,7 +91,7 @@ int cmd_continue(int argc, char **argv)
     }
     cli_progress bar;
     cli_progress_init(&bar, "continue", o.quiet);
-    ro.on_progress = progress;
+    ro.on_progress = cli_progress_update;
     ro.on_skip = o.quiet ? NULL : cli_continue_skipped;
     ro.ctx = &bar;
     char args[700];
@@ -105,11 +103,8 @@ int cmd_continue(int argc, char **argv)
         sd_config_free(c);
         return cli_continue_status(crc);
     }
-    rc = EXIT_OK;
-    if (r->status) {
-        cli_error("continue: %s", r->fault);
-        rc = EXIT_NUMERICAL;
-    }
+    rc = r->status ? EXIT_NUMERICAL : EXIT_OK;
+    if (r->status) cli_error("continue: %s", r->fault);
     char *cfg = sd_config_text(c, 0);
     int werr = sd_continuation_write(dir, r, t.param, args, cfg, err, sizeof err);
     if (!werr) werr = cli_write_files(dir, "continue", args, c, cfg, NULL, 0, NULL, err, sizeof err);

@@ -58,6 +58,12 @@ static void progress(void *ctx, double f) { cli_progress_update(ctx, 0.2 + 0.8 *
 /* Stage one's share of the bar: the first 20 %. */
 static void progress1(void *ctx, double f) { cli_progress_update(ctx, 0.2 * f); }
 
+/* The driver's messages name `continue`; this is continue2. */
+static void driver_error(const char *err)
+{
+    cli_error("continue2: %s", strncmp(err, "continue: ", 10) ? err : err + 10);
+}
+
 int cmd_continue2(int argc, char **argv)
 {
     int plot = cli_take_flag(&argc, argv, "--plot");
@@ -90,8 +96,7 @@ int cmd_continue2(int argc, char **argv)
     if (!c) return EXIT_USAGE;
     char err[1024];
     if (sd_continue_run_check(c, &ro, err, sizeof err)) {
-        /* The driver's messages name `continue`; this is continue2. */
-        cli_error("continue2: %s", strncmp(err, "continue: ", 10) ? err : err + 10);
+        driver_error(err);
         sd_config_free(c);
         return EXIT_USAGE;
     }
@@ -118,8 +123,7 @@ int cmd_continue2(int argc, char **argv)
     int drc = sd_continue_run(c, &ro, &r1, args1, sizeof args1, err, sizeof err);
     if (drc) {
         cli_progress_done(&bar);
-        /* The driver's messages name `continue`; this is continue2. */
-        cli_error("continue2: %s", strncmp(err, "continue: ", 10) ? err : err + 10);
+        driver_error(err);
         rc = cli_continue_status(drc);
         goto done_config;
     }
@@ -136,26 +140,23 @@ int cmd_continue2(int argc, char **argv)
                  "--start %.17g,%.17g --pd-depth %d --ds %g --max-points %ld --tol %g", param, param2, a, b, a2, b2, ro.period,
                  u0[0], u0[1], co.pd_depth, co.ds, co.max_points, ro.tol);
     rc = EXIT_OK;
-    int crc = SD_FAMILY_OK;
     /* Stage 2: the curves through its folds, doublings and grazings. */
     sd_curve_result *r2 = NULL;
     size_t usable = 0; /* the starts: folds, doublings and grazings of stage 1 */
-    {
-        sd_curve_options cv = sd_curve_options_default();
-        cv.param = 0, cv.param2 = 1;
-        cv.lo = fmin(a, b), cv.hi = fmax(a, b), cv.lo2 = fmin(a2, b2), cv.hi2 = fmax(a2, b2);
-        cv.ds = co.ds, cv.ds_max = co.ds_max;
-        cv.max_points = co.max_points;
-        cv.orbit = co.orbit;
-        cv.on_progress = progress, cv.ctx = &bar;
-        for (size_t i = 0; i < r1->nbifs; ++i)
-            usable += r1->bifs[i].type == SD_BIF_FOLD || r1->bifs[i].type == SD_BIF_PERIOD_DOUBLING ||
-                      r1->bifs[i].type == SD_BIF_GRAZING;
-        if (!usable && !o.quiet)
-            fprintf(stderr, "spurdyn: continue2: no fold, period doubling or grazing on the branches at %s = %g: no "
-                            "curve to follow (try --start or --start-sweep)\n", param2, a2);
-        crc = sd_orbit_continue2(fam, base, r1->bifs, r1->nbifs, &cv, &r2, err, sizeof err);
-    }
+    sd_curve_options cv = sd_curve_options_default();
+    cv.param = 0, cv.param2 = 1;
+    cv.lo = fmin(a, b), cv.hi = fmax(a, b), cv.lo2 = fmin(a2, b2), cv.hi2 = fmax(a2, b2);
+    cv.ds = co.ds, cv.ds_max = co.ds_max;
+    cv.max_points = co.max_points;
+    cv.orbit = co.orbit;
+    cv.on_progress = progress, cv.ctx = &bar;
+    for (size_t i = 0; i < r1->nbifs; ++i)
+        usable += r1->bifs[i].type == SD_BIF_FOLD || r1->bifs[i].type == SD_BIF_PERIOD_DOUBLING ||
+                  r1->bifs[i].type == SD_BIF_GRAZING;
+    if (!usable && !o.quiet)
+        fprintf(stderr, "spurdyn: continue2: no fold, period doubling or grazing on the branches at %s = %g: no "
+                        "curve to follow (try --start or --start-sweep)\n", param2, a2);
+    int crc = sd_orbit_continue2(fam, base, r1->bifs, r1->nbifs, &cv, &r2, err, sizeof err);
     cli_progress_done(&bar);
     if (crc) {
         if (crc == SD_FAMILY_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
@@ -163,10 +164,8 @@ int cmd_continue2(int argc, char **argv)
         rc = crc == SD_FAMILY_ERR_ARG ? EXIT_USAGE : EXIT_FAILURE_IO;
         goto done;
     }
-    if (r1->status || r2->status) {
-        cli_error("continue2: %s", r2->status ? r2->fault : r1->fault);
-        rc = EXIT_NUMERICAL;
-    }
+    if (r1->status || r2->status) rc = EXIT_NUMERICAL;
+    if (rc == EXIT_NUMERICAL) cli_error("continue2: %s", r2->status ? r2->fault : r1->fault);
     char *cfg = sd_config_text(c, 0);
     int werr = sd_continuation_write(dir, r1, param, args, cfg, err, sizeof err);
     if (!werr) werr = sd_curves_write(dir, r2, param, param2, args, cfg, err, sizeof err);

@@ -33,8 +33,10 @@ static const char *inertia_source(const sd_operating_point *op, const sd_geometr
     return buf;
 }
 
-static void print_operating_text(const sd_operating_point *op, const sd_scales *sc, const sd_geometry *g)
+static void print_operating_text(const sd_pair *p)
 {
+    const sd_operating_point *op = sd_pair_get_operating(p);
+    const sd_scales *sc = sd_pair_get_scales(p);
     char buf[256];
     sd_info_effective_row r[SD_INFO_EFFECTIVE_ROWS];
     size_t n = sd_info_effective(op, r);
@@ -49,7 +51,7 @@ static void print_operating_text(const sd_operating_point *op, const sd_scales *
            : op->ehl_speed_from == SD_FROM_GIVEN ? "friction.pinion_speed" : "default");
     for (int i = 0; i < 2; ++i)
         printf("  %-44s %14.6g kg m^2 (%s)\n", i ? "inertia, gear" : "inertia, pinion", op->inertia[i],
-               inertia_source(op, g, i, buf, sizeof buf));
+               inertia_source(op, sd_pair_get_geometry(p), i, buf, sizeof buf));
     static const double res[3] = {1.0, 0.5, 2.0};
     for (int i = 0; i < 3; ++i) {
         char t[64];
@@ -72,15 +74,8 @@ int cmd_info(int argc, char **argv)
         sd_config_free(c);
         return EXIT_USAGE;
     }
-    if (cli_input_accepted(&o, c)) { /* --check: valid, nothing run or written (cli.h) */
-        sd_pair_free(p);
-        sd_config_free(c);
-        return EXIT_OK;
-    }
     rc = EXIT_OK;
-    const sd_operating_point *op = sd_pair_get_operating(p);
-    const sd_scales *sc = sd_pair_get_scales(p);
-    const sd_geometry *g = sd_pair_get_geometry(p);
+    if (cli_input_accepted(&o, c)) goto done; /* --check: valid, nothing run or written (cli.h) */
     if (o.json) {
         if (sd_info_write_json(c, p, stdout)) {
             cli_error("info: out of memory");
@@ -92,8 +87,9 @@ int cmd_info(int argc, char **argv)
         printf("spurdyn %s — gear pair summary\n", SPURDYN_VERSION);
         for (size_t i = 0; i < n; ++i)
             printf("  %-44s %14.6g %s\n", rows[i].text, rows[i].value, rows[i].unit);
-        print_operating_text(op, sc, g);
+        print_operating_text(p);
     }
+done:
     sd_pair_free(p);
     sd_config_free(c);
     return rc;

@@ -84,9 +84,7 @@ static void map_job_discard(void *ctx)
     sd_map_result_free(m->r);
     free(m->done);
     free(m->done_pts);
-    m->r = NULL;
-    m->done = NULL;
-    m->done_pts = NULL;
+    *m = (map_job){.c = m->c, .o = m->o};
     m->o->resume_done = NULL;
     m->o->resume_points = NULL;
 }
@@ -156,54 +154,46 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     int rc = cli_start(argc, argv, "map", "o", help, &o);
     if (rc != CLI_GO_ON) return rc;
     o.dist = d;
-#define USAGE(...) do { cli_error(__VA_ARGS__); return EXIT_USAGE; } while (0)
     char xkey[128], ykey[128];
-    if (!xs) USAGE("map: --x is required (allowed: KEY:A:B:N, e.g. model.omega:0.5:2:31)");
-    if (!ys) USAGE("map: --y is required (allowed: KEY:A:B:N, e.g. model.load:0.05:0.5:10)");
+    if (!xs) CLI_USAGE("map: --x is required (allowed: KEY:A:B:N, e.g. model.omega:0.5:2:31)");
+    if (!ys) CLI_USAGE("map: --y is required (allowed: KEY:A:B:N, e.g. model.load:0.05:0.5:10)");
     if (!parse_axis(xs, &mo.x, xkey, sizeof xkey))
-        USAGE("map: --x '%s': invalid (allowed: KEY:A:B:N with real A, B and integer N >= 1)", xs);
+        CLI_USAGE("map: --x '%s': invalid (allowed: KEY:A:B:N with real A, B and integer N >= 1)", xs);
     if (!parse_axis(ys, &mo.y, ykey, sizeof ykey))
-        USAGE("map: --y '%s': invalid (allowed: KEY:A:B:N with real A, B and integer N >= 1)", ys);
+        CLI_USAGE("map: --y '%s': invalid (allowed: KEY:A:B:N with real A, B and integer N >= 1)", ys);
     if (!impact) mo.impact = -1;
     else if (!strcmp(impact, "on")) mo.impact = 1;
     else if (!strcmp(impact, "off")) mo.impact = 0;
-    else USAGE("map: --impact '%s': invalid (allowed: on|off)", impact);
+    else CLI_USAGE("map: --impact '%s': invalid (allowed: on|off)", impact);
     int nt = 0;
     if (cli_parse_threads("map", threads, &nt)) return EXIT_USAGE;
     mo.threads = cli_dist_threads(d, nt);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
-    char err[1024];
+    char err[1024], *cfg = NULL;
     const char *dir = NULL;
-    if ((rc = cli_ready(&o, "map", c, sd_map_check(c, &mo, err, sizeof err) ? err : NULL, &dir)) != CLI_GO_ON) {
-        sd_config_free(c);
-        return rc;
-    }
+    map_job mj = {.c = c, .o = &mo};
+    const char *bad = sd_map_check(c, &mo, err, sizeof err) ? err : NULL;
+    if ((rc = cli_ready(&o, "map", c, bad, &dir)) != CLI_GO_ON) goto done;
     /* Everything that shapes the output, but not --threads. */
     char args[600], b[4][40];
     snprintf(args, sizeof args, "--x %s:%s:%s:%ld --y %s:%s:%s:%ld --impact %s%s", mo.x.key,
              sd_sweep_format(mo.x.from, b[0], sizeof b[0]), sd_sweep_format(mo.x.to, b[1], sizeof b[1]), mo.x.points,
              mo.y.key, sd_sweep_format(mo.y.from, b[2], sizeof b[2]), sd_sweep_format(mo.y.to, b[3], sizeof b[3]),
              mo.y.points, impact ? impact : "as-configured", mo.tle ? " --tle" : "");
-    char *cfg = sd_config_text(c, 0);
+    cfg = sd_config_text(c, 0);
 
     /* Checkpoint, --resume and MPI: the shared skeleton (job.c). */
-    map_job mj = {.c = c, .o = &mo};
     cli_job job = {.cmd = "map", .unit = "points", .dir = dir, .args = args, .cfg = cfg, .resume = resume,
                    .quiet = o.quiet, .items = (size_t)mo.x.points * (size_t)mo.y.points, .dist = d};
     job.total = job.items;
     mo.on_point = cli_checkpoint_map_point;
-    mo.should_stop = cli_checkpoint_should_stop;
-    mo.hook_ctx = &job.hooks;
-    mo.on_progress = cli_run_progress_update;
-    mo.ctx = &job.progress;
-    int jrc = cli_job_run(&job, &map_job_ops, &mj);
-    rc = jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    if (jrc) goto done;
+    CLI_JOB_HOOKS(mo, job);
+    if ((rc = cli_job_run(&job, &map_job_ops, &mj)) != CLI_GO_ON) goto done;
     const sd_map_result *r = mj.r;
     int fault = mj.rc == SD_MAP_ERR_FAULT;
-    if (fault) rc = cli_fault("map", r->status, r->fault);
+    rc = fault ? cli_fault("map", r->status, r->fault) : EXIT_OK;
     char head[300];
     snprintf(head, sizeof head, "# x: %s [%s]\n# y: %s [%s]\n", mo.x.key, sd_schema_unit(mo.x.key), mo.y.key,
              sd_schema_unit(mo.y.key));

@@ -75,6 +75,16 @@ static const char *ext_of(const char *path)
     return dot && (!slash || dot > slash) ? dot + 1 : NULL;
 }
 
+/* --format, else the -o file's extension where it names a format, else
+ * PNG; -1 after one line. */
+static int plot_format(const char *format, const char *outfile)
+{
+    int fmt = sd_plot_format_parse(format ? format : outfile ? ext_of(outfile) : NULL);
+    if (fmt >= 0 || !format) return fmt >= 0 ? fmt : SD_PLOT_PNG;
+    cli_error("plot: --format '%s': invalid (allowed: png|svg|pdf)", format);
+    return -1;
+}
+
 int cmd_plot(int argc, char **argv)
 {
     char **rest = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *rest);
@@ -124,11 +134,8 @@ int cmd_plot(int argc, char **argv)
             cli_error("plot: paper takes exactly one directory (written by 'spurdyn paper') and --format");
             return EXIT_USAGE;
         }
-        int pf = format ? sd_plot_format_parse(format) : SD_PLOT_PNG;
-        if (pf < 0) {
-            cli_error("plot: --format '%s': invalid (allowed: png|svg|pdf)", format);
-            return EXIT_USAGE;
-        }
+        int pf = plot_format(format, NULL);
+        if (pf < 0) return EXIT_USAGE;
         if (o.check) return EXIT_OK; /* --check: valid, nothing read or written (cli.h) */
         return cmd_plot_paper(pos[1], pf, o.quiet);
     }
@@ -160,16 +167,8 @@ int cmd_plot(int argc, char **argv)
         cli_error("plot: -c and --set are only for stiffness and loadsharing (the other kinds read DIR's files)");
         return EXIT_USAGE;
     }
-    int fmt = SD_PLOT_PNG;
-    if (format) {
-        if ((fmt = sd_plot_format_parse(format)) < 0) {
-            cli_error("plot: --format '%s': invalid (allowed: png|svg|pdf)", format);
-            return EXIT_USAGE;
-        }
-    } else if (outfile && ext_of(outfile)) {
-        int f = sd_plot_format_parse(ext_of(outfile));
-        if (f >= 0) fmt = f;
-    }
+    int fmt = plot_format(format, outfile);
+    if (fmt < 0) return EXIT_USAGE;
     r.format = (sd_plot_format)fmt;
     errno = 0;
     if (periods && (cli_parse_real(periods, &r.periods) || errno || r.periods <= 0.0)) {

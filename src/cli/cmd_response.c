@@ -47,14 +47,6 @@ static const char *help =
     "Exit status: 0 ok, 2 bad input, 3 numerical fault at a value (the rows before\n"
     "it are kept, response.csv ends with '# INCOMPLETE: ...'), 1 output error.\n";
 
-static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
-
-static void number(FILE *f, double v)
-{
-    if (isfinite(v)) fprintf(f, ",%.12g", v);
-    else fputc(',', f);
-}
-
 static void write_rows(FILE *f, const void *ctx)
 {
     const sd_response_result *r = ctx;
@@ -65,21 +57,12 @@ static void write_rows(FILE *f, const void *ctx)
         char vb[40];
         fprintf(f, "%s,%s,%s", sd_sweep_format(w->value, vb, sizeof vb), w->direction == SD_SWEEP_DOWN ? "down" : "up",
                 w->impact ? "on" : "off");
-        number(f, w->x_rms);
-        number(f, w->x_peak);
-        number(f, w->F_rms);
-        number(f, w->F_peak);
-        number(f, w->F_mean);
-        number(f, w->dynamic_factor);
-        number(f, w->dte_rms);
-        number(f, w->dte_rms_m);
-        number(f, w->F_impact_peak);
-        number(f, w->speed_rpm);
-        number(f, w->mesh_frequency_hz);
-        number(f, w->dte_rms_m * 1e6);
-        number(f, w->F_rms * w->force_scale);
-        number(f, w->F_peak * w->force_scale);
-        number(f, w->F_mean * w->force_scale);
+        const double v[] = {w->x_rms, w->x_peak, w->F_rms, w->F_peak, w->F_mean, w->dynamic_factor, w->dte_rms,
+                            w->dte_rms_m, w->F_impact_peak, w->speed_rpm, w->mesh_frequency_hz, w->dte_rms_m * 1e6,
+                            w->F_rms * w->force_scale, w->F_peak * w->force_scale, w->F_mean * w->force_scale};
+        for (size_t k = 0; k < sizeof v / sizeof v[0]; ++k) /* non-finite (dynamic_factor, F_mean <= 0): empty */
+            if (isfinite(v[k])) fprintf(f, ",%.12g", v[k]);
+            else fputc(',', f);
         fputc('\n', f);
     }
 }
@@ -100,22 +83,19 @@ int cmd_response(int argc, char **argv)
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
-    char err[1024];
+    char err[1024], *cfg = NULL;
     const char *dir = NULL;
-    if ((rc = cli_ready(&o, "response", c, sd_response_check(c, &ro, err, sizeof err) ? err : NULL, &dir)) !=
-        CLI_GO_ON) {
-        sd_config_free(c);
-        return rc;
-    }
+    sd_response_result *r = NULL;
+    const char *bad = sd_response_check(c, &ro, err, sizeof err) ? err : NULL;
+    if ((rc = cli_ready(&o, "response", c, bad, &dir)) != CLI_GO_ON) goto done;
     char args[512];
     cli_param_range_args(&rt, &pr, args, sizeof args);
-    char *cfg = sd_config_text(c, 0);
+    cfg = sd_config_text(c, 0);
 
     cli_progress bar;
     cli_progress_init(&bar, "response", o.quiet);
-    ro.on_progress = progress;
+    ro.on_progress = cli_progress_update;
     ro.ctx = &bar;
-    sd_response_result *r = NULL;
     int src = sd_response_run(c, &ro, &r, err, sizeof err);
     cli_progress_done(&bar);
     rc = cli_exit_status(src);

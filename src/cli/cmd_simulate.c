@@ -46,8 +46,6 @@ static const char *likely_cause(int status)
     }
 }
 
-static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
-
 int cmd_simulate(int argc, char **argv)
 {
     cli_options o;
@@ -68,7 +66,7 @@ int cmd_simulate(int argc, char **argv)
     rc = EXIT_OK;
     cli_progress bar;
     cli_progress_init(&bar, "simulate", o.quiet);
-    sd_simout_options so = {.command = "simulate", .on_progress = progress, .ctx = &bar};
+    sd_simout_options so = {.command = "simulate", .on_progress = cli_progress_update, .ctx = &bar};
     sd_sim_summary sum;
     int out = sd_simulate_to_dir(c, p, dir, &so, &sum, err, sizeof err);
     cli_progress_done(&bar);

@@ -121,8 +121,7 @@ static void write_rows(FILE *f, const void *ctx)
     const sd_sweep_result *r = sj->r;
     const char *param = sj->o->param;
     fputs("value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,disengaged_fraction,back_contact,tle_error,"
-          "motion,speed_rpm,mesh_frequency_hz,x_min_um,x_max_um,x_rms_um,F_max_N,length_um\n",
-          f);
+          "motion,speed_rpm,mesh_frequency_hz,x_min_um,x_max_um,x_rms_um,F_max_N,length_um\n", f);
     sd_row_scales rs;
     sd_row_scales_init(&rs, sj->c, &param, 1);
     for (size_t i = 0; i < r->nrows; ++i) {
@@ -197,12 +196,11 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
-    char err[1024];
+    char err[1024], *cfg = NULL;
     const char *dir = NULL;
-    if ((rc = cli_ready(&o, "sweep", c, sd_sweep_check(c, &so, err, sizeof err) ? err : NULL, &dir)) != CLI_GO_ON) {
-        sd_config_free(c);
-        return rc;
-    }
+    sweep_job sj = {.c = c, .o = &so};
+    const char *bad = sd_sweep_check(c, &so, err, sizeof err) ? err : NULL;
+    if ((rc = cli_ready(&o, "sweep", c, bad, &dir)) != CLI_GO_ON) goto done;
 
     /* The sweep arguments for the provenance header: everything that
      * shapes the output, but not --threads (the output does not depend on
@@ -212,28 +210,22 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     if (so.tle) strcat(args, " --tle");
     if (so.chunks > 1) /* part of the result's identity (spurdyn/sweep.h) */
         snprintf(args + strlen(args), 80, " --chunks %ld --overlap %ld", so.chunks, so.overlap);
-    char *cfg = sd_config_text(c, 0);
+    cfg = sd_config_text(c, 0);
 
     /* Checkpoint, --resume and MPI: the shared skeleton (job.c). In a
      * distributed run the segments are the items handed out. */
     size_t nseg = (size_t)((so.directions & 1) + (so.directions >> 1)) *
                   (size_t)(so.impact ? (so.impact & 1) + (so.impact >> 1) : 1);
     size_t nunits = nseg * (size_t)so.chunks;
-    sweep_job sj = {.c = c, .o = &so};
     cli_job job = {.cmd = "sweep", .unit = "values", .dir = dir, .args = args, .cfg = cfg, .resume = resume,
                    .quiet = o.quiet, .share_records = 1, .items = nunits, .total = nseg * (size_t)so.points,
                    .dist = d};
     so.on_value = cli_checkpoint_sweep_value;
-    so.should_stop = cli_checkpoint_should_stop;
-    so.hook_ctx = &job.hooks;
-    so.on_progress = cli_run_progress_update;
-    so.ctx = &job.progress;
-    int jrc = cli_job_run(&job, &sweep_job_ops, &sj);
-    rc = jrc == CLI_JOB_WORKER ? EXIT_OK : jrc; /* a worker's status is rank 0's (cli_dist_finish) */
-    if (jrc) goto done;
+    CLI_JOB_HOOKS(so, job);
+    if ((rc = cli_job_run(&job, &sweep_job_ops, &sj)) != CLI_GO_ON) goto done;
     const sd_sweep_result *r = sj.r;
     int fault = sj.rc == SD_SWEEP_ERR_FAULT;
-    if (fault) rc = cli_fault("sweep", r->status, r->fault);
+    rc = fault ? cli_fault("sweep", r->status, r->fault) : EXIT_OK;
 
     char head[300];
     snprintf(head, sizeof head, "# param: %s [%s]\n", so.param, sd_schema_unit(so.param));

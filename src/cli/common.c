@@ -132,8 +132,9 @@ void cli_progress_init(cli_progress *p, const char *label, int quiet)
     p->label = label;
 }
 
-void cli_progress_update(cli_progress *p, double fraction)
+void cli_progress_update(void *progress, double fraction)
 {
+    cli_progress *p = progress;
     if (!p->enabled) return;
     int pct = (int)(fraction * 100.0);
     if (pct == p->last_percent) return;

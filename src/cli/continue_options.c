@@ -16,11 +16,10 @@ int cli_continue_options(const char *cmd, const cli_continue_texts *t, int nkeys
     const char *const vals[4] = {t->from, t->to, t->from2, t->to2};
     for (int k = 0; k < 2 * nkeys; ++k)
         if (!vals[k] || cli_parse_real(vals[k], &v[k]))
-            return cli_error("%s: %s: '%s' (allowed: a real number)", cmd, names[k], vals[k] ? vals[k] : ""), EXIT_USAGE;
+            CLI_USAGE("%s: %s: '%s' (allowed: a real number)", cmd, names[k], vals[k] ? vals[k] : "");
     for (int k = 0; k < 2 * nkeys; k += 2)
         if (v[k] == v[k + 1])
-            return cli_error("%s: %s and %s are both %g (allowed: different values)", cmd, names[k], names[k + 1], v[k]),
-                   EXIT_USAGE;
+            CLI_USAGE("%s: %s and %s are both %g (allowed: different values)", cmd, names[k], names[k + 1], v[k]);
     co->from = v[0], co->to = v[1];
     ro->param = t->param;
     ro->from = v[0], ro->to = v[1];

@@ -57,14 +57,9 @@ static void *dispatcher(void *arg);
 
 /* ----- set-up and the end ------------------------------------------------ */
 
-static int under_launcher(void)
-{
-    return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
-}
-
 cli_dist *cli_dist_init(int *argc, char ***argv)
 {
-    if (!under_launcher()) return NULL;
+    if (!getenv("OMPI_COMM_WORLD_SIZE") && !getenv("PMI_SIZE") && !getenv("PMIX_RANK")) return NULL; /* no launcher */
     int provided = 0;
     if (MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
         fprintf(stderr, "spurdyn: MPI_Init_thread failed\n");
@@ -82,13 +77,9 @@ cli_dist *cli_dist_init(int *argc, char ***argv)
     MPI_Comm_rank(d->comm, &d->rank);
     MPI_Comm_size(d->comm, &d->size);
     if (!(d->per_rank = calloc((size_t)d->size, sizeof *d->per_rank))) MPI_Abort(MPI_COMM_WORLD, EXIT_FAILURE_IO);
-    if (d->rank > 0) {
-        /* One voice: every rank parses the same command line and would
-         * print the same messages. */
-        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) {
-            /* nothing sensible to report to */
-        }
-    }
+    /* One voice: every rank parses the same command line and would print
+     * the same messages (a failed freopen has nothing to report to). */
+    if (d->rank > 0 && freopen("/dev/null", "w", stdout)) (void)!freopen("/dev/null", "w", stderr);
     return d;
 }
 
@@ -148,11 +139,10 @@ int cli_dist_finish(cli_dist *d, int status)
 /* Records as words: per record ni, nd, the ints, the doubles' bits. */
 static long long *pack_records(const sd_checkpoint *ck, size_t *nwords)
 {
-    size_t n = sd_checkpoint_nrecords(ck), w = 0;
+    size_t n = sd_checkpoint_nrecords(ck), w = 0, ni, nd;
+    const long *iv;
+    const double *dv;
     for (size_t i = 0; i < n; ++i) {
-        const long *iv;
-        const double *dv;
-        size_t ni, nd;
         sd_checkpoint_record(ck, i, &iv, &ni, &dv, &nd);
         w += 2 + ni + nd;
     }
@@ -160,9 +150,6 @@ static long long *pack_records(const sd_checkpoint *ck, size_t *nwords)
     if (!buf) return NULL;
     size_t k = 0;
     for (size_t i = 0; i < n; ++i) {
-        const long *iv;
-        const double *dv;
-        size_t ni, nd;
         sd_checkpoint_record(ck, i, &iv, &ni, &dv, &nd);
         buf[k++] = (long long)ni;
         buf[k++] = (long long)nd;
@@ -478,11 +465,9 @@ int cli_dist_end(cli_dist *d, int stopped, sd_checkpoint **ck, size_t *stored, v
     while (d->thread_running) {
         struct timespec until;
         clock_gettime(CLOCK_REALTIME, &until);
-        until.tv_nsec += 200000000L;
-        if (until.tv_nsec >= 1000000000L) {
-            until.tv_sec += 1;
-            until.tv_nsec -= 1000000000L;
-        }
+        long ns = until.tv_nsec + 200000000L; /* 0.2 s on */
+        until.tv_sec += ns / 1000000000L;
+        until.tv_nsec = ns % 1000000000L;
         pthread_cond_timedwait(&d->cond, &d->lock, &until);
         if (progress && d->thread_running) {
             pthread_mutex_unlock(&d->lock);

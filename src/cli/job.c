@@ -89,7 +89,7 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
         }
     }
     cli_progress_done(&j->progress.bar);
-    if (cli_dist_worker(d)) return job_close(j, CLI_JOB_WORKER);
+    if (cli_dist_worker(d)) return job_close(j, EXIT_OK);
     /* Ctrl-C, kill or a checkpoint write error: no final files; the
      * checkpoint keeps every finished item. */
     if (stopped || dstop || cli_stop_signal()) return job_stopped(j);
@@ -100,7 +100,7 @@ int cli_job_run(cli_job *j, const cli_job_ops *ops, void *ctx)
         cli_job_finish(j, 0);
         return cli_exit_status(rrc);
     }
-    return 0;
+    return CLI_GO_ON;
 }
 
 int cli_job_finish(cli_job *j, int committed)

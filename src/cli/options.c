@@ -91,26 +91,24 @@ int cli_parse_threads(const char *cmd, const char *text, int *threads)
 
 int cli_parse_param_range(const char *cmd, const cli_param_range_text *t, cli_param_range *r)
 {
-#define USAGE(...) do { cli_error(__VA_ARGS__); return EXIT_USAGE; } while (0)
-    if (!t->param) USAGE("%s: --param is required (allowed: a real-valued section.key, e.g. model.omega)", cmd);
-    if (!t->from) USAGE("%s: --from is required (allowed: real)", cmd);
-    if (!t->to) USAGE("%s: --to is required (allowed: real)", cmd);
-    if (!t->points) USAGE("%s: --points is required (allowed: integer >= 2)", cmd);
-    if (!parse_double(t->from, &r->from)) USAGE("%s: --from '%s': not a number (allowed: finite real)", cmd, t->from);
-    if (!parse_double(t->to, &r->to)) USAGE("%s: --to '%s': not a number (allowed: finite real)", cmd, t->to);
+    if (!t->param) CLI_USAGE("%s: --param is required (allowed: a real-valued section.key, e.g. model.omega)", cmd);
+    if (!t->from) CLI_USAGE("%s: --from is required (allowed: real)", cmd);
+    if (!t->to) CLI_USAGE("%s: --to is required (allowed: real)", cmd);
+    if (!t->points) CLI_USAGE("%s: --points is required (allowed: integer >= 2)", cmd);
+    if (!parse_double(t->from, &r->from)) CLI_USAGE("%s: --from '%s': not a number (allowed: finite real)", cmd, t->from);
+    if (!parse_double(t->to, &r->to)) CLI_USAGE("%s: --to '%s': not a number (allowed: finite real)", cmd, t->to);
     if (!cli_parse_long(t->points, &r->points) || r->points < 2)
-        USAGE("%s: --points '%s': invalid (allowed: integer >= 2)", cmd, t->points);
+        CLI_USAGE("%s: --points '%s': invalid (allowed: integer >= 2)", cmd, t->points);
     const char *dir = t->direction ? t->direction : "up";
     if (!strcmp(dir, "up")) r->directions = SD_SWEEP_UP;
     else if (!strcmp(dir, "down")) r->directions = SD_SWEEP_DOWN;
     else if (!strcmp(dir, "both")) r->directions = SD_SWEEP_UP | SD_SWEEP_DOWN;
-    else USAGE("%s: --direction '%s': invalid (allowed: up|down|both)", cmd, dir);
+    else CLI_USAGE("%s: --direction '%s': invalid (allowed: up|down|both)", cmd, dir);
     if (!t->impact) r->impact = 0;
     else if (!strcmp(t->impact, "on")) r->impact = SD_SWEEP_IMPACT_ON;
     else if (!strcmp(t->impact, "off")) r->impact = SD_SWEEP_IMPACT_OFF;
     else if (!strcmp(t->impact, "both")) r->impact = SD_SWEEP_IMPACT_ON | SD_SWEEP_IMPACT_OFF;
-    else USAGE("%s: --impact '%s': invalid (allowed: on|off|both)", cmd, t->impact);
-#undef USAGE
+    else CLI_USAGE("%s: --impact '%s': invalid (allowed: on|off|both)", cmd, t->impact);
     r->param = t->param;
     return cli_parse_threads(cmd, t->threads, &r->threads);
 }

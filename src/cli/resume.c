@@ -41,25 +41,19 @@ void cli_stop_signals_restore(void) { set_handlers(SIG_DFL, 0); }
 
 int cli_stop_signal(void) { return (int)stop_signal; }
 
-/* "spurdyn VERSION COMMAND\nARGS\nCONFIG" (malloc'd). */
-static char *run_identity(const char *command, const char *args, const char *config_text)
-{
-    const char *cfg = config_text ? config_text : "";
-    size_t n = strlen(SPURDYN_VERSION) + strlen(command) + strlen(args) + strlen(cfg) + 32;
-    char *s = malloc(n);
-    if (s) snprintf(s, n, "spurdyn %s %s\n%s\n%s", SPURDYN_VERSION, command, args, cfg);
-    return s;
-}
-
 int cli_checkpoint_open(const char *cmd, const char *dir, const char *args, const char *config_text, int resume,
                         sd_checkpoint **ck)
 {
+    /* The run's identity: "spurdyn VERSION COMMAND\nARGS\nCONFIG". */
     char err[1024];
-    char *ident = run_identity(cmd, args, config_text);
+    const char *cfg = config_text ? config_text : "";
+    size_t n = strlen(SPURDYN_VERSION) + strlen(cmd) + strlen(args) + strlen(cfg) + 32;
+    char *ident = malloc(n);
     if (!ident) {
         cli_error("%s: out of memory", cmd);
         return EXIT_FAILURE_IO;
     }
+    snprintf(ident, n, "spurdyn %s %s\n%s\n%s", SPURDYN_VERSION, cmd, args, cfg);
     int rc = sd_checkpoint_open(dir, cmd, ident, resume, CHECKPOINT_SYNC_SECONDS, ck, err, sizeof err);
     free(ident);
     return cli_checkpoint_error(cmd, rc, err);
