@@ -14,10 +14,7 @@ int cmd_config(int argc, char **argv)
     cli_options o;
     int rc = cli_start(argc, argv, "config", "dump", help, &o);
     if (rc != CLI_GO_ON) return rc;
-    if (!o.dump) {
-        cli_error("config: nothing to do (allowed: spurdyn config --dump [-c FILE] [--set ...])");
-        return EXIT_USAGE;
-    }
+    if (!o.dump) CLI_USAGE("config: nothing to do (allowed: spurdyn config --dump [-c FILE] [--set ...])");
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
     /* --check: valid, nothing printed (cli.h) */

@@ -71,41 +71,37 @@ int cmd_continue(int argc, char **argv)
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
-    char err[1024];
-    if (sd_continue_run_check(c, &ro, err, sizeof err)) {
+    char err[1024], *cfg = NULL;
+    const char *dir = NULL;
+    sd_continuation_result *r = NULL;
+    sd_gear_family *gf = NULL;
+    rc = EXIT_USAGE;
+    if (sd_continue_run_check(c, &ro, err, sizeof err)) { /* its messages name the command */
         cli_error("%s", err);
-        sd_config_free(c);
-        return EXIT_USAGE;
+        goto done;
     }
-    sd_gear_family *gf = sd_gear_family_alloc(c, &t.param, 1, err, sizeof err);
-    if (!gf) {
+    if (!(gf = sd_gear_family_alloc(c, &t.param, 1, err, sizeof err))) {
         cli_error("continue: --param %s", err);
-        sd_config_free(c);
-        return EXIT_USAGE;
+        goto done;
     }
     sd_gear_family_free(gf);
-    const char *dir = NULL;
-    if ((rc = cli_ready(&o, "continue", c, NULL, &dir)) != CLI_GO_ON) {
-        sd_config_free(c);
-        return rc;
-    }
+    if ((rc = cli_ready(&o, "continue", c, NULL, &dir)) != CLI_GO_ON) goto done;
     cli_progress bar;
     cli_progress_init(&bar, "continue", o.quiet);
     ro.on_progress = cli_progress_update;
     ro.on_skip = o.quiet ? NULL : cli_continue_skipped;
     ro.ctx = &bar;
     char args[700];
-    sd_continuation_result *r = NULL;
     int crc = sd_continue_run(c, &ro, &r, args, sizeof args, err, sizeof err);
     cli_progress_done(&bar);
     if (crc) {
         cli_error("%s", err);
-        sd_config_free(c);
-        return cli_continue_status(crc);
+        rc = cli_continue_status(crc);
+        goto done;
     }
     rc = r->status ? EXIT_NUMERICAL : EXIT_OK;
     if (r->status) cli_error("continue: %s", r->fault);
-    char *cfg = sd_config_text(c, 0);
+    cfg = sd_config_text(c, 0);
     int werr = sd_continuation_write(dir, r, t.param, args, cfg, err, sizeof err);
     if (!werr) werr = cli_write_files(dir, "continue", args, c, cfg, NULL, 0, NULL, err, sizeof err);
     if (!werr) werr = cli_write_pair_and_plots(dir, c, "continue", plot, err, sizeof err);
@@ -118,6 +114,7 @@ int cmd_continue(int argc, char **argv)
                r->npoints, counts[SD_BIF_FOLD], counts[SD_BIF_PERIOD_DOUBLING], counts[SD_BIF_NEIMARK_SACKER],
                counts[SD_BIF_GRAZING], counts[SD_BIF_EVENT_CHANGE], dir);
     }
+done:
     free(cfg);
     sd_continuation_result_free(r);
     sd_config_free(c);

@@ -124,57 +124,39 @@ int cmd_plot(int argc, char **argv)
     free(rest);
     if (rc != CLI_GO_ON) return rc;
 #define KINDS "phase, poincare, force, bifurcation, spectrum, stiffness, map, map_tle, basins, response, loadsharing, continuation, continuation2, paper"
-    if (!pos[0]) {
-        cli_error("plot: KIND is required (allowed: " KINDS ")");
-        return EXIT_USAGE;
-    }
+    if (!pos[0]) CLI_USAGE("plot: KIND is required (allowed: " KINDS ")");
     if (!strcmp(pos[0], "paper")) {
         /* the figure set of a `spurdyn paper` directory */
-        if (!pos[1] || pos[2] || outfile || periods || o.config_file || o.nsets) {
-            cli_error("plot: paper takes exactly one directory (written by 'spurdyn paper') and --format");
-            return EXIT_USAGE;
-        }
+        if (!pos[1] || pos[2] || outfile || periods || o.config_file || o.nsets)
+            CLI_USAGE("plot: paper takes exactly one directory (written by 'spurdyn paper') and --format");
         int pf = plot_format(format, NULL);
         if (pf < 0) return EXIT_USAGE;
         if (o.check) return EXIT_OK; /* --check: valid, nothing read or written (cli.h) */
         return cmd_plot_paper(pos[1], pf, o.quiet);
     }
     int kind = sd_plot_kind_parse(pos[0]);
-    if (kind < 0) {
-        cli_error("plot: unknown kind '%s' (allowed: " KINDS ")", pos[0]);
-        return EXIT_USAGE;
-    }
+    if (kind < 0) CLI_USAGE("plot: unknown kind '%s' (allowed: " KINDS ")", pos[0]);
     sd_plot_request r = sd_plot_request_default();
     r.kind = kind;
-    if (units && strcmp(units, "dimensionless") && strcmp(units, "physical")) {
-        cli_error("plot: --units '%s': invalid (allowed: dimensionless|physical)", units);
-        return EXIT_USAGE;
-    }
+    if (units && strcmp(units, "dimensionless") && strcmp(units, "physical"))
+        CLI_USAGE("plot: --units '%s': invalid (allowed: dimensionless|physical)", units);
     r.physical = units && !strcmp(units, "physical");
 
     r.dir = pos[1];
     r.dir2 = pos[2];
-    if (r.dir2 && kind != SD_PLOT_PHASE && kind != SD_PLOT_CONTINUATION && kind != SD_PLOT_CONTINUATION2) {
-        cli_error("plot: a second directory '%s' is only for phase (the dashed comparison run), continuation (a sweep "
+    if (r.dir2 && kind != SD_PLOT_PHASE && kind != SD_PLOT_CONTINUATION && kind != SD_PLOT_CONTINUATION2)
+        CLI_USAGE("plot: a second directory '%s' is only for phase (the dashed comparison run), continuation (a sweep "
                   "beneath) and continuation2 (a map beneath)", r.dir2);
-        return EXIT_USAGE;
-    }
-    if (!r.dir && kind != SD_PLOT_STIFFNESS && kind != SD_PLOT_LOADSHARING) {
-        cli_error("plot: %s needs a result directory DIR (see 'spurdyn plot --help')", pos[0]);
-        return EXIT_USAGE;
-    }
-    if ((o.config_file || o.nsets) && kind != SD_PLOT_STIFFNESS && kind != SD_PLOT_LOADSHARING) {
-        cli_error("plot: -c and --set are only for stiffness and loadsharing (the other kinds read DIR's files)");
-        return EXIT_USAGE;
-    }
+    if (!r.dir && kind != SD_PLOT_STIFFNESS && kind != SD_PLOT_LOADSHARING)
+        CLI_USAGE("plot: %s needs a result directory DIR (see 'spurdyn plot --help')", pos[0]);
+    if ((o.config_file || o.nsets) && kind != SD_PLOT_STIFFNESS && kind != SD_PLOT_LOADSHARING)
+        CLI_USAGE("plot: -c and --set are only for stiffness and loadsharing (the other kinds read DIR's files)");
     int fmt = plot_format(format, outfile);
     if (fmt < 0) return EXIT_USAGE;
     r.format = (sd_plot_format)fmt;
     errno = 0;
-    if (periods && (cli_parse_real(periods, &r.periods) || errno || r.periods <= 0.0)) {
-        cli_error("plot: --periods '%s': invalid (allowed: real > 0)", periods);
-        return EXIT_USAGE;
-    }
+    if (periods && (cli_parse_real(periods, &r.periods) || errno || r.periods <= 0.0))
+        CLI_USAGE("plot: --periods '%s': invalid (allowed: real > 0)", periods);
     sd_config *c = NULL;
     if ((kind == SD_PLOT_STIFFNESS || kind == SD_PLOT_LOADSHARING) && (o.config_file || o.nsets || !r.dir)) {
         if (!(c = cli_load_config(&o))) return EXIT_USAGE;

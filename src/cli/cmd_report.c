@@ -38,21 +38,15 @@ int cmd_report(int argc, char **argv)
         } else if (!dir) {
             dir = argv[i];
         } else {
-            cli_error("report: unexpected argument '%s' (one DIR; see 'spurdyn report --help')", argv[i]);
-            return EXIT_USAGE;
+            CLI_USAGE("report: unexpected argument '%s' (one DIR; see 'spurdyn report --help')", argv[i]);
         }
     }
     cli_options o;
     int rc = cli_start(nrest, rest, "report", "", help, &o);
     if (rc != CLI_GO_ON) return rc;
-    if (o.config_file || o.nsets) {
-        cli_error("report: -c and --set do not apply (the report reads DIR/config.ini)");
-        return EXIT_USAGE;
-    }
-    if (!dir) {
-        cli_error("report: DIR is required (a directory written by simulate, sweep, response, map, basins or paper)");
-        return EXIT_USAGE;
-    }
+    if (o.config_file || o.nsets) CLI_USAGE("report: -c and --set do not apply (the report reads DIR/config.ini)");
+    if (!dir)
+        CLI_USAGE("report: DIR is required (a directory written by simulate, sweep, response, map, basins or paper)");
     if (o.check) return EXIT_OK; /* --check: valid, nothing read or written (cli.h) */
     char err[1024];
     rc = sd_report_write_with(dir, cli_paper_report_kind(), 1, err, sizeof err);

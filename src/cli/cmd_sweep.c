@@ -180,18 +180,12 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     so.threads = cli_dist_threads(d, pr.threads);
     so.chunks = 1;
     so.overlap = 5;
-    if (chunks && (!cli_parse_long(chunks, &so.chunks) || so.chunks < 1)) {
-        cli_error("sweep: --chunks '%s': invalid (allowed: integer >= 1)", chunks);
-        return EXIT_USAGE;
-    }
-    if (overlap && (!cli_parse_long(overlap, &so.overlap) || so.overlap < 0)) {
-        cli_error("sweep: --overlap '%s': invalid (allowed: integer >= 0)", overlap);
-        return EXIT_USAGE;
-    }
-    if (overlap && so.chunks == 1) {
-        cli_error("sweep: --overlap %s without --chunks (allowed: --overlap with --chunks K > 1)", overlap);
-        return EXIT_USAGE;
-    }
+    if (chunks && (!cli_parse_long(chunks, &so.chunks) || so.chunks < 1))
+        CLI_USAGE("sweep: --chunks '%s': invalid (allowed: integer >= 1)", chunks);
+    if (overlap && (!cli_parse_long(overlap, &so.overlap) || so.overlap < 0))
+        CLI_USAGE("sweep: --overlap '%s': invalid (allowed: integer >= 0)", overlap);
+    if (overlap && so.chunks == 1)
+        CLI_USAGE("sweep: --overlap %s without --chunks (allowed: --overlap with --chunks K > 1)", overlap);
     if (so.chunks == 1) so.overlap = 0;
 
     sd_config *c = cli_load_config(&o);

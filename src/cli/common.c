@@ -17,12 +17,8 @@
 static int accepts(const char *extra, const char *opt)
 {
     size_t n = strlen(opt);
-    for (const char *p = extra; p && *p;) {
-        const char *end = strchr(p, ' ');
-        size_t len = end ? (size_t)(end - p) : strlen(p);
-        if (len == n && strncmp(p, opt, n) == 0) return 1;
-        p = end ? end + 1 : NULL;
-    }
+    for (const char *p = extra; (p = strstr(p, opt)) != NULL; p += n)
+        if ((p == extra || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return 1;
     return 0;
 }
 
@@ -52,8 +48,7 @@ int cli_parse(int argc, char **argv, const char *cmd, const char *extra, cli_opt
         } else if (accepts(extra, "dump") && !strcmp(a, "--dump")) {
             o->dump = 1;
         } else {
-            cli_error("%s: unknown option '%s' (see 'spurdyn %s --help')", cmd, a, cmd);
-            return EXIT_USAGE;
+            CLI_USAGE("%s: unknown option '%s' (see 'spurdyn %s --help')", cmd, a, cmd);
         }
     }
     return 0;
@@ -104,16 +99,10 @@ int cli_input_accepted(const cli_options *o, const sd_config *c)
 int cli_ready(const cli_options *o, const char *cmd, const sd_config *c, const char *bad, const char **dir)
 {
     char err[1024];
-    if (bad) {
-        cli_error("%s: %s", cmd, bad);
-        return EXIT_USAGE;
-    }
+    if (bad) CLI_USAGE("%s: %s", cmd, bad);
     if (cli_input_accepted(o, c)) return EXIT_OK; /* --check: valid, nothing run or written (cli.h) */
     *dir = o->outdir ? o->outdir : "out";
-    if (!cli_dist_worker(o->dist) && sd_make_dir(*dir, err, sizeof err)) {
-        cli_error("%s: -o %s: %s", cmd, *dir, err);
-        return EXIT_USAGE;
-    }
+    if (!cli_dist_worker(o->dist) && sd_make_dir(*dir, err, sizeof err)) CLI_USAGE("%s: -o %s: %s", cmd, *dir, err);
     return CLI_GO_ON;
 }
 

@@ -62,10 +62,7 @@ int cli_run(int argc, char **argv, cli_dist *d)
 {
     char list[256];
     command_list(list, sizeof list);
-    if (argc < 2) {
-        cli_error("no command (allowed: %s; usage: spurdyn COMMAND [options], spurdyn --help)", list);
-        return EXIT_USAGE;
-    }
+    if (argc < 2) CLI_USAGE("no command (allowed: %s; usage: spurdyn COMMAND [options], spurdyn --help)", list);
     const char *cmd = argv[1];
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
         printf("spurdyn %s\n", SPURDYN_VERSION);
@@ -80,6 +77,5 @@ int cli_run(int argc, char **argv, cli_dist *d)
         if (commands[i].run_dist) return commands[i].run_dist(argc - 2, argv + 2, d);
         return cli_dist_worker(d) ? EXIT_OK : commands[i].run(argc - 2, argv + 2);
     }
-    cli_error("unknown command '%s' (allowed: %s)", cmd, list);
-    return EXIT_USAGE;
+    CLI_USAGE("unknown command '%s' (allowed: %s)", cmd, list);
 }

@@ -215,13 +215,12 @@ static int store_from(cli_dist *d, int from, const long *ints, size_t ni, const 
     char err[512];
     int rc = sd_checkpoint_append(d->file, ints, ni, reals, nd, err, sizeof err);
     pthread_mutex_lock(&d->lock);
-    if (rc && !d->io_failed) {
-        d->io_failed = 1;
-        snprintf(d->io_err, sizeof d->io_err, "%s", err);
-    }
     if (!rc) {
         d->stored++;
         d->per_rank[from]++;
+    } else if (!d->io_failed) {
+        d->io_failed = 1;
+        snprintf(d->io_err, sizeof d->io_err, "%s", err);
     }
     pthread_cond_signal(&d->cond);
     pthread_mutex_unlock(&d->lock);

@@ -30,15 +30,9 @@ int cli_take_values(int *argc, char **argv, const char *cmd, const cli_value_opt
     for (int i = 0; i < *argc; ++i) {
         const cli_value_option *o = opts;
         while (o->name && strcmp(o->name, argv[i])) ++o;
-        if (!o->name) {
-            argv[n++] = argv[i];
-            continue;
-        }
-        if (i + 1 >= *argc) {
-            cli_error("%s: %s needs a value (allowed: %s)", cmd, o->name, o->allowed);
-            return EXIT_USAGE;
-        }
-        *o->value = argv[++i];
+        if (!o->name) argv[n++] = argv[i];
+        else if (i + 1 >= *argc) CLI_USAGE("%s: %s needs a value (allowed: %s)", cmd, o->name, o->allowed);
+        else *o->value = argv[++i];
     }
     *argc = n;
     return 0;
@@ -81,10 +75,8 @@ int cli_parse_range(const char *text, double *a, double *b, long *n)
 int cli_parse_threads(const char *cmd, const char *text, int *threads)
 {
     long nt = 0;
-    if (text && (!cli_parse_long(text, &nt) || nt < 1 || nt > 1024)) {
-        cli_error("%s: --threads '%s': invalid (allowed: integer in [1, 1024])", cmd, text);
-        return EXIT_USAGE;
-    }
+    if (text && (!cli_parse_long(text, &nt) || nt < 1 || nt > 1024))
+        CLI_USAGE("%s: --threads '%s': invalid (allowed: integer in [1, 1024])", cmd, text);
     *threads = (int)nt;
     return 0;
 }

@@ -62,10 +62,7 @@ int cli_checkpoint_open(const char *cmd, const char *dir, const char *args, cons
 int cli_checkpoint_error(const char *cmd, int rc, const char *err)
 {
     if (rc == SD_CKPT_OK) return 0;
-    if (rc == SD_CKPT_MISMATCH) {
-        cli_error("%s: --resume: %s (run without --resume to start afresh)", cmd, err);
-        return EXIT_USAGE;
-    }
+    if (rc == SD_CKPT_MISMATCH) CLI_USAGE("%s: --resume: %s (run without --resume to start afresh)", cmd, err);
     cli_error("%s: checkpoint: %s", cmd, err);
     return EXIT_FAILURE_IO;
 }
