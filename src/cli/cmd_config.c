@@ -12,22 +12,13 @@ static const char *help =
 int cmd_config(int argc, char **argv)
 {
     cli_options o;
-    if (cli_parse(argc, argv, "config", "dump", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
-    if (!o.dump) {
-        cli_error("config: nothing to do (allowed: spurdyn config --dump [-c FILE] [--set ...])");
-        return EXIT_USAGE;
-    }
+    int rc = cli_start(argc, argv, "config", "dump", help, &o);
+    if (rc != CLI_GO_ON) return rc;
+    if (!o.dump) CLI_USAGE("config: nothing to do (allowed: spurdyn config --dump [-c FILE] [--set ...])");
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
-    if (o.check) { /* --check: valid, nothing printed (cli.h) */
-        sd_config_free(c);
-        return EXIT_OK;
-    }
-    int rc = sd_config_write(c, stdout, 1);
+    /* --check: valid, nothing printed (cli.h) */
+    rc = !o.check && sd_config_write(c, stdout, 1) ? EXIT_FAILURE_IO : EXIT_OK;
     sd_config_free(c);
-    return rc ? EXIT_FAILURE_IO : EXIT_OK;
+    return rc;
 }

@@ -2,19 +2,14 @@
  * response curve with continuation (spurdyn/response.h) written to
  * DIR/response.csv and DIR/config.ini, atomically and with provenance;
  * --plot adds response.png. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "cli.h"
-#include "spurdyn/schema.h"
 #include "spurdyn/output.h"
-#include "spurdyn/pair_output.h"
-#include "spurdyn/plot.h"
 #include "spurdyn/response.h"
-#include "spurdyn/solver.h"
+#include "spurdyn/schema.h"
 #include "spurdyn/version.h"
 
 static const char *help =
@@ -52,16 +47,9 @@ static const char *help =
     "Exit status: 0 ok, 2 bad input, 3 numerical fault at a value (the rows before\n"
     "it are kept, response.csv ends with '# INCOMPLETE: ...'), 1 output error.\n";
 
-static void progress(void *ctx, double f) { cli_progress_update(ctx, f); }
-
-static void number(FILE *f, double v)
+static void write_rows(FILE *f, const void *ctx)
 {
-    if (isfinite(v)) fprintf(f, ",%.12g", v);
-    else fputc(',', f);
-}
-
-static void write_rows(FILE *f, const sd_response_result *r)
-{
+    const sd_response_result *r = ctx;
     fputs("value,direction,impact,x_rms,x_peak,F_rms,F_peak,F_mean,dynamic_factor,dte_rms,dte_rms_m,F_impact_peak,"
           "speed_rpm,mesh_frequency_hz,dte_rms_um,F_rms_N,F_peak_N,F_mean_N\n", f);
     for (size_t i = 0; i < r->nrows; ++i) {
@@ -69,21 +57,12 @@ static void write_rows(FILE *f, const sd_response_result *r)
         char vb[40];
         fprintf(f, "%s,%s,%s", sd_sweep_format(w->value, vb, sizeof vb), w->direction == SD_SWEEP_DOWN ? "down" : "up",
                 w->impact ? "on" : "off");
-        number(f, w->x_rms);
-        number(f, w->x_peak);
-        number(f, w->F_rms);
-        number(f, w->F_peak);
-        number(f, w->F_mean);
-        number(f, w->dynamic_factor);
-        number(f, w->dte_rms);
-        number(f, w->dte_rms_m);
-        number(f, w->F_impact_peak);
-        number(f, w->speed_rpm);
-        number(f, w->mesh_frequency_hz);
-        number(f, w->dte_rms_m * 1e6);
-        number(f, w->F_rms * w->force_scale);
-        number(f, w->F_peak * w->force_scale);
-        number(f, w->F_mean * w->force_scale);
+        const double v[] = {w->x_rms, w->x_peak, w->F_rms, w->F_peak, w->F_mean, w->dynamic_factor, w->dte_rms,
+                            w->dte_rms_m, w->F_impact_peak, w->speed_rpm, w->mesh_frequency_hz, w->dte_rms_m * 1e6,
+                            w->F_rms * w->force_scale, w->F_peak * w->force_scale, w->F_mean * w->force_scale};
+        for (size_t k = 0; k < sizeof v / sizeof v[0]; ++k) /* non-finite (dynamic_factor, F_mean <= 0): empty */
+            if (isfinite(v[k])) fprintf(f, ",%.12g", v[k]);
+            else fputc(',', f);
         fputc('\n', f);
     }
 }
@@ -96,93 +75,46 @@ int cmd_response(int argc, char **argv)
     const cli_value_option opts[] = {CLI_PARAM_RANGE_OPTIONS(rt), {NULL, NULL, NULL}};
     if (cli_take_values(&argc, argv, "response", opts)) return EXIT_USAGE;
     cli_options o;
-    if (cli_parse(argc, argv, "response", "o", &o)) return EXIT_USAGE;
-    if (o.help) {
-        fputs(help, stdout);
-        return EXIT_OK;
-    }
+    int rc = cli_start(argc, argv, "response", "o", help, &o);
+    if (rc != CLI_GO_ON) return rc;
     cli_param_range pr;
     if (cli_parse_param_range("response", &rt, &pr)) return EXIT_USAGE;
-    ro.param = pr.param;
-    ro.from = pr.from;
-    ro.to = pr.to;
-    ro.points = pr.points;
-    ro.directions = pr.directions;
-    ro.impact = pr.impact;
-    ro.threads = pr.threads;
+    CLI_SET_PARAM_RANGE(ro, pr);
 
     sd_config *c = cli_load_config(&o);
     if (!c) return EXIT_USAGE;
-    char err[1024];
-    if (sd_response_check(c, &ro, err, sizeof err)) {
-        cli_error("response: %s", err);
-        sd_config_free(c);
-        return EXIT_USAGE;
-    }
-    if (cli_input_accepted(&o, c)) { /* --check: valid, nothing run or written (cli.h) */
-        sd_config_free(c);
-        return EXIT_OK;
-    }
-    const char *dir = o.outdir ? o.outdir : "out";
-    if (sd_make_dir(dir, err, sizeof err)) {
-        cli_error("response: -o %s: %s", dir, err);
-        sd_config_free(c);
-        return EXIT_USAGE;
-    }
+    char err[1024], *cfg = NULL;
+    const char *dir = NULL;
+    sd_response_result *r = NULL;
+    const char *bad = sd_response_check(c, &ro, err, sizeof err) ? err : NULL;
+    if ((rc = cli_ready(&o, "response", c, bad, &dir)) != CLI_GO_ON) goto done;
     char args[512];
     cli_param_range_args(&rt, &pr, args, sizeof args);
-    char *cfg = sd_config_text(c, 0);
+    cfg = sd_config_text(c, 0);
 
     cli_progress bar;
     cli_progress_init(&bar, "response", o.quiet);
-    ro.on_progress = progress;
+    ro.on_progress = cli_progress_update;
     ro.ctx = &bar;
-    sd_response_result *r = NULL;
     int src = sd_response_run(c, &ro, &r, err, sizeof err);
     cli_progress_done(&bar);
+    rc = cli_exit_status(src);
     if (!r) {
         cli_error("response: %s", err);
-        free(cfg);
-        sd_config_free(c);
-        return cli_exit_status(src);
+        goto done;
     }
-    int rc = EXIT_OK;
-    if (src == SD_RESPONSE_ERR_FAULT) {
-        cli_error("response: %s at %s", r->status == SD_ERR_BADARG ? "invalid configuration" : "numerical fault",
-                  r->fault);
-        rc = r->status == SD_ERR_BADARG ? EXIT_USAGE : EXIT_NUMERICAL;
-    }
-    int werr = 0;
-    for (int k = 0; k < 2 && !werr; ++k) {
-        sd_outfile *f = sd_outfile_open(dir, k == 0 ? "response.csv" : "config.ini", err, sizeof err);
-        if (!f) {
-            werr = 1;
-            break;
-        }
-        FILE *s = sd_outfile_stream(f);
-        if (k == 0) {
-            char cmd[600];
-            snprintf(cmd, sizeof cmd, "response: %s", args);
-            sd_write_provenance(s, cmd, cfg);
-            fprintf(s, "# param: %s [%s]\n", ro.param, sd_schema_unit(ro.param));
-            write_rows(s, r);
-            if (src == SD_RESPONSE_ERR_FAULT) fprintf(s, "# INCOMPLETE: %s\n", r->fault);
-        } else {
-            fprintf(s, "# spurdyn %s response: the full effective configuration (%s)\n", SPURDYN_VERSION, args);
-            sd_config_write(c, s, 1);
-        }
-        werr = sd_outfile_commit(f, err, sizeof err);
-    }
-    if (!werr && sd_pair_output_write(dir, c, NULL, "response", err, sizeof err)) werr = 1;
-    if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
-    if (werr) {
-        cli_error("response: %s", err);
-        if (rc == EXIT_OK) rc = EXIT_FAILURE_IO;
-    } else if (!o.quiet) {
+    int fault = src == SD_RESPONSE_ERR_FAULT;
+    rc = fault ? cli_fault("response", r->status, r->fault) : EXIT_OK;
+    char head[300];
+    snprintf(head, sizeof head, "# param: %s [%s]\n", ro.param, sd_schema_unit(ro.param));
+    const cli_table table = {"response.csv", "response", NULL, head, write_rows, r};
+    int werr = cli_write_files(dir, "response", args, c, cfg, &table, 1, fault ? r->fault : NULL, err, sizeof err);
+    if (!werr) werr = cli_write_pair_and_plots(dir, c, "response", plot, err, sizeof err);
+    if (cli_files_done(&o, "response", werr, err, 0, &rc))
         printf("spurdyn %s response: %s (%zu of %zu values, %zu segment%s) -> %s/\n", SPURDYN_VERSION,
                src == SD_RESPONSE_OK ? "complete" : "INCOMPLETE", r->nrows, r->values_total, r->segments,
                r->segments == 1 ? "" : "s", dir);
-    }
+done:
     sd_response_result_free(r);
     free(cfg);
     sd_config_free(c);

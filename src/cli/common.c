@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "dist.h"
+#include "spurdyn/output.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
 
@@ -16,12 +17,8 @@
 static int accepts(const char *extra, const char *opt)
 {
     size_t n = strlen(opt);
-    for (const char *p = extra; p && *p;) {
-        const char *end = strchr(p, ' ');
-        size_t len = end ? (size_t)(end - p) : strlen(p);
-        if (len == n && strncmp(p, opt, n) == 0) return 1;
-        p = end ? end + 1 : NULL;
-    }
+    for (const char *p = extra; (p = strstr(p, opt)) != NULL; p += n)
+        if ((p == extra || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return 1;
     return 0;
 }
 
@@ -33,13 +30,10 @@ int cli_parse(int argc, char **argv, const char *cmd, const char *extra, cli_opt
         if (!strcmp(a, "-c") || !strcmp(a, "--config")) {
             if (i + 1 >= argc) return cli_error("%s: %s needs a file (allowed: -c FILE)", cmd, a), EXIT_USAGE;
             o->config_file = argv[++i];
-        } else if (!strcmp(a, "--set")) {
-            if (i + 1 >= argc) return cli_error("%s: --set needs section.key=value", cmd), EXIT_USAGE;
+        } else if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
+            if (!a[5] && i + 1 >= argc) return cli_error("%s: --set needs section.key=value", cmd), EXIT_USAGE;
             if (o->nsets == sizeof o->sets / sizeof o->sets[0]) return cli_error("%s: too many --set options (allowed: 256)", cmd), EXIT_USAGE;
-            o->sets[o->nsets++] = argv[++i];
-        } else if (!strncmp(a, "--set=", 6)) {
-            if (o->nsets == sizeof o->sets / sizeof o->sets[0]) return cli_error("%s: too many --set options (allowed: 256)", cmd), EXIT_USAGE;
-            o->sets[o->nsets++] = a + 6;
+            o->sets[o->nsets++] = a[5] ? a + 6 : argv[++i];
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             o->quiet = 1;
         } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -54,11 +48,18 @@ int cli_parse(int argc, char **argv, const char *cmd, const char *extra, cli_opt
         } else if (accepts(extra, "dump") && !strcmp(a, "--dump")) {
             o->dump = 1;
         } else {
-            cli_error("%s: unknown option '%s' (see 'spurdyn %s --help')", cmd, a, cmd);
-            return EXIT_USAGE;
+            CLI_USAGE("%s: unknown option '%s' (see 'spurdyn %s --help')", cmd, a, cmd);
         }
     }
     return 0;
+}
+
+int cli_start(int argc, char **argv, const char *cmd, const char *extra, const char *help, cli_options *o)
+{
+    if (cli_parse(argc, argv, cmd, extra, o)) return EXIT_USAGE;
+    if (!o->help) return CLI_GO_ON;
+    fputs(help, stdout);
+    return EXIT_OK;
 }
 
 sd_config *cli_load_config(const cli_options *o)
@@ -71,32 +72,20 @@ sd_config *cli_load_config(const cli_options *o)
         cli_error("internal error: invalid configuration schema");
         return NULL;
     }
-    if (cli_dist_active(o->dist)) {
-        char *text = cli_dist_receive_config(o->dist);
-        if (cli_dist_worker(o->dist)) {
-            int rc = text ? sd_config_load_text(c, "<configuration of rank 0>", text, err, sizeof err) : -1;
-            if (text && rc) cli_message(err);
-            free(text);
-            if (rc) {
-                sd_config_free(c);
-                return NULL;
-            }
-            return c;
-        }
+    char *text = cli_dist_receive_config(o->dist); /* rank 0's, on the workers of a distributed run */
+    int bad;
+    if (cli_dist_worker(o->dist)) {
+        bad = !text || sd_config_load_text(c, "<configuration of rank 0>", text, err, sizeof err);
+        if (text && bad) cli_message(err);
+        free(text);
+    } else {
+        bad = o->config_file && sd_config_load_file(c, o->config_file, err, sizeof err);
+        for (size_t i = 0; i < o->nsets && !bad; ++i) bad = sd_config_set(c, o->sets[i], err, sizeof err) != 0;
+        if (bad) cli_message(err);
     }
-    if (o->config_file && sd_config_load_file(c, o->config_file, err, sizeof err)) {
-        cli_message(err);
-        sd_config_free(c);
-        return NULL;
-    }
-    for (size_t i = 0; i < o->nsets; ++i) {
-        if (sd_config_set(c, o->sets[i], err, sizeof err)) {
-            cli_message(err);
-            sd_config_free(c);
-            return NULL;
-        }
-    }
-    return c;
+    if (!bad) return c;
+    sd_config_free(c);
+    return NULL;
 }
 
 int cli_input_accepted(const cli_options *o, const sd_config *c)
@@ -107,6 +96,15 @@ int cli_input_accepted(const cli_options *o, const sd_config *c)
     return 0;
 }
 
+int cli_ready(const cli_options *o, const char *cmd, const sd_config *c, const char *bad, const char **dir)
+{
+    char err[1024];
+    if (bad) CLI_USAGE("%s: %s", cmd, bad);
+    if (cli_input_accepted(o, c)) return EXIT_OK; /* --check: valid, nothing run or written (cli.h) */
+    *dir = o->outdir ? o->outdir : "out";
+    if (!cli_dist_worker(o->dist) && sd_make_dir(*dir, err, sizeof err)) CLI_USAGE("%s: -o %s: %s", cmd, *dir, err);
+    return CLI_GO_ON;
+}
 
 static double now(void)
 {
@@ -123,8 +121,9 @@ void cli_progress_init(cli_progress *p, const char *label, int quiet)
     p->label = label;
 }
 
-void cli_progress_update(cli_progress *p, double fraction)
+void cli_progress_update(void *progress, double fraction)
 {
+    cli_progress *p = progress;
     if (!p->enabled) return;
     int pct = (int)(fraction * 100.0);
     if (pct == p->last_percent) return;
