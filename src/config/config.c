@@ -133,6 +133,27 @@ static void sb_echo(sbuf *b, const char *text, size_t len)
 
 static void sb_echo_str(sbuf *b, const char *text) { sb_echo(b, text, strlen(text)); }
 
+/* Appends the reason and returns rc, so a check fails in one statement. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static int sb_fail(sbuf *b, int rc, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    sb_vprintf(b, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
+/* Drops what was appended after mark (a prefix kept only for a failure). */
+static void sb_truncate(sbuf *b, size_t mark)
+{
+    b->len = mark;
+    if (b->cap)
+        b->p[mark] = '\0';
+}
+
 /* Shortest of %.15g..%.17g that reads back as x: exact round trips
  * without printing 0.1 as 0.10000000000000001. */
 static void fmt_double(locale_t loc, double x, char *buf, size_t n)
@@ -256,53 +277,47 @@ static int section_known(const sd_config_key *schema, size_t n, const char *sect
     return 0;
 }
 
-/* "unknown section, did you mean [model]? (allowed: model, solver)" */
-static void msg_unknown_section(sbuf *b, const sd_config_key *schema, size_t n,
-                                const char *section)
+/* Entry i's name in the list of the sections (section NULL: each once) or
+ * of one section's keys; NULL if it is not in that list. */
+static const char *listed_name(const sd_config_key *schema, size_t i, const char *section)
 {
-    suggester s = { section, NULL, 0 };
-    for (size_t i = 0; i < n; ++i)
-        if (!section_seen_before(schema, i))
-            suggest_offer(&s, schema[i].section);
-    sb_printf(b, "unknown section");
-    if (s.best)
-        sb_printf(b, ", did you mean [%s]?", s.best);
-    sb_printf(b, " (allowed: ");
-    const char *sep = "";
-    for (size_t i = 0; i < n; ++i) {
-        if (!section_seen_before(schema, i)) {
-            sb_printf(b, "%s%s", sep, schema[i].section);
-            sep = ", ";
-        }
-    }
-    sb_printf(b, ")");
+    if (!section)
+        return section_seen_before(schema, i) ? NULL : schema[i].section;
+    return strcmp(schema[i].section, section) == 0 ? schema[i].key : NULL;
 }
 
-/* "unknown key, did you mean 'omega'? (allowed: omega, load)" */
-static void msg_unknown_key(sbuf *b, const sd_config_key *schema, size_t n,
-                            const char *section, const char *key)
+/* ", it belongs in [S]": right key, wrong section is a common slip worth naming. */
+static void sb_belongs(sbuf *b, const sd_config_key *schema, size_t n, const char *key)
 {
-    suggester s = { key, NULL, 0 };
-    for (size_t i = 0; i < n; ++i)
-        if (strcmp(schema[i].section, section) == 0)
-            suggest_offer(&s, schema[i].key);
-    sb_printf(b, "unknown key");
-    if (s.best)
-        sb_printf(b, ", did you mean '%s'?", s.best);
-    else {
-        /* Right key, wrong section is a common slip worth naming. */
-        for (size_t i = 0; i < n; ++i) {
-            if (strcmp(schema[i].key, key) == 0) {
-                sb_printf(b, ", it belongs in [%s]", schema[i].section);
-                break;
-            }
+    for (size_t i = 0; i < n; ++i) {
+        if (strcmp(schema[i].key, key) == 0) {
+            sb_printf(b, ", it belongs in [%s]", schema[i].section);
+            return;
         }
     }
+}
+
+/* "unknown section, did you mean [model]? (allowed: model, solver)" for a
+ * section (section NULL), "unknown key, did you mean 'omega'? (allowed:
+ * omega, load)" for a key of section. */
+static void msg_unknown(sbuf *b, const sd_config_key *schema, size_t n, const char *section,
+                        const char *want)
+{
+    suggester s = { want, NULL, 0 };
+    for (size_t i = 0; i < n; ++i)
+        if (listed_name(schema, i, section))
+            suggest_offer(&s, listed_name(schema, i, section));
+    sb_printf(b, section ? "unknown key" : "unknown section");
+    if (s.best)
+        sb_printf(b, section ? ", did you mean '%s'?" : ", did you mean [%s]?", s.best);
+    else if (section)
+        sb_belongs(b, schema, n, want);
     sb_printf(b, " (allowed: ");
     const char *sep = "";
     for (size_t i = 0; i < n; ++i) {
-        if (strcmp(schema[i].section, section) == 0) {
-            sb_printf(b, "%s%s", sep, schema[i].key);
+        const char *name = listed_name(schema, i, section);
+        if (name) {
+            sb_printf(b, "%s%s", sep, name);
             sep = ", ";
         }
     }
@@ -479,6 +494,16 @@ static char *resolve_path(const char *dir, const char *p)
     return out;
 }
 
+/* "what 'text' (allowed: ...)": text is no value of key k. */
+static int bad_value(sbuf *b, locale_t loc, const sd_config_key *k, int rc, const char *what,
+                     const char *text)
+{
+    sb_printf(b, "%s ", what);
+    sb_echo_str(b, text);
+    sb_allowed(b, loc, k);
+    return rc;
+}
+
 /* Parses text as a value of key k into *out (and, for STRING, a new string
  * in *str). On error appends "what is wrong (allowed: ...)" to b. */
 static int parse_value(locale_t loc, const sd_config_key *k, const char *text,
@@ -502,12 +527,8 @@ static int parse_value(locale_t loc, const sd_config_key *k, const char *text,
         double x = strtod(text, &end);
         int e = errno;
         uselocale(old);
-        if (end == text || is_blank((unsigned char)*text)) {
-            sb_printf(b, "not a number ");
-            sb_echo_str(b, text);
-            sb_allowed(b, loc, k);
-            return SD_CFG_ERR_TYPE;
-        }
+        if (end == text || is_blank((unsigned char)*text))
+            return bad_value(b, loc, k, SD_CFG_ERR_TYPE, "not a number", text);
         if (*end) {
             sb_printf(b, "not a number ");
             sb_echo_str(b, text);
@@ -518,18 +539,11 @@ static int parse_value(locale_t loc, const sd_config_key *k, const char *text,
             sb_allowed(b, loc, k);
             return SD_CFG_ERR_TYPE;
         }
-        if (!isfinite(x)) {
-            sb_printf(b, e == ERANGE ? "number overflows a double " : "not a finite number ");
-            sb_echo_str(b, text);
-            sb_allowed(b, loc, k);
-            return SD_CFG_ERR_NONFINITE;
-        }
-        if (!in_range(k, x)) {
-            sb_printf(b, "out of range ");
-            sb_echo_str(b, text);
-            sb_allowed(b, loc, k);
-            return SD_CFG_ERR_RANGE;
-        }
+        if (!isfinite(x))
+            return bad_value(b, loc, k, SD_CFG_ERR_NONFINITE,
+                             e == ERANGE ? "number overflows a double" : "not a finite number", text);
+        if (!in_range(k, x))
+            return bad_value(b, loc, k, SD_CFG_ERR_RANGE, "out of range", text);
         out->d = x;
         return 0;
     }
@@ -537,18 +551,10 @@ static int parse_value(locale_t loc, const sd_config_key *k, const char *text,
         char *end;
         errno = 0;
         long v = strtol(text, &end, 10);
-        if (end == text || *end || is_blank((unsigned char)*text)) {
-            sb_printf(b, "not an integer ");
-            sb_echo_str(b, text);
-            sb_allowed(b, loc, k);
-            return SD_CFG_ERR_TYPE;
-        }
-        if (errno == ERANGE || !in_range(k, (double)v)) {
-            sb_printf(b, "out of range ");
-            sb_echo_str(b, text);
-            sb_allowed(b, loc, k);
-            return SD_CFG_ERR_RANGE;
-        }
+        if (end == text || *end || is_blank((unsigned char)*text))
+            return bad_value(b, loc, k, SD_CFG_ERR_TYPE, "not an integer", text);
+        if (errno == ERANGE || !in_range(k, (double)v))
+            return bad_value(b, loc, k, SD_CFG_ERR_RANGE, "out of range", text);
         out->i = v;
         return 0;
     }
@@ -556,19 +562,12 @@ static int parse_value(locale_t loc, const sd_config_key *k, const char *text,
         static const char *const yes[] = { "true", "on", "yes", "1" };
         static const char *const no[] = { "false", "off", "no", "0" };
         for (size_t i = 0; i < 4; ++i) {
-            if (strcmp(text, yes[i]) == 0) {
-                out->b = 1;
-                return 0;
-            }
-            if (strcmp(text, no[i]) == 0) {
-                out->b = 0;
+            if (strcmp(text, yes[i]) == 0 || strcmp(text, no[i]) == 0) {
+                out->b = strcmp(text, yes[i]) == 0;
                 return 0;
             }
         }
-        sb_printf(b, "not a boolean ");
-        sb_echo_str(b, text);
-        sb_allowed(b, loc, k);
-        return SD_CFG_ERR_TYPE;
+        return bad_value(b, loc, k, SD_CFG_ERR_TYPE, "not a boolean", text);
     }
     case SD_CFG_ENUM: {
         const char *near;
@@ -594,121 +593,78 @@ static int parse_value(locale_t loc, const sd_config_key *k, const char *text,
             return SD_CFG_ERR_TYPE;
         }
         *str = (k->flags & SD_CFG_PATH) ? resolve_path(dir, text) : dup_str(text);
-        if (!*str) {
-            sb_printf(b, "out of memory");
-            return SD_CFG_ERR_NOMEM;
-        }
-        return 0;
+        return *str ? 0 : sb_fail(b, SD_CFG_ERR_NOMEM, "out of memory");
     }
     }
-    sb_printf(b, "bad type in schema");
-    return SD_CFG_ERR_SCHEMA;
+    return sb_fail(b, SD_CFG_ERR_SCHEMA, "bad type in schema");
 }
 
 /* ------------------------------------------------------- schema check */
 
 static int check_entry(const sd_config_key *schema, size_t i, locale_t loc, sbuf *b)
 {
+    const int bad = SD_CFG_ERR_SCHEMA;
     const sd_config_key *k = &schema[i];
     sb_printf(b, "schema[%zu] ", i);
-    if (!k->section || !k->key) {
-        sb_printf(b, "missing section or key name");
-        return SD_CFG_ERR_SCHEMA;
-    }
+    if (!k->section || !k->key)
+        return sb_fail(b, bad, "missing section or key name");
     if (!valid_name(k->section) || !valid_name(k->key)) {
         sb_printf(b, "bad name ");
         sb_echo_str(b, k->section);
         sb_printf(b, ".");
         sb_echo_str(b, k->key);
-        sb_printf(b, " (allowed: 1..%d of A-Z a-z 0-9 _ -)", SD_CONFIG_NAME_MAX);
-        return SD_CFG_ERR_SCHEMA;
+        return sb_fail(b, bad, " (allowed: 1..%d of A-Z a-z 0-9 _ -)", SD_CONFIG_NAME_MAX);
     }
     sb_printf(b, "%s.%s: ", k->section, k->key);
-    if (find_key(schema, i, k->section, k->key) >= 0) {
-        sb_printf(b, "duplicate entry");
-        return SD_CFG_ERR_SCHEMA;
-    }
-    if (k->type < SD_CFG_DOUBLE || k->type > SD_CFG_STRING) {
-        sb_printf(b, "bad type %d", (int)k->type);
-        return SD_CFG_ERR_SCHEMA;
-    }
+    if (find_key(schema, i, k->section, k->key) >= 0)
+        return sb_fail(b, bad, "duplicate entry");
+    if (k->type < SD_CFG_DOUBLE || k->type > SD_CFG_STRING)
+        return sb_fail(b, bad, "bad type %d", (int)k->type);
     unsigned f = k->flags;
-    if (f & ~(unsigned)(SD_CFG_MIN | SD_CFG_MIN_OPEN | SD_CFG_MAX | SD_CFG_MAX_OPEN | SD_CFG_PATH | SD_CFG_OPTIONAL)) {
-        sb_printf(b, "unknown flags");
-        return SD_CFG_ERR_SCHEMA;
-    }
-    int bounded = (f & (SD_CFG_MIN | SD_CFG_MIN_OPEN | SD_CFG_MAX | SD_CFG_MAX_OPEN)) != 0;
-    if (bounded && k->type != SD_CFG_DOUBLE && k->type != SD_CFG_INT) {
-        sb_printf(b, "bounds on a non-numeric key");
-        return SD_CFG_ERR_SCHEMA;
-    }
-    if (((f & SD_CFG_MIN) && (f & SD_CFG_MIN_OPEN)) || ((f & SD_CFG_MAX) && (f & SD_CFG_MAX_OPEN))) {
-        sb_printf(b, "both open and closed bound");
-        return SD_CFG_ERR_SCHEMA;
-    }
-    if (((f & (SD_CFG_MIN | SD_CFG_MIN_OPEN)) && !isfinite(k->min))
-        || ((f & (SD_CFG_MAX | SD_CFG_MAX_OPEN)) && !isfinite(k->max))) {
-        sb_printf(b, "non-finite bound");
-        return SD_CFG_ERR_SCHEMA;
-    }
-    if ((f & (SD_CFG_MIN | SD_CFG_MIN_OPEN)) && (f & (SD_CFG_MAX | SD_CFG_MAX_OPEN))
-        && !(k->min < k->max || (k->min == k->max && (f & SD_CFG_MIN) && (f & SD_CFG_MAX)))) {
-        sb_printf(b, "empty range");
-        return SD_CFG_ERR_SCHEMA;
-    }
-    if ((f & SD_CFG_OPTIONAL) && k->type != SD_CFG_DOUBLE) {
-        sb_printf(b, "SD_CFG_OPTIONAL on a non-real key");
-        return SD_CFG_ERR_SCHEMA;
-    }
-    if ((f & SD_CFG_PATH) && k->type != SD_CFG_STRING) {
-        sb_printf(b, "SD_CFG_PATH on a non-string key");
-        return SD_CFG_ERR_SCHEMA;
-    }
+    unsigned lo = f & (SD_CFG_MIN | SD_CFG_MIN_OPEN), hi = f & (SD_CFG_MAX | SD_CFG_MAX_OPEN);
+    if (f & ~(unsigned)(SD_CFG_MIN | SD_CFG_MIN_OPEN | SD_CFG_MAX | SD_CFG_MAX_OPEN | SD_CFG_PATH | SD_CFG_OPTIONAL))
+        return sb_fail(b, bad, "unknown flags");
+    if ((lo || hi) && k->type != SD_CFG_DOUBLE && k->type != SD_CFG_INT)
+        return sb_fail(b, bad, "bounds on a non-numeric key");
+    if (lo == (SD_CFG_MIN | SD_CFG_MIN_OPEN) || hi == (SD_CFG_MAX | SD_CFG_MAX_OPEN))
+        return sb_fail(b, bad, "both open and closed bound");
+    if ((lo && !isfinite(k->min)) || (hi && !isfinite(k->max)))
+        return sb_fail(b, bad, "non-finite bound");
+    if (lo && hi && !(k->min < k->max || (k->min == k->max && (f & SD_CFG_MIN) && (f & SD_CFG_MAX))))
+        return sb_fail(b, bad, "empty range");
+    if ((f & SD_CFG_OPTIONAL) && k->type != SD_CFG_DOUBLE)
+        return sb_fail(b, bad, "SD_CFG_OPTIONAL on a non-real key");
+    if ((f & SD_CFG_PATH) && k->type != SD_CFG_STRING)
+        return sb_fail(b, bad, "SD_CFG_PATH on a non-string key");
     if (k->type == SD_CFG_ENUM) {
         const char *c = k->choices;
-        if (!c || !*c) {
-            sb_printf(b, "enum without choices");
-            return SD_CFG_ERR_SCHEMA;
-        }
-        for (const char *p = c;;) {
+        if (!c || !*c)
+            return sb_fail(b, bad, "enum without choices");
+        for (const char *p = c;; p += choice_len(p) + 1) {
             size_t len = choice_len(p);
-            if (len == 0 || len >= 128) {
-                sb_printf(b, "empty or overlong choice in '%s'", c);
-                return SD_CFG_ERR_SCHEMA;
-            }
+            if (len == 0 || len >= 128)
+                return sb_fail(b, bad, "empty or overlong choice in '%s'", c);
             for (size_t j = 0; j < len; ++j) {
                 unsigned char ch = (unsigned char)p[j];
-                if (ch <= 0x20 || ch == 0x7f || ch == ';' || ch == '#') {
-                    sb_printf(b, "bad character in choices '%s'", c);
-                    return SD_CFG_ERR_SCHEMA;
-                }
+                if (ch <= 0x20 || ch == 0x7f || ch == ';' || ch == '#')
+                    return sb_fail(b, bad, "bad character in choices '%s'", c);
             }
             /* Duplicate choices would make get_enum ambiguous. */
-            for (const char *q = c; q < p; q += choice_len(q) + 1) {
-                if (choice_len(q) == len && memcmp(q, p, len) == 0) {
-                    sb_printf(b, "duplicate choice '%.*s'", (int)len, p);
-                    return SD_CFG_ERR_SCHEMA;
-                }
-            }
+            for (const char *q = c; q < p; q += choice_len(q) + 1)
+                if (choice_len(q) == len && memcmp(q, p, len) == 0)
+                    return sb_fail(b, bad, "duplicate choice '%.*s'", (int)len, p);
             if (!p[len])
                 break;
-            p += len + 1;
         }
     }
     /* Both end up inside one '#' comment line of sd_config_write. */
     const char *texts[2] = { k->doc, k->unit };
-    for (size_t t = 0; t < 2; ++t) {
-        for (const char *p = texts[t]; p && *p; ++p) {
-            if ((unsigned char)*p < 0x20 || *p == 0x7f) {
-                sb_printf(b, "control character in %s", t ? "unit" : "doc");
-                return SD_CFG_ERR_SCHEMA;
-            }
-        }
-    }
-    if (!k->def) {
-        sb_printf(b, "missing default");
-        return SD_CFG_ERR_SCHEMA;
-    }
+    for (size_t t = 0; t < 2; ++t)
+        for (const char *p = texts[t]; p && *p; ++p)
+            if ((unsigned char)*p < 0x20 || *p == 0x7f)
+                return sb_fail(b, bad, "control character in %s", t ? "unit" : "doc");
+    if (!k->def)
+        return sb_fail(b, bad, "missing default");
     scalar v;
     char *s = NULL;
     char tmp[256];
@@ -719,7 +675,7 @@ static int check_entry(const sd_config_key *schema, size_t i, locale_t loc, sbuf
         sb_printf(b, "default ");
         sb_echo_str(b, k->def);
         sb_printf(b, ": %s", tmp);
-        return rc == SD_CFG_ERR_NOMEM ? rc : SD_CFG_ERR_SCHEMA;
+        return rc == SD_CFG_ERR_NOMEM ? rc : bad;
     }
     return 0;
 }
@@ -735,9 +691,7 @@ static int schema_check(const sd_config_key *schema, size_t n, locale_t loc, sbu
         int rc = check_entry(schema, i, loc, b);
         if (rc)
             return rc;
-        b->len = mark; /* drop the "schema[i] ..." prefix of a good entry */
-        if (b->cap)
-            b->p[mark] = '\0';
+        sb_truncate(b, mark); /* drop the "schema[i] ..." prefix of a good entry */
     }
     return 0;
 }
@@ -798,11 +752,8 @@ sd_config *sd_config_alloc(const sd_config_key *schema, size_t n)
 
 static char *dup_or_null(const char *s, int *nomem)
 {
-    if (!s) return NULL;
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (!d) *nomem = 1;
-    else memcpy(d, s, n);
+    char *d = s ? dup_str(s) : NULL;
+    *nomem |= s && !d;
     return d;
 }
 
@@ -890,6 +841,20 @@ static int fail_line(load_ctx *x, int status)
     return status;
 }
 
+/* "FILE:LINE: why" and the load fails with status. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static int fail_at(load_ctx *x, int status, const char *fmt, ...)
+{
+    prefix_line(x);
+    va_list ap;
+    va_start(ap, fmt);
+    sb_vprintf(&x->msg, fmt, ap);
+    va_end(ap);
+    return fail_line(x, status);
+}
+
 /* Reads one physical line into x->line. 1: got one, 0: end of file,
  * -1: error recorded. */
 static int read_line(load_ctx *x)
@@ -903,19 +868,14 @@ static int read_line(load_ctx *x)
             break;
         if (len == SD_CONFIG_LINE_MAX) {
             x->lineno = lineno;
-            prefix_line(x);
-            sb_printf(&x->msg, "line too long (more than %d bytes)", SD_CONFIG_LINE_MAX);
-            return fail_line(x, SD_CFG_ERR_LONG_LINE), -1;
+            return fail_at(x, SD_CFG_ERR_LONG_LINE, "line too long (more than %d bytes)", SD_CONFIG_LINE_MAX), -1;
         }
         if (ch == 0 || (ch < 0x20 && ch != '\t' && ch != '\r') || ch == 0x7f) {
             x->lineno = lineno;
-            prefix_line(x);
             if (ch == 0)
-                sb_printf(&x->msg, "NUL byte at column %zu: not a text file", len + 1);
-            else
-                sb_printf(&x->msg, "control byte 0x%02x at column %zu: not a text file",
-                          (unsigned)ch, len + 1);
-            return fail_line(x, SD_CFG_ERR_BINARY), -1;
+                return fail_at(x, SD_CFG_ERR_BINARY, "NUL byte at column %zu: not a text file", len + 1), -1;
+            return fail_at(x, SD_CFG_ERR_BINARY, "control byte 0x%02x at column %zu: not a text file",
+                           (unsigned)ch, len + 1), -1;
         }
         x->line[len++] = (char)ch;
     }
@@ -931,33 +891,27 @@ static int read_line(load_ctx *x)
         --len; /* CRLF */
     x->line[len] = '\0';
     char *cr = memchr(x->line, '\r', len);
-    if (cr) {
-        prefix_line(x);
-        sb_printf(&x->msg, "carriage return inside the line at column %zu: not a text file"
-                           " with LF or CRLF line ends", (size_t)(cr - x->line) + 1);
-        return fail_line(x, SD_CFG_ERR_BINARY), -1;
-    }
+    if (cr)
+        return fail_at(x, SD_CFG_ERR_BINARY, "carriage return inside the line at column %zu: not a text file"
+                       " with LF or CRLF line ends", (size_t)(cr - x->line) + 1), -1;
     if (lineno == 1 && len >= 3 && memcmp(x->line, "\xEF\xBB\xBF", 3) == 0) {
         len -= 3;
         memmove(x->line, x->line + 3, len + 1);
         /* inih would silently skip a second BOM: refuse it instead. */
-        if (len >= 3 && memcmp(x->line, "\xEF\xBB\xBF", 3) == 0) {
-            prefix_line(x);
-            sb_printf(&x->msg, "repeated byte-order mark: not a text file");
-            return fail_line(x, SD_CFG_ERR_BINARY), -1;
-        }
+        if (len >= 3 && memcmp(x->line, "\xEF\xBB\xBF", 3) == 0)
+            return fail_at(x, SD_CFG_ERR_BINARY, "repeated byte-order mark: not a text file"), -1;
     }
     return 1;
 }
 
 /* Line x->lineno was a key line and inih did not call the handler. */
-static void report_malformed(load_ctx *x)
+static int report_malformed(load_ctx *x)
 {
     prefix_line(x);
     sb_printf(&x->msg, "malformed line ");
     sb_echo(&x->msg, x->text, x->text_len);
     sb_printf(&x->msg, " (allowed: key = value, [section], ; comment or # comment)");
-    fail_line(x, SD_CFG_ERR_SYNTAX);
+    return fail_line(x, SD_CFG_ERR_SYNTAX);
 }
 
 /* Checks a "[...]" line (already stripped of comments). 0 if good. */
@@ -968,8 +922,7 @@ static int check_header(load_ctx *x, const char *s, size_t len)
         prefix_line(x);
         sb_printf(&x->msg, "malformed section header ");
         sb_echo(&x->msg, s, len);
-        sb_printf(&x->msg, close ? ": text after ']'" : ": missing ']'");
-        sb_printf(&x->msg, " (allowed: [section])");
+        sb_printf(&x->msg, "%s (allowed: [section])", close ? ": text after ']'" : ": missing ']'");
         return fail_line(x, SD_CFG_ERR_SYNTAX);
     }
     char name[SD_CONFIG_NAME_MAX + 1];
@@ -984,7 +937,7 @@ static int check_header(load_ctx *x, const char *s, size_t len)
     /* The header is the "key" of this message: "FILE:LINE: [modle]: ...". */
     prefix_line(x);
     sb_printf(&x->msg, "[%.*s%s]: ", (int)(nlen > 64 ? 64 : nlen), s + 1, nlen > 64 ? "..." : "");
-    msg_unknown_section(&x->msg, c->schema, c->n, nlen <= SD_CONFIG_NAME_MAX ? name : "");
+    msg_unknown(&x->msg, c->schema, c->n, NULL, nlen <= SD_CONFIG_NAME_MAX ? name : "");
     return fail_line(x, SD_CFG_ERR_UNKNOWN_SECTION);
 }
 
@@ -1058,25 +1011,17 @@ static void prefix_key(sbuf *b, const source *src, const char *section, const ch
         sb_printf(b, "%s.%s (default): ", section, key);
 }
 
-static int ini_handler_cb(void *user, const char *section, const char *name, const char *value)
+/* One "key = value" line of the file into x->pend; 0 or the status it failed with. */
+static int handle_pair(load_ctx *x, const char *section, const char *name, const char *value)
 {
-    load_ctx *x = user;
     sd_config *c = x->cfg;
-    x->handled = x->lineno;
-    if (x->status)
-        return 1;
-    if (x->cls != CLS_PAIR) {
-        /* Cannot happen with the reader above; refuse rather than guess. */
-        report_malformed(x);
-        return 1;
-    }
+    if (x->cls != CLS_PAIR)
+        return report_malformed(x); /* cannot happen with the reader above; refuse rather than guess */
     if (x->handed < x->text_len) {
         /* Truncated for inih: take the value from our full line. */
         ptrdiff_t off = value - x->inih_buf;
-        if (off < 0 || (size_t)off > x->handed) {
-            report_malformed(x);
-            return 1;
-        }
+        if (off < 0 || (size_t)off > x->handed)
+            return report_malformed(x);
         value = lskip(x->text + off);
     }
     if (!*name) {
@@ -1084,56 +1029,50 @@ static int ini_handler_cb(void *user, const char *section, const char *name, con
         sb_printf(&x->msg, "malformed line ");
         sb_echo(&x->msg, x->text, x->text_len);
         sb_printf(&x->msg, ": missing key name (allowed: key = value)");
-        fail_line(x, SD_CFG_ERR_SYNTAX);
-        return 1;
+        return fail_line(x, SD_CFG_ERR_SYNTAX);
     }
     if (!*section) {
         prefix_line(x);
         sb_printf(&x->msg, "%s: key outside any section", name);
-        for (size_t i = 0; i < c->n; ++i) {
-            if (strcmp(c->schema[i].key, name) == 0) {
-                sb_printf(&x->msg, ", it belongs in [%s]", c->schema[i].section);
-                break;
-            }
-        }
+        sb_belongs(&x->msg, c->schema, c->n, name);
         sb_printf(&x->msg, " (allowed: a [section] header first)");
-        fail_line(x, SD_CFG_ERR_NO_SECTION);
-        return 1;
+        return fail_line(x, SD_CFG_ERR_NO_SECTION);
     }
     long ki = find_key(c->schema, c->n, section, name);
     if (ki < 0) {
         prefix_line(x);
         if (!section_known(c->schema, c->n, section)) {
             sb_printf(&x->msg, "[%s]: ", section);
-            msg_unknown_section(&x->msg, c->schema, c->n, section);
-            fail_line(x, SD_CFG_ERR_UNKNOWN_SECTION);
-        } else {
-            sb_printf(&x->msg, "%s.%s: ", section, name);
-            msg_unknown_key(&x->msg, c->schema, c->n, section, name);
-            fail_line(x, SD_CFG_ERR_UNKNOWN_KEY);
+            msg_unknown(&x->msg, c->schema, c->n, NULL, section);
+            return fail_line(x, SD_CFG_ERR_UNKNOWN_SECTION);
         }
-        return 1;
+        sb_printf(&x->msg, "%s.%s: ", section, name);
+        msg_unknown(&x->msg, c->schema, c->n, section, name);
+        return fail_line(x, SD_CFG_ERR_UNKNOWN_KEY);
     }
     pending *p = &x->pend[ki];
-    if (p->present) {
-        prefix_line(x);
-        sb_printf(&x->msg, "%s.%s: duplicate key, first set at line %ld", section, name, p->line);
-        fail_line(x, SD_CFG_ERR_DUPLICATE);
-        return 1;
-    }
+    if (p->present)
+        return fail_at(x, SD_CFG_ERR_DUPLICATE, "%s.%s: duplicate key, first set at line %ld", section, name,
+                       p->line);
     source src = { ORIGIN_FILE, x->path, x->lineno, NULL };
     size_t mark = x->msg.len;
     prefix_key(&x->msg, &src, section, name);
     int rc = parse_value(c->c_locale, &c->schema[ki], value, x->dir, &p->v, &p->s, &x->msg);
-    if (rc) {
-        fail_line(x, rc);
-        return 1;
-    }
-    x->msg.len = mark;
-    if (x->msg.cap)
-        x->msg.p[mark] = '\0';
+    if (rc)
+        return fail_line(x, rc);
+    sb_truncate(&x->msg, mark);
     p->present = 1;
     p->line = x->lineno;
+    return 0;
+}
+
+/* Always 1: a failure stops the reader, and inih with it, not the handler. */
+static int ini_handler_cb(void *user, const char *section, const char *name, const char *value)
+{
+    load_ctx *x = user;
+    x->handled = x->lineno;
+    if (!x->status)
+        handle_pair(x, section, name, value);
     return 1;
 }
 
@@ -1207,9 +1146,7 @@ static int load_stream(sd_config *c, const char *path, FILE *given, char *err, s
             /* inih saw an error we did not: report it rather than drop it. */
             if (ret > 0) {
                 x->lineno = ret;
-                prefix_line(x);
-                sb_printf(&x->msg, "malformed line");
-                fail_line(x, SD_CFG_ERR_SYNTAX);
+                fail_at(x, SD_CFG_ERR_SYNTAX, "malformed line");
             } else {
                 sb_printf(&x->msg, "%s: out of memory", path);
                 fail_line(x, SD_CFG_ERR_NOMEM);
@@ -1299,10 +1236,10 @@ int sd_config_set(sd_config *c, const char *assignment, char *err, size_t errlen
     if (ki < 0) {
         sb_printf(&b, "--set %s: ", shown);
         if (!section_known(c->schema, c->n, section)) {
-            msg_unknown_section(&b, c->schema, c->n, section);
+            msg_unknown(&b, c->schema, c->n, NULL, section);
             rc = SD_CFG_ERR_UNKNOWN_SECTION;
         } else {
-            msg_unknown_key(&b, c->schema, c->n, section, key);
+            msg_unknown(&b, c->schema, c->n, section, key);
             rc = SD_CFG_ERR_UNKNOWN_KEY;
         }
         goto done;
