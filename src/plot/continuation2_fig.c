@@ -30,13 +30,6 @@ typedef struct {
     char key[128], key2[128];
 } curves;
 
-static const char *label_of(const pl_csv *t, const char *col, double code)
-{
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], col)) return (size_t)code < t->nlabels[j] ? t->labels[j][(size_t)code] : "";
-    return "";
-}
-
 /* The curves into the axes a (clipped): a white halo under each line so
  * it reads over any map colour. */
 static void draw_curves(pl_fig *f, const pl_axes *a, const curves *c)
@@ -47,7 +40,7 @@ static void draw_curves(pl_fig *f, const pl_axes *a, const curves *c)
         for (size_t i = 0; i < c->cv.nrows;) {
             size_t e = i;
             while (e + 1 < c->cv.nrows && cid[e + 1] == cid[i]) ++e;
-            const char *type = label_of(&c->cv, "type", ty[i]);
+            const char *type = pl_csv_label(&c->cv, "type", ty[i]);
             int dash = !strcmp(type, "fold") ? PL_SOLID : !strcmp(type, "period-doubling") ? PL_DASHED : PL_DOTTED;
             pl_rgb col = !strcmp(type, "fold") ? PL_RGB8(0, 0, 0)
                          : !strcmp(type, "period-doubling") ? PL_RGB8(200, 0, 120) : PL_RGB8(0, 90, 30);
@@ -64,7 +57,7 @@ static void draw_curves(pl_fig *f, const pl_axes *a, const curves *c)
     for (size_t i = 0; i < c->c2.nrows; ++i) {
         if (!(c->sx[i] >= a->xmin && c->sx[i] <= a->xmax && c->sy[i] >= a->ymin && c->sy[i] <= a->ymax)) continue;
         pl_marker(f, a, c->sx[i], c->sy[i], &mk);
-        const char *lab = short_label(label_of(&c->c2, "type", st[i]));
+        const char *lab = short_label(pl_csv_label(&c->c2, "type", st[i]));
         pl_text(f, pl_X(a, c->sx[i]) + 5.0, pl_Y(a, c->sy[i]) - 5.0, lab, 10.0, 1, 0.0, 1.0, 0.0);
     }
 }
@@ -76,7 +69,7 @@ static void legend(pl_fig *f, const pl_axes *a, const curves *c, int corner)
     const double *ty = pl_csv_col(&c->cv, "type");
     int seen[3] = {0};
     for (size_t i = 0; i < c->cv.nrows; ++i) {
-        const char *t = label_of(&c->cv, "type", ty[i]);
+        const char *t = pl_csv_label(&c->cv, "type", ty[i]);
         seen[!strcmp(t, "fold") ? 0 : !strcmp(t, "period-doubling") ? 1 : 2] = 1;
     }
     if (seen[0]) e[n++] = (pl_legend_entry){.label = "fold (mu = +1)", .has_line = 1, .line = {.color = PL_RGB8(0, 0, 0), .width = 2.0}};
@@ -102,7 +95,7 @@ static void legend(pl_fig *f, const pl_axes *a, const curves *c, int corner)
         int first = 1;
         for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; ++k) {
             int present = 0;
-            for (size_t i = 0; i < c->c2.nrows && !present; ++i) present = !strcmp(label_of(&c->c2, "type", st[i]), kinds[k][0]);
+            for (size_t i = 0; i < c->c2.nrows && !present; ++i) present = !strcmp(pl_csv_label(&c->c2, "type", st[i]), kinds[k][0]);
             if (!present) continue;
             size_t l = strlen(lab);
             snprintf(lab + l, sizeof lab - l, "%s %s", first ? "" : ",", kinds[k][1]);
@@ -178,11 +171,11 @@ int pl_plot_continuation2(pl_fig *f, const sd_plot_request *r, char *err, size_t
         pl_csv_scale(&c.c2, "value", k1);
         pl_csv_scale(&c.c2, "value2", k2);
     }
-    c.x = (double *)pl_csv_col(&c.cv, swap ? "value2" : "value");
-    c.y = (double *)pl_csv_col(&c.cv, swap ? "value" : "value2");
+    c.x = pl_csv_col_rw(&c.cv, swap ? "value2" : "value");
+    c.y = pl_csv_col_rw(&c.cv, swap ? "value" : "value2");
     if (c.have_c2) {
-        c.sx = (double *)pl_csv_col(&c.c2, swap ? "value2" : "value");
-        c.sy = (double *)pl_csv_col(&c.c2, swap ? "value" : "value2");
+        c.sx = pl_csv_col_rw(&c.c2, swap ? "value2" : "value");
+        c.sy = pl_csv_col_rw(&c.c2, swap ? "value" : "value2");
     }
     const char *title = r->title ? r->title : "Bifurcation curves in two parameters";
     if (!r->dir2) {

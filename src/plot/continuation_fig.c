@@ -127,16 +127,13 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     /* Bifurcations: a marker and a short label (F, PD, NS, G, E). */
     if (bi.nrows) {
         const double *tv = pl_csv_col(&bi, "value"), *tx = pl_csv_col(&bi, "x"), *tt = pl_csv_col(&bi, "type");
-        size_t jt = 0;
-        for (size_t j = 0; j < bi.ncols; ++j)
-            if (!strcmp(bi.names[j], "type")) jt = j;
         pl_marker_style mk = {.shape = PL_MK_SQUARE, .size = 4.5, .color = PL_RGB8(255, 160, 40)};
         for (size_t i = 0; i < bi.nrows; ++i) {
             if (!(tv[i] >= a.xmin && tv[i] <= a.xmax && tx[i] >= a.ymin && tx[i] <= a.ymax)) continue;
-            const char *type = (size_t)tt[i] < bi.nlabels[jt] ? bi.labels[jt][(size_t)tt[i]] : "event-change";
-            /* Event changes are many on a gear branch: a small mark without
-             * a label, so the smooth and grazing bifurcations stay legible. */
-            if (!strcmp(type, "event-change")) {
+            const char *type = pl_csv_label(&bi, "type", tt[i]);
+            /* Event changes (and unknown types) are many on a gear branch: a small
+             * mark without a label, so the smooth and grazing bifurcations stay legible. */
+            if (!*type || !strcmp(type, "event-change")) {
                 pl_marker_style small = {.shape = PL_MK_SQUARE, .size = 2.4, .color = PL_RGB8(255, 160, 40)};
                 pl_marker(f, &a, tv[i], tx[i], &small);
                 continue;

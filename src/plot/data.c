@@ -192,29 +192,40 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
     return rc;
 }
 
-void pl_csv_scale(pl_csv *t, const char *name, double k)
+/* Index of the named column, ncols if absent. */
+static size_t col_index(const pl_csv *t, const char *name)
 {
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], name))
-            for (size_t i = 0; i < t->nrows; ++i) t->cols[j][i] *= k;
+    size_t j = 0;
+    while (j < t->ncols && strcmp(t->names[j], name)) ++j;
+    return j;
 }
 
-const double *pl_csv_col(const pl_csv *t, const char *name)
+void pl_csv_scale(pl_csv *t, const char *name, double k)
 {
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], name)) return t->cols[j];
-    return NULL;
+    double *c = pl_csv_col_rw(t, name);
+    for (size_t i = 0; c && i < t->nrows; ++i) c[i] *= k;
 }
+
+double *pl_csv_col_rw(pl_csv *t, const char *name)
+{
+    size_t j = col_index(t, name);
+    return j < t->ncols ? t->cols[j] : NULL;
+}
+
+const double *pl_csv_col(const pl_csv *t, const char *name) { return pl_csv_col_rw((pl_csv *)t, name); }
 
 int pl_csv_code(const pl_csv *t, const char *name, const char *label)
 {
-    for (size_t j = 0; j < t->ncols; ++j) {
-        if (strcmp(t->names[j], name)) continue;
-        for (size_t k = 0; k < t->nlabels[j]; ++k)
-            if (!strcmp(t->labels[j][k], label)) return (int)k;
-        return -1;
-    }
+    size_t j = col_index(t, name);
+    for (size_t k = 0; j < t->ncols && k < t->nlabels[j]; ++k)
+        if (!strcmp(t->labels[j][k], label)) return (int)k;
     return -1;
+}
+
+const char *pl_csv_label(const pl_csv *t, const char *name, double code)
+{
+    size_t j = col_index(t, name);
+    return j < t->ncols && isfinite(code) && code >= 0 && (size_t)code < t->nlabels[j] ? t->labels[j][(size_t)code] : "";
 }
 
 /* Does DIR/map.csv have a filled tle column (map --tle)? Reads the header

@@ -29,15 +29,14 @@
 /* the comparison run of a phase portrait (dashed, over the state colours) */
 static const pl_rgb C_DASHED = {.r = 0.0, .g = 0.0, .b = 0.0};
 
-static int file_exists(const char *dir, const char *name)
+int pl_file_exists(const char *dir, const char *name)
 {
     char p[4096];
     struct stat st;
     return stat(pl_path(p, sizeof p, dir, name), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-/* DIR/config.ini as a configuration (NULL with err). */
-static sd_config *dir_config(const char *dir, char *err, size_t errlen)
+sd_config *pl_dir_config(const char *dir, char *err, size_t errlen)
 {
     size_t n;
     const sd_config_key *schema = sd_schema(&n);
@@ -54,8 +53,8 @@ static sd_config *dir_config(const char *dir, char *err, size_t errlen)
     return c;
 }
 
-static int read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need,
-                      char *err, size_t errlen)
+int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
+                  size_t errlen)
 {
     char p[4096];
     int rc = pl_csv_read(pl_path(p, sizeof p, dir, name), max_rows, t, err, errlen);
@@ -74,16 +73,6 @@ static int read_table(const char *dir, const char *name, size_t max_rows, pl_csv
     }
     return 0;
 }
-
-int pl_file_exists(const char *dir, const char *name) { return file_exists(dir, name); }
-
-int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
-                  size_t errlen)
-{
-    return read_table(dir, name, max_rows, t, need, err, errlen);
-}
-
-sd_config *pl_dir_config(const char *dir, char *err, size_t errlen) { return dir_config(dir, err, errlen); }
 
 /* A gear result directory written before its pair's scales and mesh cycle
  * were recorded: the one-line error naming the command to re-run. */
@@ -105,9 +94,9 @@ int pl_units_load(const char *dir, pl_units *u, char *err, size_t errlen)
                                        "k_mean_N_per_m", "tca_load_N", "revolution_cycles",
                                        "revolution_k_mean_N_per_m", NULL};
     memset(u, 0, sizeof *u);
-    if (!file_exists(dir, "scales.csv")) return missing_pair_file(dir, "scales.csv", err, errlen);
+    if (!pl_file_exists(dir, "scales.csv")) return missing_pair_file(dir, "scales.csv", err, errlen);
     pl_csv t;
-    int rc = read_table(dir, "scales.csv", 0, &t, need, err, errlen);
+    int rc = pl_read_table(dir, "scales.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
 #define COL(name) pl_csv_col(&t, name)[0]
     double length = COL("length_m"), omega_n = COL("omega_n_rad_s");
@@ -155,15 +144,14 @@ double pl_key_physical(const char *key, const pl_units *u, char *label, size_t n
     return 1.0;
 }
 
-/* Standard single-panel axes box in a w x h figure. */
-static pl_axes one_panel(const pl_fig *f)
+pl_axes pl_one_panel(const pl_fig *f)
 {
     double w = pl_fig_width(f), h = pl_fig_height(f);
     return (pl_axes){.x = 78.0, .y = 46.0, .w = w - 78.0 - 22.0, .h = h - 46.0 - 52.0,
                      .xmin = 0, .xmax = 1, .ymin = 0, .ymax = 1};
 }
 
-static void range_include(double *lo, double *hi, const double *v, size_t n)
+void pl_range_include(double *lo, double *hi, const double *v, size_t n)
 {
     for (size_t i = 0; i < n; ++i) {
         if (!isfinite(v[i])) continue;
@@ -172,8 +160,6 @@ static void range_include(double *lo, double *hi, const double *v, size_t n)
     }
 }
 
-pl_axes pl_one_panel(const pl_fig *f) { return one_panel(f); }
-void pl_range_include(double *lo, double *hi, const double *v, size_t n) { range_include(lo, hi, v, n); }
 
 /* ----- phase portrait --------------------------------------------------------- */
 
@@ -201,7 +187,7 @@ static int series_load(const char *dir, double periods, int force_default, int p
 {
     static const char *const need[] = {"tau", "x", "v", "F", "state", "impact", NULL};
     memset(s, 0, sizeof *s);
-    sd_config *c = dir_config(dir, err, errlen);
+    sd_config *c = pl_dir_config(dir, err, errlen);
     if (!c) return SD_PLOT_ERR_INPUT;
     s->impact_on = sd_config_get_bool(c, "impact.enabled");
     sd_config_free(c);
@@ -209,7 +195,7 @@ static int series_load(const char *dir, double periods, int force_default, int p
     if (pl_units_load(dir, &s->u, err, errlen)) return SD_PLOT_ERR_INPUT;
     s->D = s->u.D;
     s->omega = s->u.omega;
-    int rc = read_table(dir, "timeseries.csv", MAX_SERIES_ROWS, &s->ts, need, err, errlen);
+    int rc = pl_read_table(dir, "timeseries.csv", MAX_SERIES_ROWS, &s->ts, need, err, errlen);
     if (rc) return rc;
     s->physical = physical;
     if (physical) {
@@ -258,7 +244,7 @@ static void events_load(const char *dir, eventlist *e, const pl_units *u)
 {
     char p[4096], err[256];
     memset(e, 0, sizeof *e);
-    if (!file_exists(dir, "events.csv") || pl_csv_read(pl_path(p, sizeof p, dir, "events.csv"), 0, &e->t, err, sizeof err))
+    if (!pl_file_exists(dir, "events.csv") || pl_csv_read(pl_path(p, sizeof p, dir, "events.csv"), 0, &e->t, err, sizeof err))
         return;
     if (u) {
         pl_csv_scale(&e->t, "tau", u->ms);
@@ -377,14 +363,14 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     if (have2) events_load(r->dir2, &ev2, r->physical ? &s2.u : NULL);
     err[0] = '\0';
 
-    pl_axes a = one_panel(f);
+    pl_axes a = pl_one_panel(f);
     double xlo = INFINITY, xhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
     size_t n = s.ts.nrows - s.first;
-    range_include(&xlo, &xhi, s.x + s.first, n);
-    range_include(&vlo, &vhi, s.v + s.first, n);
+    pl_range_include(&xlo, &xhi, s.x + s.first, n);
+    pl_range_include(&vlo, &vhi, s.v + s.first, n);
     if (have2) {
-        range_include(&xlo, &xhi, s2.x + s2.first, s2.ts.nrows - s2.first);
-        range_include(&vlo, &vhi, s2.v + s2.first, s2.ts.nrows - s2.first);
+        pl_range_include(&xlo, &xhi, s2.x + s2.first, s2.ts.nrows - s2.first);
+        pl_range_include(&vlo, &vhi, s2.v + s2.first, s2.ts.nrows - s2.first);
     }
     /* show +-D when the motion comes near it */
     double span = xhi - xlo;
@@ -435,11 +421,11 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     /* the section points of the recorded window */
     pl_marker_style pm = {.shape = PL_MK_CIRCLE, .size = 6.0, .color = C_RED, .open = 0, .alpha = 0};
     size_t npc = 0;
-    if (r->poincare && file_exists(r->dir, "poincare.csv")) {
+    if (r->poincare && pl_file_exists(r->dir, "poincare.csv")) {
         static const char *const need[] = {"x", "v", NULL};
         pl_csv pc;
         char perr[256];
-        if (!read_table(r->dir, "poincare.csv", 0, &pc, need, perr, sizeof perr)) {
+        if (!pl_read_table(r->dir, "poincare.csv", 0, &pc, need, perr, sizeof perr)) {
             if (r->physical) {
                 pl_csv_scale(&pc, "x", s.u.um);
                 pl_csv_scale(&pc, "v", s.u.m_s);
@@ -486,7 +472,7 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
 {
     static const char *const need[] = {"x", "v", NULL};
     pl_csv t;
-    int rc = read_table(r->dir, "poincare.csv", 0, &t, need, err, errlen);
+    int rc = pl_read_table(r->dir, "poincare.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
     if (r->physical) {
         pl_units u;
@@ -499,19 +485,19 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     }
     const double *x = pl_csv_col(&t, "x"), *v = pl_csv_col(&t, "v");
     series s;
-    int have_ts = file_exists(r->dir, "timeseries.csv") &&
+    int have_ts = pl_file_exists(r->dir, "timeseries.csv") &&
                   series_load(r->dir, 0.0, 1, r->physical, &s, err, errlen) == 0;
     err[0] = '\0';
     double xlo = INFINITY, xhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
-    range_include(&xlo, &xhi, x, t.nrows);
-    range_include(&vlo, &vhi, v, t.nrows);
+    pl_range_include(&xlo, &xhi, x, t.nrows);
+    pl_range_include(&vlo, &vhi, v, t.nrows);
     if (have_ts) {
-        range_include(&xlo, &xhi, s.x + s.first, s.ts.nrows - s.first);
-        range_include(&vlo, &vhi, s.v + s.first, s.ts.nrows - s.first);
+        pl_range_include(&xlo, &xhi, s.x + s.first, s.ts.nrows - s.first);
+        pl_range_include(&vlo, &vhi, s.v + s.first, s.ts.nrows - s.first);
     }
     pl_range_pad(&xlo, &xhi, 0.06);
     pl_range_pad(&vlo, &vhi, 0.08);
-    pl_axes a = one_panel(f);
+    pl_axes a = pl_one_panel(f);
     a.xmin = xlo, a.xmax = xhi, a.ymin = vlo, a.ymax = vhi;
     a.xlabel = r->physical ? "x̄ = x D_c at the section (µm)" : "x at the section (dimensionless)";
     a.ylabel = r->physical ? "dx̄/dt at the section (m/s)" : "v at the section (dimensionless)";
@@ -547,9 +533,9 @@ int pl_plot_force(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     int rc = series_load(r->dir, r->periods, 1, r->physical, &s, err, errlen);
     if (rc) return rc;
     size_t n = s.ts.nrows - s.first;
-    pl_axes a = one_panel(f);
+    pl_axes a = pl_one_panel(f);
     double flo = 0.0, fhi = 0.0;
-    range_include(&flo, &fhi, s.F + s.first, n);
+    pl_range_include(&flo, &fhi, s.F + s.first, n);
     pl_range_pad(&flo, &fhi, 0.06);
     a.xmin = s.tau[s.first], a.xmax = s.tau[s.ts.nrows - 1];
     if (!(a.xmax > a.xmin)) a.xmax = a.xmin + 1.0;
@@ -648,7 +634,7 @@ static int eta_axis_init(const char *dir, eta_axis *e, int *have, char *err, siz
 {
     memset(e, 0, sizeof *e);
     *have = 0;
-    if (!file_exists(dir, "config.ini")) return 0;
+    if (!pl_file_exists(dir, "config.ini")) return 0;
     pl_units u;
     int rc = pl_units_load(dir, &u, err, errlen);
     if (rc) return rc;
@@ -713,14 +699,6 @@ static void eta_axis_mark(pl_fig *f, const pl_axes *a, const eta_axis *e, int la
     }
 }
 
-/* Column j of t by name, writable (NULL if absent). */
-static double *column_rw(pl_csv *t, const char *name)
-{
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], name)) return t->cols[j];
-    return NULL;
-}
-
 /* The bifurcation data in physical units: the swept values by
  * pl_key_physical, the section points x in um with the D_c of their own
  * value (sweep.csv's length_um: a swept operating.backlash or scales.length
@@ -738,7 +716,7 @@ static int bifurcation_physical(const char *dir, const char *param, pl_csv *b, p
                  pl_path(p, sizeof p, dir, "sweep.csv"));
         return SD_PLOT_ERR_INPUT;
     }
-    double *bv = column_rw(b, "value"), *bx = column_rw(b, "x");
+    double *bv = pl_csv_col_rw(b, "value"), *bx = pl_csv_col_rw(b, "x");
     size_t j = 0;
     for (size_t i = 0; i < b->nrows; ++i) {
         /* the rows of both files come in the same order: look from the last match */
@@ -758,9 +736,9 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     static const char *const need_b[] = {"value", "direction", "impact", "x", NULL};
     static const char *const need_s[] = {"value", "direction", "impact", "tle", NULL};
     pl_csv b, s;
-    int rc = read_table(r->dir, "bifurcation.csv", 0, &b, need_b, err, errlen);
+    int rc = pl_read_table(r->dir, "bifurcation.csv", 0, &b, need_b, err, errlen);
     if (rc) return rc;
-    if ((rc = read_table(r->dir, "sweep.csv", 0, &s, need_s, err, errlen))) {
+    if ((rc = pl_read_table(r->dir, "sweep.csv", 0, &s, need_s, err, errlen))) {
         pl_csv_free(&b);
         return rc;
     }
@@ -800,7 +778,7 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
         return rc;
     }
     double top = have_eta ? 42.0 : 0.0;
-    pl_axes a = one_panel(f), t = a;
+    pl_axes a = pl_one_panel(f), t = a;
     a.y += top;
     a.h -= top;
     if (have_tle) {
@@ -812,8 +790,8 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     }
     (void)W;
     double vlo = INFINITY, vhi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
-    range_include(&vlo, &vhi, sv, s.nrows);
-    range_include(&xlo, &xhi, bx, b.nrows);
+    pl_range_include(&vlo, &vhi, sv, s.nrows);
+    pl_range_include(&xlo, &xhi, bx, b.nrows);
     pl_range_pad(&vlo, &vhi, 0.02);
     pl_range_pad(&xlo, &xhi, 0.05);
     a.xmin = t.xmin = vlo, a.xmax = t.xmax = vhi;
@@ -856,7 +834,7 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     }
     if (have_tle) {
         double tlo = 0.0, thi = 0.0;
-        range_include(&tlo, &thi, st, s.nrows);
+        pl_range_include(&tlo, &thi, st, s.nrows);
         pl_range_pad(&tlo, &thi, 0.08);
         t.ymin = tlo, t.ymax = thi;
         t.ylabel = "TLE (per unit τ)";
@@ -894,7 +872,7 @@ int pl_plot_spectrum(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
 {
     static const char *const need[] = {"order", "amp_x", "amp_F", NULL};
     pl_csv t;
-    int rc = read_table(r->dir, "spectrum.csv", 0, &t, need, err, errlen);
+    int rc = pl_read_table(r->dir, "spectrum.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
     double hz = 1.0;
     if (r->physical) {
@@ -911,7 +889,7 @@ int pl_plot_spectrum(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     const double *amp[2] = {pl_csv_col(&t, "amp_x"), pl_csv_col(&t, "amp_F")};
     double H = pl_fig_height(f);
     pl_axes a[2];
-    a[0] = one_panel(f);
+    a[0] = pl_one_panel(f);
     double total = H - 46.0 - 52.0 - 14.0;
     a[0].h = 0.5 * total;
     a[1] = a[0];
@@ -964,7 +942,7 @@ static int plot_revolution(pl_fig *f, const sd_plot_request *r, const pl_units *
 {
     static const char *const need[] = {"part", "s", "k_faulty_N_per_um", "k_healthy_N_per_um", NULL};
     pl_csv t;
-    int rc = read_table(r->dir, "revolution.csv", 0, &t, need, err, errlen);
+    int rc = pl_read_table(r->dir, "revolution.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
     int N = u->revolution_cycles;
     double kmean = u->revolution_k_mean, eps = u->contact_ratio;
@@ -984,15 +962,15 @@ static int plot_revolution(pl_fig *f, const sd_plot_request *r, const pl_units *
     const double *s = ts, *kf = tf, *kh = th, *sz = ts + n, *kfz = tf + n, *khz = th + n;
     double H = pl_fig_height(f), total = H - 46.0 - 52.0 - 76.0;
     pl_axes a[2];
-    a[0] = one_panel(f);
+    a[0] = pl_one_panel(f);
     a[0].h = 0.5 * total;
     a[1] = a[0];
     a[1].y = a[0].y + a[0].h + 76.0;
     a[0].xmin = 0.0, a[0].xmax = N;
     a[1].xmin = -1.0, a[1].xmax = 3.0;
     double lo = INFINITY, hi = -INFINITY;
-    range_include(&lo, &hi, kf, n);
-    range_include(&lo, &hi, kh, n);
+    pl_range_include(&lo, &hi, kf, n);
+    pl_range_include(&lo, &hi, kh, n);
     pl_range_pad(&lo, &hi, 0.08);
     a[0].ymin = a[1].ymin = lo;
     a[0].ymax = a[1].ymax = hi;
@@ -1026,8 +1004,8 @@ int pl_read_mesh_cycle(const char *dir, pl_csv *t, char *err, size_t errlen)
 {
     static const char *const need[] = {"s", "k_N_per_um", "k_loaded_N_per_um", "share1_loaded", "share2_loaded",
                                        "L1_drive", "L2_drive", "L1_back", "L2_back", "h_drive", "h_back", NULL};
-    if (!file_exists(dir, "stiffness.csv")) return missing_pair_file(dir, "stiffness.csv", err, errlen);
-    return read_table(dir, "stiffness.csv", 0, t, need, err, errlen);
+    if (!pl_file_exists(dir, "stiffness.csv")) return missing_pair_file(dir, "stiffness.csv", err, errlen);
+    return pl_read_table(dir, "stiffness.csv", 0, t, need, err, errlen);
 }
 
 int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
@@ -1050,7 +1028,7 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
     double H = pl_fig_height(f), eps = u.contact_ratio;
     double total = H - 46.0 - 52.0 - 2 * 14.0;
     pl_axes a[3];
-    a[0] = one_panel(f);
+    a[0] = pl_one_panel(f);
     a[0].h = 0.4 * total;
     a[1] = a[0];
     a[1].y = a[0].y + a[0].h + 14.0;
@@ -1069,8 +1047,8 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
     if (a[0].ymin > 0.0 && a[0].ymin < 0.25 * a[0].ymax) a[0].ymin = 0.0;
     a[1].ymin = 0.0, a[1].ymax = 1.1;
     double hlo = INFINITY, hhi = -INFINITY;
-    range_include(&hlo, &hhi, hd, N);
-    range_include(&hlo, &hhi, hk, N);
+    pl_range_include(&hlo, &hhi, hd, N);
+    pl_range_include(&hlo, &hhi, hk, N);
     pl_range_pad(&hlo, &hhi, 0.12);
     a[2].ymin = hlo, a[2].ymax = hhi;
     char title[160];

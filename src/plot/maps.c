@@ -594,9 +594,7 @@ int pl_plot_loadsharing(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     static const char *const cols[4] = {"L1_drive", "L2_drive", "L1_back", "L2_back"};
     double *L[4];
     for (int k = 0; k < 4; ++k) {
-        L[k] = NULL;
-        for (size_t j = 0; j < t.ncols; ++j)
-            if (!strcmp(t.names[j], cols[k])) L[k] = t.cols[j];
+        L[k] = pl_csv_col_rw(&t, cols[k]);
         for (size_t i = 0; i < t.nrows; ++i)
             if (!isfinite(L[k][i])) L[k][i] = 0.0;
     }

@@ -147,10 +147,13 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
 void pl_csv_free(pl_csv *t);
 /* Column by name, NULL if absent. */
 const double *pl_csv_col(const pl_csv *t, const char *name);
+double *pl_csv_col_rw(pl_csv *t, const char *name);
 /* Multiplies the named column by k (no-op if absent): a unit change. */
 void pl_csv_scale(pl_csv *t, const char *name, double k);
 /* Code of label in the named column; -1 if the label never occurs. */
 int pl_csv_code(const pl_csv *t, const char *name, const char *label);
+/* The label of code in the named column; "" if there is none. */
+const char *pl_csv_label(const pl_csv *t, const char *name, double code);
 
 /* "DIR/NAME" in buf. */
 const char *pl_path(char *buf, size_t n, const char *dir, const char *name);

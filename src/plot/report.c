@@ -8,8 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <dirent.h>
-#include <sys/stat.h>
 
 #include "spurdyn/output.h"
 #include "spurdyn/plot.h"
@@ -56,20 +54,6 @@ void pl_html(FILE *f, const char *s)
         default: fputc(*s, f); break;
         }
     }
-}
-
-static const char *join(char *buf, size_t n, const char *dir, const char *name)
-{
-    size_t l = strlen(dir);
-    snprintf(buf, n, "%s%s%s", dir, l && dir[l - 1] == '/' ? "" : "/", name);
-    return buf;
-}
-
-static int exists(const char *dir, const char *name)
-{
-    char p[8400];
-    struct stat st;
-    return stat(join(p, sizeof p, dir, name), &st) == 0 && S_ISREG(st.st_mode);
 }
 
 /* The whole file at path in a malloc'd buffer, NUL-terminated (len: its size
@@ -260,7 +244,7 @@ static void simulate_tables(FILE *f, const jflat *j)
 static int simulate_report_tables(FILE *f, const char *dir, char *err, size_t errlen)
 {
     char p[4096];
-    char *text = pl_slurp(join(p, sizeof p, dir, "summary.json"), NULL);
+    char *text = pl_slurp(pl_path(p, sizeof p, dir, "summary.json"), NULL);
     const char *q = text ? jskip(text) : NULL;
     if (!q || *q != '{') {
         snprintf(err, errlen, "%s: not a JSON object", p);
@@ -291,24 +275,11 @@ static void cell_num(FILE *f, double v)
 /* "up, impact on" of row i of a sweep.csv or response.csv. */
 static void segment_label(const pl_csv *t, size_t i, char *buf, size_t n)
 {
-    const double *dir = pl_csv_col(t, "direction"), *imp = pl_csv_col(t, "impact");
-    size_t jd = 0, ji = 0;
-    for (size_t j = 0; j < t->ncols; ++j) {
-        if (!strcmp(t->names[j], "direction")) jd = j;
-        if (!strcmp(t->names[j], "impact")) ji = j;
-    }
-    const char *d = isfinite(dir[i]) && (size_t)dir[i] < t->nlabels[jd] ? t->labels[jd][(size_t)dir[i]] : "?";
-    const char *m = isfinite(imp[i]) && (size_t)imp[i] < t->nlabels[ji] ? t->labels[ji][(size_t)imp[i]] : "?";
+    const char *d = pl_csv_label(t, "direction", pl_csv_col(t, "direction")[i]);
+    const char *m = pl_csv_label(t, "impact", pl_csv_col(t, "impact")[i]);
+    if (!*d) d = "?";
+    if (!*m) m = "?";
     snprintf(buf, n, "%.8s, impact %.4s", d, m);
-}
-
-/* The text label of a coded cell (the motion column), "" if none. */
-static const char *label_of(const pl_csv *t, const char *name, double code)
-{
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], name))
-            return isfinite(code) && (size_t)code < t->nlabels[j] ? t->labels[j][(size_t)code] : "";
-    return "";
 }
 
 /* The swept key from the provenance line ("--param KEY"), "value" if absent. */
@@ -323,7 +294,7 @@ static void period_unit(const char *dir, const char *file, char *unit, size_t n)
 {
     char p[4200], line[512];
     snprintf(unit, n, "mesh periods");
-    FILE *f = fopen(join(p, sizeof p, dir, file), "r");
+    FILE *f = fopen(pl_path(p, sizeof p, dir, file), "r");
     while (f && fgets(line, sizeof line, f) && line[0] == '#')
         if (!strncmp(line, "# period: ", 10)) {
             line[strcspn(line, "\r\n")] = '\0';
@@ -378,7 +349,7 @@ static int sweep_tables(FILE *f, const char *dir, char *err, size_t errlen)
         cell_num(f, val[i]);
         cell_num(f, val[e]);
         fprintf(f, "<td>%zu</td><td>%d</td><td>", e - i + 1, (int)per[i]);
-        pl_html(f, label_of(&t, "motion", mot[i]));
+        pl_html(f, pl_csv_label(&t, "motion", mot[i]));
         fputs("</td><td>", f);
         if (isfinite(tmin)) fprintf(f, "%.3g … %.3g", tmin, tmax);
         fputs("</td></tr>\n", f);
@@ -728,7 +699,7 @@ int pl_report_changed_keys(FILE *f, const char *path, char *err, size_t errlen)
 static int parameter_table(FILE *f, const char *dir, char *err, size_t errlen)
 {
     char p[4096], *tc, *td;
-    int rc = config_texts(join(p, sizeof p, dir, "config.ini"), &tc, &td, err, errlen);
+    int rc = config_texts(pl_path(p, sizeof p, dir, "config.ini"), &tc, &td, err, errlen);
     if (rc) return rc;
     size_t ns;
     const sd_config_key *schema = sd_schema(&ns);
@@ -860,9 +831,9 @@ int sd_report_write_with(const char *dir, const sd_report_kind *extra, size_t ne
     report_kind app = {NULL, NULL, NULL, {-1}, NULL};
     const report_kind *k = NULL;
     for (size_t i = 0; i < NKINDS && !k; ++i)
-        if (exists(dir, kinds[i].marker)) k = &kinds[i];
+        if (pl_file_exists(dir, kinds[i].marker)) k = &kinds[i];
     for (size_t i = 0; i < nextra && !k; ++i)
-        if (exists(dir, extra[i].marker)) {
+        if (pl_file_exists(dir, extra[i].marker)) {
             app = (report_kind){extra[i].name, extra[i].marker, extra[i].tables, {-1}, &extra[i]};
             k = &app;
         }
@@ -879,8 +850,8 @@ int sd_report_write_with(const char *dir, const sd_report_kind *extra, size_t ne
         if (at >= 0 && (size_t)at < errlen) snprintf(err + at, errlen - (size_t)at, ")");
         return SD_PLOT_ERR_INPUT;
     }
-    if (!k->app && !exists(dir, "config.ini")) {
-        snprintf(err, errlen, "%s: cannot read", join(p, sizeof p, dir, "config.ini"));
+    if (!k->app && !pl_file_exists(dir, "config.ini")) {
+        snprintf(err, errlen, "%s: cannot read", pl_path(p, sizeof p, dir, "config.ini"));
         return SD_PLOT_ERR_INPUT;
     }
     sd_outfile *out = sd_outfile_open(dir, "report.html", err, errlen);
