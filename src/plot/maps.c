@@ -129,9 +129,14 @@ static pl_rgb tle_colour(double v, double lo, double hi)
     return (pl_rgb){.r = w.r + t * (e.r - w.r), .g = w.g + t * (e.g - w.g), .b = w.b + t * (e.b - w.b)};
 }
 
-int pl_plot_map(pl_fig *f, const sd_plot_request *r, int tle, char *err, size_t errlen)
+int pl_plot_map(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 {
-    return pl_plot_map_axes(f, r, tle, NULL, err, errlen);
+    return pl_plot_map_axes(f, r, 0, NULL, err, errlen);
+}
+
+int pl_plot_map_tle(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
+{
+    return pl_plot_map_axes(f, r, 1, NULL, err, errlen);
 }
 
 int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out, char *err, size_t errlen)

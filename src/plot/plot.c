@@ -8,18 +8,38 @@
 
 #include "plot_internal.h"
 
-static const char *const kind_names[SD_PLOT_KIND_COUNT] = {"phase",    "poincare", "force",  "bifurcation",
-                                                           "spectrum", "stiffness", "map",   "map_tle",
-                                                           "basins",   "response",  "loadsharing", "continuation",
-                                                           "continuation2"};
+/* One figure kind: its name, the files a result directory needs for it,
+ * its default size in points and its drawing. */
+typedef struct {
+    const char *name;
+    const char *files[2]; /* both needed (NULL: none) */
+    double w, h;
+    int (*draw)(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
+} kind_info;
+
+static const kind_info kinds[SD_PLOT_KIND_COUNT] = {
+    [SD_PLOT_PHASE] = {"phase", {"timeseries.csv", NULL}, 640, 440, pl_plot_phase},
+    [SD_PLOT_POINCARE] = {"poincare", {"poincare.csv", NULL}, 640, 440, pl_plot_poincare},
+    [SD_PLOT_FORCE] = {"force", {"timeseries.csv", NULL}, 640, 440, pl_plot_force},
+    [SD_PLOT_BIFURCATION] = {"bifurcation", {"bifurcation.csv", "sweep.csv"}, 640, 520, pl_plot_bifurcation},
+    [SD_PLOT_SPECTRUM] = {"spectrum", {"spectrum.csv", NULL}, 640, 560, pl_plot_spectrum},
+    [SD_PLOT_STIFFNESS] = {"stiffness", {NULL, NULL}, 640, 560, pl_plot_stiffness},
+    [SD_PLOT_MAP] = {"map", {"map.csv", NULL}, 760, 500, pl_plot_map},
+    [SD_PLOT_MAP_TLE] = {"map_tle", {"map.csv", NULL}, 760, 500, pl_plot_map_tle},
+    [SD_PLOT_BASINS] = {"basins", {"basins.csv", "attractors.csv"}, 760, 500, pl_plot_basins},
+    [SD_PLOT_RESPONSE] = {"response", {"response.csv", NULL}, 640, 840, pl_plot_response},
+    [SD_PLOT_LOADSHARING] = {"loadsharing", {NULL, NULL}, 640, 440, pl_plot_loadsharing},
+    [SD_PLOT_CONTINUATION] = {"continuation", {"branch.csv", NULL}, 640, 440, pl_plot_continuation},
+    [SD_PLOT_CONTINUATION2] = {"continuation2", {"curves.csv", NULL}, 640, 440, pl_plot_continuation2},
+};
 static const char *const format_names[3] = {"png", "svg", "pdf"};
 
-const char *sd_plot_kind_name(int kind) { return kind >= 0 && kind < SD_PLOT_KIND_COUNT ? kind_names[kind] : NULL; }
+const char *sd_plot_kind_name(int kind) { return kind >= 0 && kind < SD_PLOT_KIND_COUNT ? kinds[kind].name : NULL; }
 
 int sd_plot_kind_parse(const char *name)
 {
     for (int k = 0; k < SD_PLOT_KIND_COUNT; ++k)
-        if (name && !strcmp(name, kind_names[k])) return k;
+        if (name && !strcmp(name, kinds[k].name)) return k;
     return -1;
 }
 
@@ -41,46 +61,22 @@ sd_plot_request sd_plot_request_default(void)
 
 int sd_plot_available(const char *dir, int kind)
 {
-    switch (kind) {
-    case SD_PLOT_PHASE:
-    case SD_PLOT_FORCE: return pl_file_exists(dir, "timeseries.csv");
-    case SD_PLOT_POINCARE: return pl_file_exists(dir, "poincare.csv");
-    case SD_PLOT_BIFURCATION: return pl_file_exists(dir, "bifurcation.csv") && pl_file_exists(dir, "sweep.csv");
-    case SD_PLOT_SPECTRUM: return pl_file_exists(dir, "spectrum.csv");
-    case SD_PLOT_STIFFNESS:
-    case SD_PLOT_LOADSHARING: /* a gear directory without it gets the error naming what to re-run */
+    if (kind < 0 || kind >= SD_PLOT_KIND_COUNT) return 0;
+    /* a gear directory without stiffness.csv gets the error naming what to re-run */
+    if (kind == SD_PLOT_STIFFNESS || kind == SD_PLOT_LOADSHARING)
         return pl_file_exists(dir, "stiffness.csv") || pl_file_exists(dir, "config.ini");
-    case SD_PLOT_MAP: return pl_file_exists(dir, "map.csv");
-    case SD_PLOT_MAP_TLE: return pl_file_exists(dir, "map.csv") && pl_map_has_tle(dir);
-    case SD_PLOT_BASINS: return pl_file_exists(dir, "basins.csv") && pl_file_exists(dir, "attractors.csv");
-    case SD_PLOT_RESPONSE: return pl_file_exists(dir, "response.csv");
-    case SD_PLOT_CONTINUATION: return pl_file_exists(dir, "branch.csv");
-    case SD_PLOT_CONTINUATION2: return pl_file_exists(dir, "curves.csv");
-    default: return 0;
-    }
+    const char *const *need = kinds[kind].files;
+    return pl_file_exists(dir, need[0]) && (!need[1] || pl_file_exists(dir, need[1]))
+           && (kind != SD_PLOT_MAP_TLE || pl_map_has_tle(dir));
 }
-
-
-/* ----- entry points ------------------------------------------------------------------------ */
 
 int pl_draw_kind(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 {
-    switch (r->kind) {
-    case SD_PLOT_PHASE: return pl_plot_phase(f, r, err, errlen);
-    case SD_PLOT_POINCARE: return pl_plot_poincare(f, r, err, errlen);
-    case SD_PLOT_FORCE: return pl_plot_force(f, r, err, errlen);
-    case SD_PLOT_BIFURCATION: return pl_plot_bifurcation(f, r, err, errlen);
-    case SD_PLOT_SPECTRUM: return pl_plot_spectrum(f, r, err, errlen);
-    case SD_PLOT_STIFFNESS: return pl_plot_stiffness(f, r, err, errlen);
-    case SD_PLOT_MAP: return pl_plot_map(f, r, 0, err, errlen);
-    case SD_PLOT_MAP_TLE: return pl_plot_map(f, r, 1, err, errlen);
-    case SD_PLOT_BASINS: return pl_plot_basins(f, r, err, errlen);
-    case SD_PLOT_RESPONSE: return pl_plot_response(f, r, err, errlen);
-    case SD_PLOT_LOADSHARING: return pl_plot_loadsharing(f, r, err, errlen);
-    case SD_PLOT_CONTINUATION: return pl_plot_continuation(f, r, err, errlen);
-    case SD_PLOT_CONTINUATION2: return pl_plot_continuation2(f, r, err, errlen);
-    default: snprintf(err, errlen, "unknown plot kind %d", r->kind); return SD_PLOT_ERR_INPUT;
+    if (r->kind < 0 || r->kind >= SD_PLOT_KIND_COUNT) {
+        snprintf(err, errlen, "unknown plot kind %d", r->kind);
+        return SD_PLOT_ERR_INPUT;
     }
+    return kinds[r->kind].draw(f, r, err, errlen);
 }
 
 static int draw(const sd_plot_request *r, const char *path, unsigned char **png, size_t *len, char *err,
@@ -94,19 +90,13 @@ static int draw(const sd_plot_request *r, const char *path, unsigned char **png,
         return SD_PLOT_ERR_INPUT;
     }
     if (!r->dir) {
-        snprintf(err, errlen, "%s: no result directory", kind_names[r->kind]);
+        snprintf(err, errlen, "%s: no result directory", kinds[r->kind].name);
         return SD_PLOT_ERR_INPUT;
     }
-    double w = r->width > 0.0 ? r->width : 640.0, h = r->height > 0.0 ? r->height : 440.0;
-    if ((r->kind == SD_PLOT_STIFFNESS || r->kind == SD_PLOT_SPECTRUM) && r->height <= 0.0) h = 560.0;
-    if (r->kind == SD_PLOT_BIFURCATION && r->height <= 0.0) h = 520.0;
-    if (r->kind == SD_PLOT_RESPONSE && r->height <= 0.0) h = 840.0;
-    if ((r->kind == SD_PLOT_MAP || r->kind == SD_PLOT_MAP_TLE || r->kind == SD_PLOT_BASINS) && r->width <= 0.0)
-        w = 760.0;
-    if ((r->kind == SD_PLOT_MAP || r->kind == SD_PLOT_MAP_TLE || r->kind == SD_PLOT_BASINS) && r->height <= 0.0)
-        h = 500.0;
-    if (r->kind == SD_PLOT_CONTINUATION2 && r->dir2 && r->width <= 0.0) w = 1400.0;
-    if (r->kind == SD_PLOT_CONTINUATION2 && r->dir2 && r->height <= 0.0) h = 540.0;
+    /* continuation2 over a map: two panels side by side */
+    int wide = r->kind == SD_PLOT_CONTINUATION2 && r->dir2;
+    double w = r->width > 0.0 ? r->width : wide ? 1400.0 : kinds[r->kind].w;
+    double h = r->height > 0.0 ? r->height : wide ? 540.0 : kinds[r->kind].h;
     /* PNG is drawn in memory and written at the end; SVG and PDF surfaces
      * write their file as they go, which is removed again if an input
      * turns out to be missing or malformed. */
@@ -164,7 +154,7 @@ int sd_plot_all(const char *dir, sd_plot_format fmt, char *names, size_t namelen
         r.dir = dir;
         r.format = fmt;
         char file[64], path[4096], e[1024];
-        snprintf(file, sizeof file, "%s.%s", kind_names[k], sd_plot_format_name(fmt));
+        snprintf(file, sizeof file, "%s.%s", kinds[k].name, sd_plot_format_name(fmt));
         int rc = sd_plot_file(&r, pl_path(path, sizeof path, dir, file), e, sizeof e);
         if (rc) {
             if (!first_rc) {

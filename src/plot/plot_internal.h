@@ -218,8 +218,9 @@ int pl_read_mesh_cycle(const char *dir, pl_csv *t, char *err, size_t errlen);
 int pl_draw_kind(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
 
 /* maps.c */
-int pl_plot_map(pl_fig *f, const sd_plot_request *r, int tle, char *err, size_t errlen);
-/* The same, with the axes it drew into *out (labels NULL), for overlays. */
+int pl_plot_map(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
+int pl_plot_map_tle(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
+/* Either (tle), with the axes it drew into *out (labels NULL), for overlays. */
 int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out, char *err, size_t errlen);
 int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
 int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
