@@ -381,6 +381,13 @@ void pl_unclip(pl_fig *f) { cairo_restore(f->cr); }
 
 /* ----- marks -------------------------------------------------------------------- */
 
+/* alpha 0: opaque (the styles' default). */
+static void set_colour(cairo_t *cr, pl_rgb c, double alpha)
+{
+    if (alpha > 0.0) cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+    else cairo_set_source_rgb(cr, c.r, c.g, c.b);
+}
+
 static void apply_line(cairo_t *cr, const pl_line_style *s)
 {
     double w = s->width > 0.0 ? s->width : 1.2;
@@ -396,8 +403,7 @@ static void apply_line(cairo_t *cr, const pl_line_style *s)
     } else {
         cairo_set_dash(cr, NULL, 0, 0.0);
     }
-    if (s->alpha > 0.0) cairo_set_source_rgba(cr, s->color.r, s->color.g, s->color.b, s->alpha);
-    else cairo_set_source_rgb(cr, s->color.r, s->color.g, s->color.b);
+    set_colour(cr, s->color, s->alpha);
 }
 
 void pl_line_begin(pl_fig *f, const pl_line_style *s)
@@ -445,8 +451,7 @@ void pl_marker_at(pl_fig *f, double px, double py, const pl_marker_style *m)
     double r = (m->size > 0.0 ? m->size : 4.0) * 0.5;
     cairo_save(cr);
     cairo_set_dash(cr, NULL, 0, 0.0);
-    if (m->alpha > 0.0) cairo_set_source_rgba(cr, m->color.r, m->color.g, m->color.b, m->alpha);
-    else cairo_set_source_rgb(cr, m->color.r, m->color.g, m->color.b);
+    set_colour(cr, m->color, m->alpha);
     cairo_set_line_width(cr, fmax(0.7, 0.3 * r));
     cairo_new_path(cr);
     int fill = !m->open;
@@ -545,10 +550,9 @@ int pl_legend_best_corner(pl_fig *f, const pl_axes *a, const pl_legend_entry *e,
 {
     int best = 0;
     size_t best_count = (size_t)-1;
-    static const int order[4] = {0, 1, 2, 3};
     for (int k = 0; k < 4; ++k) {
         double x0, y0, bw, bh;
-        pl_legend_box(f, a, e, n, order[k], &x0, &y0, &bw, &bh);
+        pl_legend_box(f, a, e, n, k, &x0, &y0, &bw, &bh);
         size_t count = 0;
         for (size_t j = 0; j < nseries; ++j) {
             /* every sample of a long series is not needed for a count */
@@ -560,18 +564,43 @@ int pl_legend_best_corner(pl_fig *f, const pl_axes *a, const pl_legend_entry *e,
         }
         if (count < best_count) {
             best_count = count;
-            best = order[k];
+            best = k;
         }
     }
     return best;
+}
+
+void pl_legend_auto(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, const double *x,
+                    const double *y, size_t len)
+{
+    pl_legend(f, a, e, n, pl_legend_best_corner(f, a, e, n, &x, &y, &len, 1));
+}
+
+/* An entry's sample (patch, line, marker) sw wide from x, centred on cy. */
+static void legend_sample(pl_fig *f, const pl_legend_entry *e, double x, double cy, double sw)
+{
+    cairo_t *cr = f->cr;
+    if (e->has_patch) {
+        cairo_set_source_rgba(cr, e->patch.r, e->patch.g, e->patch.b, e->patch_alpha > 0 ? e->patch_alpha : 1.0);
+        cairo_rectangle(cr, x, cy - 5.0, sw, 10.0);
+        cairo_fill(cr);
+    }
+    if (e->has_line) {
+        cairo_save(cr);
+        apply_line(cr, &e->line);
+        cairo_move_to(cr, x, cy);
+        cairo_line_to(cr, x + sw, cy);
+        cairo_stroke(cr);
+        cairo_restore(cr);
+    }
+    if (e->has_marker) pl_marker_at(f, x + 0.5 * sw, cy, &e->marker);
 }
 
 void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner)
 {
     if (!n) return;
     cairo_t *cr = f->cr;
-    double row = 15.0, sw = 24.0, pad = 6.0, tw = 0.0;
-    for (size_t i = 0; i < n; ++i) tw = fmax(tw, pl_text_width(f, e[i].label, FS_LEGEND, 0));
+    double row = 15.0, sw = 24.0, pad = 6.0;
     double bw, bh, x0, y0;
     if (corner == 4) {
         /* one row above the axes, entries side by side */
@@ -580,24 +609,9 @@ void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, 
         x0 = a->x + a->w - total;
         if (x0 < a->x) x0 = a->x;
         y0 = a->y - row - 2.0;
-        double x = x0;
+        double x = x0, cy = y0 + 0.5 * row;
         for (size_t i = 0; i < n; ++i) {
-            double cy = y0 + 0.5 * row;
-            if (e[i].has_patch) {
-                cairo_set_source_rgba(cr, e[i].patch.r, e[i].patch.g, e[i].patch.b,
-                                      e[i].patch_alpha > 0 ? e[i].patch_alpha : 1.0);
-                cairo_rectangle(cr, x, cy - 5.0, sw, 10.0);
-                cairo_fill(cr);
-            }
-            if (e[i].has_line) {
-                cairo_save(cr);
-                apply_line(cr, &e[i].line);
-                cairo_move_to(cr, x, cy);
-                cairo_line_to(cr, x + sw, cy);
-                cairo_stroke(cr);
-                cairo_restore(cr);
-            }
-            if (e[i].has_marker) pl_marker_at(f, x + 0.5 * sw, cy, &e[i].marker);
+            legend_sample(f, &e[i], x, cy, sw);
             pl_text(f, x + sw + 4.0, cy, e[i].label, FS_LEGEND, 0, 0.0, 0.5, 0.0);
             x += sw + 4.0 + pl_text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
         }
@@ -611,22 +625,8 @@ void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, 
     cairo_set_line_width(cr, 0.6);
     cairo_stroke(cr);
     for (size_t i = 0; i < n; ++i) {
-        double cy = y0 + pad + row * ((double)i + 0.5) - 1.5, x = x0 + pad;
-        if (e[i].has_patch) {
-            cairo_set_source_rgba(cr, e[i].patch.r, e[i].patch.g, e[i].patch.b,
-                                  e[i].patch_alpha > 0 ? e[i].patch_alpha : 1.0);
-            cairo_rectangle(cr, x, cy - 5.0, sw, 10.0);
-            cairo_fill(cr);
-        }
-        if (e[i].has_line) {
-            cairo_save(cr);
-            apply_line(cr, &e[i].line);
-            cairo_move_to(cr, x, cy);
-            cairo_line_to(cr, x + sw, cy);
-            cairo_stroke(cr);
-            cairo_restore(cr);
-        }
-        if (e[i].has_marker) pl_marker_at(f, x + 0.5 * sw, cy, &e[i].marker);
-        pl_text(f, x + sw + 5.0, cy, e[i].label, FS_LEGEND, 0, 0.0, 0.5, 0.0);
+        double cy = y0 + pad + row * ((double)i + 0.5) - 1.5;
+        legend_sample(f, &e[i], x0 + pad, cy, sw);
+        pl_text(f, x0 + pad + sw + 5.0, cy, e[i].label, FS_LEGEND, 0, 0.0, 0.5, 0.0);
     }
 }

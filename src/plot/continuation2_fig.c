@@ -62,7 +62,7 @@ static void draw_curves(pl_fig *f, const pl_axes *a, const curves *c)
     }
 }
 
-static void legend(pl_fig *f, const pl_axes *a, const curves *c, int corner)
+static void legend(pl_fig *f, const pl_axes *a, const curves *c)
 {
     pl_legend_entry e[4];
     size_t n = 0;
@@ -104,12 +104,7 @@ static void legend(pl_fig *f, const pl_axes *a, const curves *c, int corner)
         e[n++] = (pl_legend_entry){.label = lab, .has_marker = 1,
                                    .marker = {.shape = PL_MK_SQUARE, .size = 6, .color = PL_RGB8(255, 160, 40)}};
     }
-    if (corner < 0) {
-        const double *lx[1] = {c->x}, *ly[1] = {c->y};
-        size_t ln[1] = {c->cv.nrows};
-        corner = pl_legend_best_corner(f, a, e, n, lx, ly, ln, 1);
-    }
-    pl_legend(f, a, e, n, corner);
+    pl_legend_auto(f, a, e, n, c->x, c->y, c->cv.nrows);
 }
 
 static void curves_free(curves *c)
@@ -191,7 +186,7 @@ int pl_plot_continuation2(pl_fig *f, const sd_plot_request *r, char *err, size_t
         a.title = title;
         pl_axes_draw(f, &a);
         draw_curves(f, &a, &c);
-        legend(f, &a, &c, -1);
+        legend(f, &a, &c);
         return curves_free(&c), 0;
     }
     /* Over the map: the period panel, and the TLE panel beside it when the
@@ -208,7 +203,7 @@ int pl_plot_continuation2(pl_fig *f, const sd_plot_request *r, char *err, size_t
         rc = pl_plot_map_axes(f, &m, k, &a, err, errlen);
         if (!rc) {
             draw_curves(f, &a, &c);
-            legend(f, &a, &c, -1);
+            legend(f, &a, &c);
         }
         pl_fig_region_end(f);
     }

@@ -160,11 +160,7 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     if (have_sweep)
         e[ne++] = (pl_legend_entry){.label = sweep_both ? "brute-force sweep (impact on)" : "brute-force sweep", .has_marker = 1,
                                     .marker = {.shape = PL_MK_CIRCLE, .size = 4, .color = PL_RGB8(170, 170, 170)}};
-    {
-        const double *lx[1] = {bv}, *ly[1] = {bx};
-        size_t ln[1] = {br.nrows};
-        pl_legend(f, &a, e, ne, pl_legend_best_corner(f, &a, e, ne, lx, ly, ln, 1));
-    }
+    pl_legend_auto(f, &a, e, ne, bv, bx, br.nrows);
     pl_csv_free(&br);
     pl_csv_free(&bi);
     pl_csv_free(&sw);

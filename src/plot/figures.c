@@ -565,11 +565,7 @@ int pl_plot_force(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     pl_unclip(f);
     pl_legend_entry e[2] = {{.label = "F(x, τ)", .has_line = 1, .line = ls},
                             {.label = "switching-impact interval", .has_patch = 1, .patch = C_ORANGE, .patch_alpha = 0.35}};
-    {
-        const double *lx[1] = {s.tau + s.first}, *ly[1] = {s.F + s.first};
-        size_t ln[1] = {n};
-        pl_legend(f, &a, e, nimp ? 2 : 1, pl_legend_best_corner(f, &a, e, nimp ? 2 : 1, lx, ly, ln, 1));
-    }
+    pl_legend_auto(f, &a, e, nimp ? 2 : 1, s.tau + s.first, s.F + s.first, n);
     series_free(&s);
     return 0;
 }
@@ -827,11 +823,7 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     if (has_off && has_up) e[ne++] = (pl_legend_entry){.label = "no impact, up", .has_marker = 1, .marker = mup_off};
     if (has_off && has_down) e[ne++] = (pl_legend_entry){.label = "no impact, down", .has_marker = 1, .marker = mdn_off};
     for (size_t k = 0; k < ne; ++k) e[k].marker.size *= 1.8;
-    {
-        const double *lx[1] = {bv}, *ly[1] = {bx};
-        size_t ln[1] = {b.nrows};
-        pl_legend(f, &a, e, ne, pl_legend_best_corner(f, &a, e, ne, lx, ly, ln, 1));
-    }
+    pl_legend_auto(f, &a, e, ne, bv, bx, b.nrows);
     if (have_tle) {
         double tlo = 0.0, thi = 0.0;
         pl_range_include(&tlo, &thi, st, s.nrows);

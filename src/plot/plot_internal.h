@@ -126,6 +126,9 @@ void pl_legend_box(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t
  * (x[j][0 .. len[j]), y[j]...); ties go to the earlier of 0, 1, 2, 3. */
 int pl_legend_best_corner(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, const double *const *x,
                           const double *const *y, const size_t *len, size_t nseries);
+/* The legend in the best corner for one series x[0 .. len), y[...]. */
+void pl_legend_auto(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, const double *x,
+                    const double *y, size_t len);
 
 /* ----- CSV tables --------------------------------------------------------------- */
 
