@@ -72,6 +72,30 @@ static size_t grid_index(const double *u, size_t n, double x)
     return lo;
 }
 
+/* The cells of a grid of points (x, y): each axis's distinct values and cell edges. */
+typedef struct {
+    double *ux, *ex, *uy, *ey;
+    size_t nx, ny;
+} grid;
+
+static void grid_free(grid *g)
+{
+    free(g->ux);
+    free(g->ex);
+    free(g->uy);
+    free(g->ey);
+}
+
+/* 0, or 1 (nothing to free) when an axis has no finite value. */
+static int grid_make(grid *g, const double *x, const double *y, size_t n)
+{
+    memset(g, 0, sizeof *g);
+    if (!grid_axis(x, n, &g->ux, &g->ex, &g->nx) && !grid_axis(y, n, &g->uy, &g->ey, &g->ny)) return 0;
+    grid_free(g);
+    memset(g, 0, sizeof *g);
+    return 1;
+}
+
 static void fill_rect(pl_fig *f, double x0, double y0, double x1, double y1, pl_rgb c)
 {
     cairo_t *cr = pl_fig_cairo(f);
@@ -80,6 +104,24 @@ static void fill_rect(pl_fig *f, double x0, double y0, double x1, double y1, pl_
     /* a hair larger, so neighbouring cells leave no seams */
     cairo_rectangle(cr, xa - 0.3, ya - 0.3, fabs(x1 - x0) + 0.6, fabs(y1 - y0) + 0.6);
     cairo_fill(cr);
+}
+
+/* Axes a over the grid's cells, painted the grey of a cell not computed. */
+static void grid_axes(pl_fig *f, pl_axes *a, const grid *g)
+{
+    a->xmin = g->ex[0], a->xmax = g->ex[g->nx];
+    a->ymin = g->ey[0], a->ymax = g->ey[g->ny];
+    pl_axes_draw(f, a);
+    pl_clip(f, a);
+    fill_rect(f, a->x, a->y, a->x + a->w, a->y + a->h, PL_RGB8(225, 225, 225));
+}
+
+/* The cell of the grid point (x, y) in colour c; none for a non-finite point. */
+static void grid_cell(pl_fig *f, const pl_axes *a, const grid *g, double x, double y, pl_rgb c)
+{
+    if (!isfinite(x) || !isfinite(y)) return;
+    size_t ix = grid_index(g->ux, g->nx, x), iy = grid_index(g->uy, g->ny, y);
+    fill_rect(f, pl_X(a, g->ex[ix]), pl_Y(a, g->ey[iy]), pl_X(a, g->ex[ix + 1]), pl_Y(a, g->ey[iy + 1]), c);
 }
 
 static void frame_rect(pl_fig *f, double x, double y, double w, double h)
@@ -172,39 +214,26 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
         return SD_PLOT_ERR_INPUT;
     }
     pl_range_include(&tlo, &thi, tv, t.nrows);
-    double *ux = NULL, *ex = NULL, *uy = NULL, *ey = NULL;
-    size_t nx = 0, ny = 0;
-    if (grid_axis(xv, t.nrows, &ux, &ex, &nx) || grid_axis(yv, t.nrows, &uy, &ey, &ny)) {
-        free(ux);
-        free(ex);
+    grid g;
+    if (grid_make(&g, xv, yv, t.nrows)) {
         snprintf(err, errlen, "%s/map.csv: no grid values", r->dir);
         pl_csv_free(&t);
         return SD_PLOT_ERR_INPUT;
     }
-    if (tle)
-        snprintf(title, sizeof title, "Top Lyapunov exponent over %zu x %zu points%s", nx, ny,
-                 t.incomplete ? " (incomplete)" : "");
-    else
-        snprintf(title, sizeof title, "Period of the steady state over %zu x %zu points%s", nx, ny,
-                 t.incomplete ? " (incomplete)" : "");
+    snprintf(title, sizeof title, "%s over %zu x %zu points%s",
+             tle ? "Top Lyapunov exponent" : "Period of the steady state", g.nx, g.ny,
+             t.incomplete ? " (incomplete)" : "");
     pl_axes a = pl_one_panel(f);
     a.w -= 120.0;
-    a.xmin = ex[0], a.xmax = ex[nx];
-    a.ymin = ey[0], a.ymax = ey[ny];
     a.xlabel = xlabel;
     a.ylabel = ylabel;
     a.title = r->title ? r->title : title;
-    pl_axes_draw(f, &a);
-    pl_clip(f, &a);
-    /* cells not computed (an incomplete map) stay hatched grey */
-    fill_rect(f, a.x, a.y, a.x + a.w, a.y + a.h, PL_RGB8(225, 225, 225));
-    for (size_t i = 0; i < t.nrows; ++i) {
-        if (!isfinite(xv[i]) || !isfinite(yv[i])) continue;
-        size_t ix = grid_index(ux, nx, xv[i]), iy = grid_index(uy, ny, yv[i]);
-        pl_rgb c = tle ? (isfinite(tv[i]) ? tle_colour(tv[i], tlo, thi) : PL_RGB8(225, 225, 225))
-                       : period_colours[period_class(pv[i])];
-        fill_rect(f, pl_X(&a, ex[ix]), pl_Y(&a, ey[iy]), pl_X(&a, ex[ix + 1]), pl_Y(&a, ey[iy + 1]), c);
-    }
+    /* cells not computed (an incomplete map) stay grey */
+    grid_axes(f, &a, &g);
+    for (size_t i = 0; i < t.nrows; ++i)
+        grid_cell(f, &a, &g, xv[i], yv[i],
+                  tle ? (isfinite(tv[i]) ? tle_colour(tv[i], tlo, thi) : PL_RGB8(225, 225, 225))
+                      : period_colours[period_class(pv[i])]);
     pl_unclip(f);
     frame_rect(f, a.x, a.y, a.w, a.h);
     /* colour bar */
@@ -250,10 +279,7 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
         *out = a;
         out->xlabel = out->ylabel = out->title = NULL;
     }
-    free(ux);
-    free(ex);
-    free(uy);
-    free(ey);
+    grid_free(&g);
     pl_csv_free(&t);
     return 0;
 }
@@ -267,6 +293,17 @@ static const pl_rgb basin_colours[10] = {
     {.r = 240 / 255.0, .g = 228 / 255.0, .b = 66 / 255.0},  {.r = 120 / 255.0, .g = 120 / 255.0, .b = 120 / 255.0},
     {.r = 150 / 255.0, .g = 80 / 255.0, .b = 40 / 255.0},   {.r = 110 / 255.0, .g = 60 / 255.0, .b = 170 / 255.0},
 };
+
+/* An attractor's section point: a dot of its colour, ringed white on black. */
+static void attractor_mark(pl_fig *f, double px, double py, pl_rgb c)
+{
+    pl_marker_style ring = {.shape = PL_MK_CIRCLE, .size = 11.0, .color = PL_RGB8(0, 0, 0)};
+    pl_marker_style halo = {.shape = PL_MK_CIRCLE, .size = 8.6, .color = PL_RGB8(255, 255, 255)};
+    pl_marker_style dot = {.shape = PL_MK_CIRCLE, .size = 5.6, .color = c};
+    pl_marker_at(f, px, py, &ring);
+    pl_marker_at(f, px, py, &halo);
+    pl_marker_at(f, px, py, &dot);
+}
 
 int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 {
@@ -294,11 +331,8 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
     const double *x0 = pl_csv_col(&c, "x0"), *v0 = pl_csv_col(&c, "v0"), *ca = pl_csv_col(&c, "attractor");
     const double *aa = pl_csv_col(&at, "attractor"), *ap = pl_csv_col(&at, "period"), *ax = pl_csv_col(&at, "x"),
                  *av = pl_csv_col(&at, "v");
-    double *ux = NULL, *ex = NULL, *uy = NULL, *ey = NULL;
-    size_t nx = 0, ny = 0;
-    if (grid_axis(x0, c.nrows, &ux, &ex, &nx) || grid_axis(v0, c.nrows, &uy, &ey, &ny)) {
-        free(ux);
-        free(ex);
+    grid g;
+    if (grid_make(&g, x0, v0, c.nrows)) {
         snprintf(err, errlen, "%s/basins.csv: no grid values", r->dir);
         pl_csv_free(&c);
         pl_csv_free(&at);
@@ -328,35 +362,18 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
     }
     pl_axes a = pl_one_panel(f);
     a.w -= 170.0;
-    a.xmin = ex[0], a.xmax = ex[nx];
-    a.ymin = ey[0], a.ymax = ey[ny];
     a.xlabel = r->physical ? "initial x̄0 = x0 D_c (µm)" : "initial displacement x0 (dimensionless, units of D_c)";
     a.ylabel = r->physical ? "initial velocity dx̄/dt (m/s)" : "initial velocity v0 (dimensionless)";
     char title[160];
     snprintf(title, sizeof title, "Basins of attraction: %d attractor%s over %zu x %zu initial states%s", na,
-             na == 1 ? "" : "s", nx, ny, c.incomplete ? " (incomplete)" : "");
+             na == 1 ? "" : "s", g.nx, g.ny, c.incomplete ? " (incomplete)" : "");
     a.title = r->title ? r->title : title;
-    pl_axes_draw(f, &a);
-    pl_clip(f, &a);
-    fill_rect(f, a.x, a.y, a.x + a.w, a.y + a.h, PL_RGB8(225, 225, 225));
-    for (size_t i = 0; i < c.nrows; ++i) {
-        if (!isfinite(x0[i]) || !isfinite(v0[i])) continue;
-        size_t ix = grid_index(ux, nx, x0[i]), iy = grid_index(uy, ny, v0[i]);
-        int k = (int)ca[i];
-        pl_rgb col = k >= 1 ? basin_colours[(k - 1) % 10] : PL_RGB8(255, 255, 255);
-        fill_rect(f, pl_X(&a, ex[ix]), pl_Y(&a, ey[iy]), pl_X(&a, ex[ix + 1]), pl_Y(&a, ey[iy + 1]), col);
-    }
-    /* the attractors' section points: white-ringed dots of their colour */
-    for (size_t i = 0; i < at.nrows; ++i) {
-        int k = (int)aa[i];
-        if (k < 1) continue;
-        pl_marker_style ring = {.shape = PL_MK_CIRCLE, .size = 11.0, .color = PL_RGB8(0, 0, 0)};
-        pl_marker_style halo = {.shape = PL_MK_CIRCLE, .size = 8.6, .color = PL_RGB8(255, 255, 255)};
-        pl_marker_style dot = {.shape = PL_MK_CIRCLE, .size = 5.6, .color = basin_colours[(k - 1) % 10]};
-        pl_marker(f, &a, ax[i], av[i], &ring);
-        pl_marker(f, &a, ax[i], av[i], &halo);
-        pl_marker(f, &a, ax[i], av[i], &dot);
-    }
+    grid_axes(f, &a, &g);
+    for (size_t i = 0; i < c.nrows; ++i)
+        grid_cell(f, &a, &g, x0[i], v0[i], ca[i] >= 1 ? basin_colours[((int)ca[i] - 1) % 10] : PL_RGB8(255, 255, 255));
+    for (size_t i = 0; i < at.nrows; ++i)
+        if ((int)aa[i] >= 1 && isfinite(ax[i]) && isfinite(av[i]))
+            attractor_mark(f, pl_X(&a, ax[i]), pl_Y(&a, av[i]), basin_colours[((int)aa[i] - 1) % 10]);
     pl_unclip(f);
     frame_rect(f, a.x, a.y, a.w, a.h);
     /* legend to the right */
@@ -380,19 +397,11 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
         pl_text(f, lx, ly + 6.0, lab, 10.0, 0, 0.0, 0.5, 0.0);
         ly += 18.0;
     }
-    pl_marker_style ring = {.shape = PL_MK_CIRCLE, .size = 11.0, .color = PL_RGB8(0, 0, 0)};
-    pl_marker_style halo = {.shape = PL_MK_CIRCLE, .size = 8.6, .color = PL_RGB8(255, 255, 255)};
-    pl_marker_style dot = {.shape = PL_MK_CIRCLE, .size = 5.6, .color = basin_colours[0]};
     ly += 8.0;
-    pl_marker_at(f, lx + 8.0, ly + 6.0, &ring);
-    pl_marker_at(f, lx + 8.0, ly + 6.0, &halo);
-    pl_marker_at(f, lx + 8.0, ly + 6.0, &dot);
+    attractor_mark(f, lx + 8.0, ly + 6.0, basin_colours[0]);
     pl_text(f, lx + 21.0, ly + 6.0, "section points of an", 10.0, 0, 0.0, 0.5, 0.0);
     pl_text(f, lx + 21.0, ly + 20.0, "attractor (its colour)", 10.0, 0, 0.0, 0.5, 0.0);
-    free(ux);
-    free(ex);
-    free(uy);
-    free(ey);
+    grid_free(&g);
     pl_csv_free(&c);
     pl_csv_free(&at);
     return 0;
