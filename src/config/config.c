@@ -458,38 +458,17 @@ static char *resolve_path(const char *dir, const char *p)
     if (!*p || *p == '/')
         return dup_str(p);
     char *cwd = NULL;
-    if (!*dir || *dir != '/') {
-        size_t cap = 256;
-        for (;;) {
-            char *t = realloc(cwd, cap);
-            if (!t) {
-                free(cwd);
-                return NULL;
-            }
-            cwd = t;
-            if (getcwd(cwd, cap))
-                break;
-            if (errno != ERANGE) {
-                cwd[0] = '\0'; /* no cwd: keep the path relative */
-                break;
-            }
-            cap *= 2;
-        }
+    if (*dir != '/') {
+        errno = 0;
+        cwd = getcwd(NULL, 0); /* glibc allocates it */
+        if (!cwd && errno == ENOMEM)
+            return NULL; /* any other failure (no cwd): keep the path relative */
     }
-    size_t need = (cwd ? strlen(cwd) : 0) + strlen(dir) + strlen(p) + 3;
+    const char *base = cwd ? cwd : "";
+    size_t need = strlen(base) + strlen(dir) + strlen(p) + 3;
     char *out = malloc(need);
-    if (out) {
-        out[0] = '\0';
-        if (cwd && cwd[0]) {
-            strcat(out, cwd);
-            strcat(out, "/");
-        }
-        if (*dir) {
-            strcat(out, dir);
-            strcat(out, "/");
-        }
-        strcat(out, p);
-    }
+    if (out)
+        snprintf(out, need, "%s%s%s%s%s", base, *base ? "/" : "", dir, *dir ? "/" : "", p);
     free(cwd);
     return out;
 }
