@@ -455,34 +455,28 @@ void pl_marker_at(pl_fig *f, double px, double py, const pl_marker_style *m)
     cairo_set_line_width(cr, fmax(0.7, 0.3 * r));
     cairo_new_path(cr);
     int fill = !m->open;
+    /* the two strokes of a cross and a plus: x0, y0, x1, y1 in units of r */
+    static const double strokes[2][2][4] = {{{-1, -1, 1, 1}, {-1, 1, 1, -1}}, {{-1, 0, 1, 0}, {0, -1, 0, 1}}};
     switch (m->shape) {
     case PL_MK_TRI_UP:
-        cairo_move_to(cr, px, py - 1.2 * r);
-        cairo_line_to(cr, px + 1.05 * r, py + 0.65 * r);
-        cairo_line_to(cr, px - 1.05 * r, py + 0.65 * r);
+    case PL_MK_TRI_DOWN: {
+        double up = m->shape == PL_MK_TRI_UP ? 1.0 : -1.0;
+        cairo_move_to(cr, px, py - up * 1.2 * r);
+        cairo_line_to(cr, px + 1.05 * r, py + up * 0.65 * r);
+        cairo_line_to(cr, px - 1.05 * r, py + up * 0.65 * r);
         cairo_close_path(cr);
         break;
-    case PL_MK_TRI_DOWN:
-        cairo_move_to(cr, px, py + 1.2 * r);
-        cairo_line_to(cr, px + 1.05 * r, py - 0.65 * r);
-        cairo_line_to(cr, px - 1.05 * r, py - 0.65 * r);
-        cairo_close_path(cr);
-        break;
+    }
     case PL_MK_SQUARE:
         cairo_rectangle(cr, px - 0.85 * r, py - 0.85 * r, 1.7 * r, 1.7 * r);
         break;
     case PL_MK_CROSS:
-        cairo_move_to(cr, px - r, py - r);
-        cairo_line_to(cr, px + r, py + r);
-        cairo_move_to(cr, px - r, py + r);
-        cairo_line_to(cr, px + r, py - r);
-        fill = 0;
-        break;
     case PL_MK_PLUS:
-        cairo_move_to(cr, px - r, py);
-        cairo_line_to(cr, px + r, py);
-        cairo_move_to(cr, px, py - r);
-        cairo_line_to(cr, px, py + r);
+        for (int k = 0; k < 2; ++k) {
+            const double *q = strokes[m->shape == PL_MK_PLUS][k];
+            cairo_move_to(cr, px + q[0] * r, py + q[1] * r);
+            cairo_line_to(cr, px + q[2] * r, py + q[3] * r);
+        }
         fill = 0;
         break;
     default:

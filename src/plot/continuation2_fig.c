@@ -121,18 +121,8 @@ int pl_plot_continuation2(pl_fig *f, const sd_plot_request *r, char *err, size_t
     memset(&c, 0, sizeof c);
     int rc = pl_read_table(r->dir, "curves.csv", 0, &c.cv, need, err, errlen);
     if (rc) return rc;
-    if (pl_file_exists(r->dir, "codim2.csv")) {
-        char p[4200];
-        rc = pl_csv_read(pl_path(p, sizeof p, r->dir, "codim2.csv"), 0, &c.c2, err, errlen);
-        int rows = !rc && c.c2.nrows > 0;
-        for (int k = 0; rows && need2[k]; ++k)
-            if (!pl_csv_col(&c.c2, need2[k])) {
-                snprintf(err, errlen, "%s: no column '%s'", p, need2[k]);
-                rc = SD_PLOT_ERR_INPUT;
-            }
-        if (rc) return curves_free(&c), rc;
-        c.have_c2 = rows;
-    }
+    if ((rc = pl_read_optional(r->dir, "codim2.csv", &c.c2, need2, err, errlen))) return curves_free(&c), rc;
+    c.have_c2 = c.c2.nrows > 0;
     snprintf(c.key, sizeof c.key, "value");
     snprintf(c.key2, sizeof c.key2, "value2");
     pl_provenance_arg(r->dir, "curves.csv", "--param ", c.key, sizeof c.key);

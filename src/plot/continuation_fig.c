@@ -39,24 +39,10 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     pl_csv br, bi, sw;
     int rc = pl_read_table(r->dir, "branch.csv", 0, &br, need, err, errlen);
     if (rc) return rc;
-    memset(&bi, 0, sizeof bi);
     memset(&sw, 0, sizeof sw);
-    /* bifurcations.csv may have no rows: read it without pl_read_table's
-     * at-least-one-row rule, but with its columns. */
-    if (pl_file_exists(r->dir, "bifurcations.csv")) {
-        char p[4200];
-        rc = pl_csv_read(pl_path(p, sizeof p, r->dir, "bifurcations.csv"), 0, &bi, err, errlen);
-        /* (a header alone has no columns to look up: nothing to mark) */
-        for (int k = 0; !rc && bi.nrows && need_b[k]; ++k)
-            if (!pl_csv_col(&bi, need_b[k])) {
-                snprintf(err, errlen, "%s: no column '%s'", p, need_b[k]);
-                rc = SD_PLOT_ERR_INPUT;
-            }
-        if (rc) {
-            pl_csv_free(&br);
-            pl_csv_free(&bi);
-            return rc;
-        }
+    if ((rc = pl_read_optional(r->dir, "bifurcations.csv", &bi, need_b, err, errlen))) {
+        pl_csv_free(&br);
+        return rc;
     }
     const char *sweep_dir = r->dir2 ? r->dir2 : r->dir;
     int have_sweep = pl_file_exists(sweep_dir, "bifurcation.csv");

@@ -53,12 +53,14 @@ sd_config *pl_dir_config(const char *dir, char *err, size_t errlen)
     return c;
 }
 
-int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
-                  size_t errlen)
+/* rows: a table without rows fails; else it passes without its columns
+ * (a header alone has none to look up). */
+static int read_checked(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need,
+                        int rows, char *err, size_t errlen)
 {
     char p[4096];
     int rc = pl_csv_read(pl_path(p, sizeof p, dir, name), max_rows, t, err, errlen);
-    if (rc) return rc;
+    if (rc || (!rows && !t->nrows)) return rc;
     for (; need && *need; ++need) {
         if (!pl_csv_col(t, *need)) {
             snprintf(err, errlen, "%s: no column '%s'", p, *need);
@@ -72,6 +74,18 @@ int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t,
         return SD_PLOT_ERR_INPUT;
     }
     return 0;
+}
+
+int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
+                  size_t errlen)
+{
+    return read_checked(dir, name, max_rows, t, need, 1, err, errlen);
+}
+
+int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err, size_t errlen)
+{
+    memset(t, 0, sizeof *t);
+    return pl_file_exists(dir, name) ? read_checked(dir, name, 0, t, need, 0, err, errlen) : 0;
 }
 
 /* A gear result directory written before its pair's scales and mesh cycle

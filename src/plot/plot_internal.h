@@ -170,6 +170,8 @@ int pl_map_has_tle(const char *dir);
 /* DIR/NAME with the columns need (NULL-terminated) and at least one row. */
 int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
                   size_t errlen);
+/* The same for a table that may be absent (t empty) or have no rows. */
+int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err, size_t errlen);
 /* DIR/config.ini as a configuration (NULL with err). */
 sd_config *pl_dir_config(const char *dir, char *err, size_t errlen);
 /* The run's effective operating point and the factors from its
