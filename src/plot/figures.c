@@ -745,13 +745,11 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
 {
     static const char *const need_b[] = {"value", "direction", "impact", "x", NULL};
     static const char *const need_s[] = {"value", "direction", "impact", "tle", NULL};
+    static const char *const names[2][2] = {{"no impact, up", "no impact, down"}, {"impact, up", "impact, down"}};
     pl_csv b, s;
     int rc = pl_read_table(r->dir, "bifurcation.csv", 0, &b, need_b, err, errlen);
     if (rc) return rc;
-    if ((rc = pl_read_table(r->dir, "sweep.csv", 0, &s, need_s, err, errlen))) {
-        pl_csv_free(&b);
-        return rc;
-    }
+    if ((rc = pl_read_table(r->dir, "sweep.csv", 0, &s, need_s, err, errlen))) goto done;
     const double *bv = pl_csv_col(&b, "value"), *bd = pl_csv_col(&b, "direction"), *bi = pl_csv_col(&b, "impact"),
                  *bx = pl_csv_col(&b, "x");
     const double *sv = pl_csv_col(&s, "value"), *sd = pl_csv_col(&s, "direction"), *si = pl_csv_col(&s, "impact"),
@@ -761,32 +759,21 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     int have_tle = 0;
     for (size_t i = 0; i < s.nrows && !r->no_tle; ++i)
         if (isfinite(st[i])) have_tle = 1;
-    int has_on = 0, has_off = 0, has_up = 0, has_down = 0;
-    for (size_t i = 0; i < b.nrows; ++i) {
-        if ((int)bi[i] == b_on) has_on = 1;
-        else has_off = 1;
-        if ((int)bd[i] == b_down) has_down = 1;
-        else has_up = 1;
-    }
+    int seen[2][2] = {{0, 0}, {0, 0}}; /* [impact on][down] */
+    for (size_t i = 0; i < b.nrows; ++i) seen[(int)bi[i] == b_on][(int)bd[i] == b_down] = 1;
     char param[128], xlabel[256];
     sweep_param(r->dir, param, sizeof param);
     pl_key_label(param, xlabel, sizeof xlabel);
-    if (r->physical && (rc = bifurcation_physical(r->dir, param, &b, &s, xlabel, sizeof xlabel, err, errlen))) {
-        pl_csv_free(&b);
-        pl_csv_free(&s);
-        return rc;
-    }
+    if (r->physical && (rc = bifurcation_physical(r->dir, param, &b, &s, xlabel, sizeof xlabel, err, errlen)))
+        goto done;
 
-    double W = pl_fig_width(f), H = pl_fig_height(f);
+    double H = pl_fig_height(f);
     /* model.load: the torque ratio eta_T on a top axis (needs room above);
      * with physical units the axis is the torque itself */
     eta_axis eta;
     int have_eta = 0;
-    if (!r->physical && !strcmp(param, "model.load") && (rc = eta_axis_init(r->dir, &eta, &have_eta, err, errlen))) {
-        pl_csv_free(&b);
-        pl_csv_free(&s);
-        return rc;
-    }
+    if (!r->physical && !strcmp(param, "model.load") && (rc = eta_axis_init(r->dir, &eta, &have_eta, err, errlen)))
+        goto done;
     double top = have_eta ? 42.0 : 0.0;
     pl_axes a = pl_one_panel(f), t = a;
     a.y += top;
@@ -798,7 +785,6 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
         t.h = total - a.h;
         a.no_xticklabels = 1;
     }
-    (void)W;
     double vlo = INFINITY, vhi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
     pl_range_include(&vlo, &vhi, sv, s.nrows);
     pl_range_include(&xlo, &xhi, bx, b.nrows);
@@ -808,34 +794,30 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     a.ymin = xlo, a.ymax = xhi;
     a.xlabel = t.xlabel = xlabel;
     a.ylabel = r->physical ? "Poincaré x̄ = x D_c (µm)" : "Poincaré x (dimensionless)";
-    a.title = r->title ? r->title : "Bifurcation diagram";
-    if (have_eta) a.title = NULL;
+    a.title = have_eta ? NULL : r->title ? r->title : "Bifurcation diagram";
     pl_axes_draw(f, &a);
     if (have_eta) {
         eta_axis_draw(f, &a, &eta);
         pl_text(f, a.x, a.y - top - 8.0, r->title ? r->title : "Bifurcation diagram", 13.0, 1, 0.0, 1.0, 0.0);
     }
     pl_clip(f, &a);
-    pl_marker_style mup_on = {.shape = PL_MK_CIRCLE, .size = 2.4, .color = C_RED},
-                    mup_off = {.shape = PL_MK_CIRCLE, .size = 2.4, .color = C_BLUE},
-                    mdn_on = {.shape = PL_MK_CROSS, .size = 4.2, .color = C_RED},
-                    mdn_off = {.shape = PL_MK_CROSS, .size = 4.2, .color = C_BLUE};
+    /* red impact, blue none; dots up, crosses down */
+    pl_marker_style mk[2][2];
+    for (int o = 0; o < 2; ++o)
+        for (int d = 0; d < 2; ++d)
+            mk[o][d] = (pl_marker_style){.shape = d ? PL_MK_CROSS : PL_MK_CIRCLE, .size = d ? 4.2 : 2.4,
+                                         .color = o ? C_RED : C_BLUE};
     /* impact-free points first, so the impacting ones (the model's) stay on top */
-    for (int pass = 0; pass < 2; ++pass) {
-        for (size_t i = 0; i < b.nrows; ++i) {
-            int on = (int)bi[i] == b_on, down = (int)bd[i] == b_down;
-            if (on != pass) continue;
-            pl_marker(f, &a, bv[i], bx[i], on ? (down ? &mdn_on : &mup_on) : (down ? &mdn_off : &mup_off));
-        }
-    }
+    for (int pass = 0; pass < 2; ++pass)
+        for (size_t i = 0; i < b.nrows; ++i)
+            if (((int)bi[i] == b_on) == pass) pl_marker(f, &a, bv[i], bx[i], &mk[pass][(int)bd[i] == b_down]);
     pl_unclip(f);
     if (have_eta) eta_axis_mark(f, &a, &eta, 1);
     pl_legend_entry e[4];
     size_t ne = 0;
-    if (has_on && has_up) e[ne++] = (pl_legend_entry){.label = "impact, up", .has_marker = 1, .marker = mup_on};
-    if (has_on && has_down) e[ne++] = (pl_legend_entry){.label = "impact, down", .has_marker = 1, .marker = mdn_on};
-    if (has_off && has_up) e[ne++] = (pl_legend_entry){.label = "no impact, up", .has_marker = 1, .marker = mup_off};
-    if (has_off && has_down) e[ne++] = (pl_legend_entry){.label = "no impact, down", .has_marker = 1, .marker = mdn_off};
+    for (int o = 1; o >= 0; --o)
+        for (int d = 0; d < 2; ++d)
+            if (seen[o][d]) e[ne++] = (pl_legend_entry){.label = names[o][d], .has_marker = 1, .marker = mk[o][d]};
     for (size_t k = 0; k < ne; ++k) e[k].marker.size *= 1.8;
     pl_legend_auto(f, &a, e, ne, bv, bx, b.nrows);
     if (have_tle) {
@@ -860,16 +842,16 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
                 first = 0;
             }
             pl_line_end(f);
-            for (size_t i = 0; i < s.nrows; ++i) {
-                if (((int)si[i] == s_on) != on || ((int)sd[i] == s_down) != down) continue;
-                pl_marker(f, &t, sv[i], st[i], on ? (down ? &mdn_on : &mup_on) : (down ? &mdn_off : &mup_off));
-            }
+            for (size_t i = 0; i < s.nrows; ++i)
+                if (((int)si[i] == s_on) == on && ((int)sd[i] == s_down) == down)
+                    pl_marker(f, &t, sv[i], st[i], &mk[on][down]);
         }
         pl_unclip(f);
     }
+done:
     pl_csv_free(&b);
     pl_csv_free(&s);
-    return 0;
+    return rc;
 }
 
 /* ----- spectrum ------------------------------------------------------------------------ */
