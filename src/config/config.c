@@ -300,8 +300,8 @@ static void sb_belongs(sbuf *b, const sd_config_key *schema, size_t n, const cha
 /* "unknown section, did you mean [model]? (allowed: model, solver)" for a
  * section (section NULL), "unknown key, did you mean 'omega'? (allowed:
  * omega, load)" for a key of section. */
-static void msg_unknown(sbuf *b, const sd_config_key *schema, size_t n, const char *section,
-                        const char *want)
+static void msg_unknown_in(sbuf *b, const sd_config_key *schema, size_t n, const char *section,
+                           const char *want)
 {
     suggester s = { want, NULL, 0 };
     for (size_t i = 0; i < n; ++i)
@@ -322,6 +322,18 @@ static void msg_unknown(sbuf *b, const sd_config_key *schema, size_t n, const ch
         }
     }
     sb_printf(b, ")");
+}
+
+/* section.key is not in the schema: the message for the unknown section,
+ * or else the unknown key, and its status. */
+static int msg_unknown(sbuf *b, const sd_config_key *schema, size_t n, const char *section, const char *key)
+{
+    if (!section_known(schema, n, section)) {
+        msg_unknown_in(b, schema, n, NULL, section);
+        return SD_CFG_ERR_UNKNOWN_SECTION;
+    }
+    msg_unknown_in(b, schema, n, section, key);
+    return SD_CFG_ERR_UNKNOWN_KEY;
 }
 
 static int valid_name(const char *s)
@@ -916,7 +928,7 @@ static int check_header(load_ctx *x, const char *s, size_t len)
     /* The header is the "key" of this message: "FILE:LINE: [modle]: ...". */
     prefix_line(x);
     sb_printf(&x->msg, "[%.*s%s]: ", (int)(nlen > 64 ? 64 : nlen), s + 1, nlen > 64 ? "..." : "");
-    msg_unknown(&x->msg, c->schema, c->n, NULL, nlen <= SD_CONFIG_NAME_MAX ? name : "");
+    msg_unknown_in(&x->msg, c->schema, c->n, NULL, nlen <= SD_CONFIG_NAME_MAX ? name : "");
     return fail_line(x, SD_CFG_ERR_UNKNOWN_SECTION);
 }
 
@@ -1020,14 +1032,11 @@ static int handle_pair(load_ctx *x, const char *section, const char *name, const
     long ki = find_key(c->schema, c->n, section, name);
     if (ki < 0) {
         prefix_line(x);
-        if (!section_known(c->schema, c->n, section)) {
+        if (section_known(c->schema, c->n, section))
+            sb_printf(&x->msg, "%s.%s: ", section, name);
+        else
             sb_printf(&x->msg, "[%s]: ", section);
-            msg_unknown(&x->msg, c->schema, c->n, NULL, section);
-            return fail_line(x, SD_CFG_ERR_UNKNOWN_SECTION);
-        }
-        sb_printf(&x->msg, "%s.%s: ", section, name);
-        msg_unknown(&x->msg, c->schema, c->n, section, name);
-        return fail_line(x, SD_CFG_ERR_UNKNOWN_KEY);
+        return fail_line(x, msg_unknown(&x->msg, c->schema, c->n, section, name));
     }
     pending *p = &x->pend[ki];
     if (p->present)
@@ -1202,25 +1211,17 @@ int sd_config_set(sd_config *c, const char *assignment, char *err, size_t errlen
     char *section = dup_range(s0, slen), *key = dup_range(k0, klen), *value = dup_range(v0, vlen);
     int rc = 0;
     if (!section || !key || !value) {
-        sb_printf(&b, "--set %s: out of memory", shown);
-        rc = SD_CFG_ERR_NOMEM;
+        rc = sb_fail(&b, SD_CFG_ERR_NOMEM, "--set %s: out of memory", shown);
         goto done;
     }
     if (!*section || !*key) {
-        sb_printf(&b, "--set %s: expected section.key=value", shown);
-        rc = SD_CFG_ERR_SYNTAX;
+        rc = sb_fail(&b, SD_CFG_ERR_SYNTAX, "--set %s: expected section.key=value", shown);
         goto done;
     }
     long ki = find_key(c->schema, c->n, section, key);
     if (ki < 0) {
         sb_printf(&b, "--set %s: ", shown);
-        if (!section_known(c->schema, c->n, section)) {
-            msg_unknown(&b, c->schema, c->n, NULL, section);
-            rc = SD_CFG_ERR_UNKNOWN_SECTION;
-        } else {
-            msg_unknown(&b, c->schema, c->n, section, key);
-            rc = SD_CFG_ERR_UNKNOWN_KEY;
-        }
+        rc = msg_unknown(&b, c->schema, c->n, section, key);
         goto done;
     }
     source src = { ORIGIN_SET, NULL, 0, shown };
