@@ -185,6 +185,10 @@ int sd_config_at_default(const sd_config *c, const char *name);
  * "--set". */
 const char *sd_config_origin(const sd_config *c, const char *name, char *buf, size_t n);
 
+/* The value of "section.key" as sd_config_write writes it (an optional key
+ * not given: empty), written to buf and returned. */
+const char *sd_config_value(const sd_config *c, const char *name, char *buf, size_t n);
+
 /* Formats a message about "section.key" (for validation done elsewhere,
  * e.g. across fields) with the prefix its origin calls for:
  *   FILE:LINE: section.key: <fmt...>

@@ -1405,6 +1405,15 @@ static void value_text(const sd_config *c, size_t i, char *buf, size_t n, const 
     }
 }
 
+const char *sd_config_value(const sd_config *c, const char *name, char *buf, size_t n)
+{
+    char tmp[64];
+    const char *v;
+    value_text(c, lookup(c, name, 0, __func__), tmp, sizeof tmp, &v);
+    snprintf(buf, n, "%s", v);
+    return buf;
+}
+
 int sd_config_write(const sd_config *c, FILE *out, int with_comments)
 {
     int first = 1;

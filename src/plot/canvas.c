@@ -167,7 +167,7 @@ static void font(pl_fig *f, double size, int bold)
     cairo_set_font_size(f->cr, size);
 }
 
-double pl_text_width(pl_fig *f, const char *s, double size, int bold)
+static double text_width(pl_fig *f, const char *s, double size, int bold)
 {
     cairo_text_extents_t e;
     font(f, size, bold);
@@ -362,7 +362,7 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
         } else {
             s = pl_tick_label(yt[i], ystep, lab, sizeof lab);
         }
-        double tw = pl_text_width(f, s, FS_TICK, 0);
+        double tw = text_width(f, s, FS_TICK, 0);
         if (tw > maxw) maxw = tw;
         pl_text(f, a->x - 5.0, pl_Y(a, yt[i]), s, FS_TICK, 0, 1.0, 0.5, 0.0);
     }
@@ -528,11 +528,12 @@ void pl_vline(pl_fig *f, const pl_axes *a, double x, const pl_line_style *s)
 
 #define FS_LEGEND 10.0
 
-void pl_legend_box(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner, double *x0,
-                   double *y0, double *bw, double *bh)
+/* The box of a legend in corner 0..3 (figure points). */
+static void legend_box(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner, double *x0,
+                       double *y0, double *bw, double *bh)
 {
     double row = 15.0, sw = 24.0, pad = 6.0, tw = 0.0;
-    for (size_t i = 0; i < n; ++i) tw = fmax(tw, pl_text_width(f, e[i].label, FS_LEGEND, 0));
+    for (size_t i = 0; i < n; ++i) tw = fmax(tw, text_width(f, e[i].label, FS_LEGEND, 0));
     *bw = pad + sw + 5.0 + tw + pad;
     *bh = pad + row * (double)n + pad - 3.0;
     *x0 = (corner == 1 || corner == 3) ? a->x + 8.0 : a->x + a->w - 8.0 - *bw;
@@ -546,7 +547,7 @@ int pl_legend_best_corner(pl_fig *f, const pl_axes *a, const pl_legend_entry *e,
     size_t best_count = (size_t)-1;
     for (int k = 0; k < 4; ++k) {
         double x0, y0, bw, bh;
-        pl_legend_box(f, a, e, n, k, &x0, &y0, &bw, &bh);
+        legend_box(f, a, e, n, k, &x0, &y0, &bw, &bh);
         size_t count = 0;
         for (size_t j = 0; j < nseries; ++j) {
             /* every sample of a long series is not needed for a count */
@@ -599,7 +600,7 @@ void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, 
     if (corner == 4) {
         /* one row above the axes, entries side by side */
         double total = 0.0;
-        for (size_t i = 0; i < n; ++i) total += sw + 4.0 + pl_text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
+        for (size_t i = 0; i < n; ++i) total += sw + 4.0 + text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
         x0 = a->x + a->w - total;
         if (x0 < a->x) x0 = a->x;
         y0 = a->y - row - 2.0;
@@ -607,11 +608,11 @@ void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, 
         for (size_t i = 0; i < n; ++i) {
             legend_sample(f, &e[i], x, cy, sw);
             pl_text(f, x + sw + 4.0, cy, e[i].label, FS_LEGEND, 0, 0.0, 0.5, 0.0);
-            x += sw + 4.0 + pl_text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
+            x += sw + 4.0 + text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
         }
         return;
     }
-    pl_legend_box(f, a, e, n, corner, &x0, &y0, &bw, &bh);
+    legend_box(f, a, e, n, corner, &x0, &y0, &bw, &bh);
     cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
     cairo_rectangle(cr, x0, y0, bw, bh);
     cairo_fill_preserve(cr);

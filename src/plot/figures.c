@@ -36,7 +36,8 @@ int pl_file_exists(const char *dir, const char *name)
     return stat(pl_path(p, sizeof p, dir, name), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-sd_config *pl_dir_config(const char *dir, char *err, size_t errlen)
+/* DIR/config.ini as a configuration (NULL with err). */
+static sd_config *dir_config(const char *dir, char *err, size_t errlen)
 {
     size_t n;
     const sd_config_key *schema = sd_schema(&n);
@@ -201,7 +202,7 @@ static int series_load(const char *dir, double periods, int force_default, int p
 {
     static const char *const need[] = {"tau", "x", "v", "F", "state", "impact", NULL};
     memset(s, 0, sizeof *s);
-    sd_config *c = pl_dir_config(dir, err, errlen);
+    sd_config *c = dir_config(dir, err, errlen);
     if (!c) return SD_PLOT_ERR_INPUT;
     s->impact_on = sd_config_get_bool(c, "impact.enabled");
     sd_config_free(c);

@@ -66,7 +66,6 @@ void pl_fig_free(pl_fig *f);
 /* Text: size in points; anchor x: 0 left, 0.5 centre, 1 right; y: 0 top,
  * 0.5 middle, 1 baseline-ish bottom; angle in degrees (90: reads upwards). */
 void pl_text(pl_fig *f, double x, double y, const char *s, double size, int bold, double ax, double ay, double angle);
-double pl_text_width(pl_fig *f, const char *s, double size, int bold);
 
 /* ----- axes ----------------------------------------------------------------- */
 
@@ -119,9 +118,6 @@ typedef struct {
 
 /* corner: 0 top-right, 1 top-left, 2 bottom-right, 3 bottom-left, 4 above the axes. */
 void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner);
-/* The box of a legend in corner 0..3 (figure points). */
-void pl_legend_box(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner, double *x0,
-                   double *y0, double *bw, double *bh);
 /* The corner 0..3 whose legend box covers the fewest points of the series
  * (x[j][0 .. len[j]), y[j]...); ties go to the earlier of 0, 1, 2, 3. */
 int pl_legend_best_corner(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, const double *const *x,
@@ -172,8 +168,6 @@ int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t,
                   size_t errlen);
 /* The same for a table that may be absent (t empty) or have no rows. */
 int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err, size_t errlen);
-/* DIR/config.ini as a configuration (NULL with err). */
-sd_config *pl_dir_config(const char *dir, char *err, size_t errlen);
 /* The run's effective operating point and the factors from its
  * dimensionless quantities to the units the physical plots use, with the
  * pair's mesh-cycle scalars: DIR/scales.csv (spurdyn/pair_output.h). */

@@ -610,78 +610,44 @@ static int basins_tables(FILE *f, const char *dir, char *err, size_t errlen)
     pl_csv_free(&a);
     return 0;
 }
-/* "section.key" -> value from a configuration's INI text. */
-static const char *ini_value(const char *text, const char *section, const char *key, char *out, size_t n)
-{
-    char sec[64] = "";
-    out[0] = '\0';
-    for (const char *p = text; p && *p;) {
-        const char *e = strchr(p, '\n');
-        size_t l = e ? (size_t)(e - p) : strlen(p);
-        char line[4200];
-        snprintf(line, sizeof line, "%.*s", (int)(l < sizeof line - 1 ? l : sizeof line - 1), p);
-        if (line[0] == '[') {
-            snprintf(sec, sizeof sec, "%.*s", (int)strcspn(line + 1, "]"), line + 1);
-        } else if (!strcmp(sec, section)) {
-            size_t kl = strlen(key);
-            if (!strncmp(line, key, kl) && !strncmp(line + kl, " =", 2)) {
-                const char *v = line + kl + 2;
-                while (*v == ' ') ++v;
-                snprintf(out, n, "%s", v);
-                return out;
-            }
-        }
-        p = e ? e + 1 : NULL;
-    }
-    return out;
-}
 
-/* A key's value as a configuration text writes it; an optional key that
- * is not given (written empty) shows its schema default, the value in
- * effect, so that giving that same value does not count as a change. */
-static void default_value(const char *defaults_text, const sd_config_key *k, char *out, size_t n)
-{
-    ini_value(defaults_text, k->section, k->key, out, n);
-    if (!out[0] && k->def && k->def[0]) snprintf(out, n, "%s", k->def);
-}
-
-/* The configuration text of path and of the defaults (the caller frees both). */
-static int config_texts(const char *path, char **tc, char **td, char *err, size_t errlen)
+/* The run's configuration at path and the defaults (the caller frees both). */
+static int load_configs(const char *path, sd_config **c, sd_config **d, char *err, size_t errlen)
 {
     size_t ns;
     const sd_config_key *schema = sd_schema(&ns);
-    sd_config *c = sd_config_alloc(schema, ns), *d = sd_config_alloc(schema, ns);
-    *tc = *td = NULL;
-    int rc = 0;
-    if (!c || !d || sd_config_load_file(c, path, err, errlen)) {
-        if (!err[0]) snprintf(err, errlen, "out of memory");
-        rc = SD_PLOT_ERR_INPUT;
-    } else if (!(*tc = sd_config_text(c, 0)) || !(*td = sd_config_text(d, 0))) {
-        snprintf(err, errlen, "out of memory");
-        rc = SD_PLOT_ERR_OUTPUT;
-    }
-    sd_config_free(c);
-    sd_config_free(d);
-    if (rc) {
-        free(*tc);
-        free(*td);
-        *tc = *td = NULL;
-    }
-    return rc;
+    *c = sd_config_alloc(schema, ns);
+    *d = sd_config_alloc(schema, ns);
+    if (*c && *d && !sd_config_load_file(*c, path, err, errlen)) return 0;
+    if (!err[0]) snprintf(err, errlen, "out of memory");
+    sd_config_free(*c);
+    sd_config_free(*d);
+    return SD_PLOT_ERR_INPUT;
+}
+
+/* Key k's value in c as a configuration file writes it (given: empty for
+ * an optional key not given) and in effect (v): such a key shows its
+ * schema default, so that giving that same value does not count as a change. */
+static void key_value(const sd_config *c, const sd_config_key *k, char *given, char *v, size_t n)
+{
+    char name[2 * SD_CONFIG_NAME_MAX + 2];
+    snprintf(name, sizeof name, "%s.%s", k->section, k->key);
+    sd_config_value(c, name, given, n);
+    snprintf(v, n, "%s", !given[0] && k->def && k->def[0] ? k->def : given);
 }
 
 /* "section.key = value" for every key of path that differs from its default. */
 int pl_report_changed_keys(FILE *f, const char *path, char *err, size_t errlen)
 {
-    char *tc, *td;
-    int rc = config_texts(path, &tc, &td, err, errlen);
+    sd_config *c, *d;
+    int rc = load_configs(path, &c, &d, err, errlen);
     if (rc) return rc;
     size_t ns, shown = 0;
     const sd_config_key *schema = sd_schema(&ns);
     for (size_t i = 0; i < ns; ++i) {
-        char v[4200], dv[4200];
-        default_value(tc, &schema[i], v, sizeof v);
-        default_value(td, &schema[i], dv, sizeof dv);
+        char given[4200], v[4200], dv[4200];
+        key_value(d, &schema[i], given, dv, sizeof dv);
+        key_value(c, &schema[i], given, v, sizeof v);
         if (!strcmp(v, dv)) continue;
         fprintf(f, "%s<code>", shown++ ? ", " : "");
         pl_html(f, schema[i].section);
@@ -691,15 +657,16 @@ int pl_report_changed_keys(FILE *f, const char *path, char *err, size_t errlen)
         pl_html(f, v);
         fputs("</code>", f);
     }
-    free(tc);
-    free(td);
+    sd_config_free(c);
+    sd_config_free(d);
     return 0;
 }
 
 static int parameter_table(FILE *f, const char *dir, char *err, size_t errlen)
 {
-    char p[4096], *tc, *td;
-    int rc = config_texts(pl_path(p, sizeof p, dir, "config.ini"), &tc, &td, err, errlen);
+    char p[4096];
+    sd_config *c, *d;
+    int rc = load_configs(pl_path(p, sizeof p, dir, "config.ini"), &c, &d, err, errlen);
     if (rc) return rc;
     size_t ns;
     const sd_config_key *schema = sd_schema(&ns);
@@ -707,33 +674,26 @@ static int parameter_table(FILE *f, const char *dir, char *err, size_t errlen)
           "the defaults are marked <span class=\"changed\">like this</span>.</p>\n<table id=\"parameters\">\n"
           "<tr><th>section</th><th>key</th><th>value</th><th>unit</th><th>default</th><th>meaning</th></tr>\n", f);
     for (size_t i = 0; i < ns; ++i) {
-        char v[4200], dv[4200];
-        char given[4200];
-        ini_value(tc, schema[i].section, schema[i].key, given, sizeof given);
-        default_value(tc, &schema[i], v, sizeof v);
-        default_value(td, &schema[i], dv, sizeof dv);
+        char given[4200], v[4200], dv[4200];
+        key_value(d, &schema[i], given, dv, sizeof dv);
+        key_value(c, &schema[i], given, v, sizeof v);
         int changed = strcmp(v, dv) != 0;
         /* Shown as written: an optional key left out is "not given" (its
          * value may come from another key, e.g. model.omega from
          * operating.speed). */
         if (!given[0] && v[0]) snprintf(v, sizeof v, "(not given)");
-        fprintf(f, "<tr%s><td>", changed ? " class=\"changed\"" : "");
-        pl_html(f, schema[i].section);
-        fputs("</td><td>", f);
-        pl_html(f, schema[i].key);
-        fputs("</td><td>", f);
-        pl_html(f, v);
-        fputs("</td><td>", f);
-        pl_html(f, schema[i].unit ? schema[i].unit : "");
-        fputs("</td><td>", f);
-        pl_html(f, dv);
-        fputs("</td><td>", f);
-        pl_html(f, schema[i].doc ? schema[i].doc : "");
-        fputs("</td></tr>\n", f);
+        const char *cells[6] = {schema[i].section, schema[i].key, v, schema[i].unit, dv, schema[i].doc};
+        fprintf(f, "<tr%s>", changed ? " class=\"changed\"" : "");
+        for (int k = 0; k < 6; ++k) {
+            fputs("<td>", f);
+            pl_html(f, cells[k]);
+            fputs("</td>", f);
+        }
+        fputs("</tr>\n", f);
     }
     fputs("</table>\n", f);
-    free(tc);
-    free(td);
+    sd_config_free(c);
+    sd_config_free(d);
     return 0;
 }
 
