@@ -95,7 +95,8 @@ static void legend(pl_fig *f, const pl_axes *a, const curves *c)
         int first = 1;
         for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; ++k) {
             int present = 0;
-            for (size_t i = 0; i < c->c2.nrows && !present; ++i) present = !strcmp(pl_csv_label(&c->c2, "type", st[i]), kinds[k][0]);
+            for (size_t i = 0; i < c->c2.nrows && !present; ++i)
+                present = !strcmp(pl_csv_label(&c->c2, "type", st[i]), kinds[k][0]);
             if (!present) continue;
             size_t l = strlen(lab);
             snprintf(lab + l, sizeof lab - l, "%s %s", first ? "" : ",", kinds[k][1]);

@@ -225,38 +225,19 @@ int pl_csv_code(const pl_csv *t, const char *name, const char *label)
 const char *pl_csv_label(const pl_csv *t, const char *name, double code)
 {
     size_t j = col_index(t, name);
-    return j < t->ncols && isfinite(code) && code >= 0 && (size_t)code < t->nlabels[j] ? t->labels[j][(size_t)code] : "";
+    int ok = j < t->ncols && isfinite(code) && code >= 0 && (size_t)code < t->nlabels[j];
+    return ok ? t->labels[j][(size_t)code] : "";
 }
 
-/* Does DIR/map.csv have a filled tle column (map --tle)? Reads the header
- * and the first data row. */
+/* Does DIR/map.csv have a filled tle column (map --tle)? */
 int pl_map_has_tle(const char *dir)
 {
-    char p[4096], line[4096];
-    FILE *f = fopen(pl_path(p, sizeof p, dir, "map.csv"), "r");
-    if (!f) return 0;
-    int col = -1, found = 0;
-    while (fgets(line, sizeof line, f)) {
-        if (line[0] == '#' || line[0] == '\n') continue;
-        line[strcspn(line, "\r\n")] = '\0';
-        char *q = line;
-        if (col < 0) {
-            for (int j = 0; q; ++j) {
-                char *c = strchr(q, ',');
-                size_t l = c ? (size_t)(c - q) : strlen(q);
-                if (l == 3 && !strncmp(q, "tle", 3)) col = j;
-                q = c ? c + 1 : NULL;
-            }
-            if (col < 0) break;
-            continue;
-        }
-        for (int j = 0; j < col && q; ++j) {
-            q = strchr(q, ',');
-            if (q) ++q;
-        }
-        found = q && *q && *q != ',';
-        break;
-    }
-    fclose(f);
+    char p[4096], err[256];
+    pl_csv t;
+    if (pl_csv_read(pl_path(p, sizeof p, dir, "map.csv"), 0, &t, err, sizeof err)) return 0;
+    const double *tle = pl_csv_col(&t, "tle");
+    int found = 0;
+    for (size_t i = 0; tle && i < t.nrows && !found; ++i) found = isfinite(tle[i]);
+    pl_csv_free(&t);
     return found;
 }

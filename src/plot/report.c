@@ -170,18 +170,19 @@ static const char *jget(const jflat *j, const char *key)
 
 /* ----- tables ------------------------------------------------------------------------ */
 
+/* before, s HTML-escaped, after. */
+static void html_in(FILE *f, const char *before, const char *s, const char *after)
+{
+    fputs(before, f);
+    pl_html(f, s);
+    fputs(after, f);
+}
+
 static void row2(FILE *f, const char *a, const char *b, const char *c)
 {
-    fputs("<tr><th>", f);
-    pl_html(f, a);
-    fputs("</th><td>", f);
-    pl_html(f, b ? b : "");
-    fputs("</td>", f);
-    if (c) {
-        fputs("<td>", f);
-        pl_html(f, c);
-        fputs("</td>", f);
-    }
+    html_in(f, "<tr><th>", a, "</th>");
+    html_in(f, "<td>", b, "</td>");
+    if (c) html_in(f, "<td>", c, "</td>");
     fputs("</tr>\n", f);
 }
 
@@ -323,10 +324,8 @@ static int sweep_tables(FILE *f, const char *dir, char *err, size_t errlen)
     period_unit(dir, "sweep.csv", unit, sizeof unit);
     fputs("<h2>Classification</h2>\n<p>Consecutive values of one segment with the same period and motion class "
           "are one row.</p>\n<table id=\"summary\" class=\"classification\">\n<tr><th>direction, impact</th><th>", f);
-    pl_html(f, key);
-    fputs(" from</th><th>to</th><th>values</th><th>period (", f);
-    pl_html(f, unit);
-    fputs("; 0: none found)</th><th>motion</th><th>TLE range</th></tr>\n", f);
+    html_in(f, "", key, " from</th><th>to</th><th>values</th><th>period (");
+    html_in(f, "", unit, "; 0: none found)</th><th>motion</th><th>TLE range</th></tr>\n");
     struct {
         char name[32];
         int values, periodic, disengaged, back;
@@ -343,14 +342,11 @@ static int sweep_tables(FILE *f, const char *dir, char *err, size_t errlen)
             segment_label(&t, e + 1, next, sizeof next);
             if (strcmp(next, name) || per[e + 1] != per[i] || mot[e + 1] != mot[i]) break;
         }
-        fputs("<tr><td>", f);
-        pl_html(f, name);
-        fputs("</td>", f);
+        html_in(f, "<tr><td>", name, "</td>");
         cell_num(f, val[i]);
         cell_num(f, val[e]);
         fprintf(f, "<td>%zu</td><td>%d</td><td>", e - i + 1, (int)per[i]);
-        pl_html(f, pl_csv_label(&t, "motion", mot[i]));
-        fputs("</td><td>", f);
+        html_in(f, "", pl_csv_label(&t, "motion", mot[i]), "</td><td>");
         if (isfinite(tmin)) fprintf(f, "%.3g … %.3g", tmin, tmax);
         fputs("</td></tr>\n", f);
         int s = 0;
@@ -426,9 +422,7 @@ static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
         while (e + 1 < t.nrows && (segment_label(&t, e + 1, next, sizeof next), !strcmp(next, name))) ++e;
         int blank = 0;
         for (size_t k = i; k <= e; ++k) blank += !isfinite(df[k]) || !(fm[k] > 0);
-        fputs("<tr><td>", f);
-        pl_html(f, name);
-        fputs("</td>", f);
+        html_in(f, "<tr><td>", name, "</td>");
         cell_num(f, val[i]);
         cell_num(f, val[e]);
         fprintf(f, "<td>%zu</td>", e - i + 1);
@@ -473,8 +467,7 @@ static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
                     }
                     dmax = fmax(dmax, d);
                 }
-            fputs("<tr><td>", f);
-            pl_html(f, strchr(seg[a].name, ',') + 2);
+            html_in(f, "<tr><td>", strchr(seg[a].name, ',') + 2, "");
             fprintf(f, "</td><td>%zu</td><td>%zu</td>", compared, differ);
             cell_num(f, vfrom);
             cell_num(f, vto);
@@ -535,8 +528,7 @@ static int map_tables(FILE *f, const char *dir, char *err, size_t errlen)
         classes[period_class(per[i])]++;
     }
     fputs("<h2>Summary</h2>\n<table id=\"summary\">\n<tr><th>quantity</th><th>value</th></tr>\n", f);
-    fputs("<tr><th>x axis</th><td>", f);
-    pl_html(f, kx);
+    html_in(f, "<tr><th>x axis</th><td>", kx, "");
     fprintf(f, ": %zu values from %.6g to %.6g</td></tr>\n<tr><th>y axis</th><td>", distinct(xv, t.nrows), xlo, xhi);
     pl_html(f, ky);
     fprintf(f, ": %zu values from %.6g to %.6g</td></tr>\n", distinct(yv, t.nrows), ylo, yhi);
@@ -557,8 +549,7 @@ static int map_tables(FILE *f, const char *dir, char *err, size_t errlen)
         for (size_t c = 0; c < t.nlabels[j]; ++c) {
             size_t n = 0;
             for (size_t i = 0; i < t.nrows; ++i) n += mot[i] == (double)c;
-            fputs("<tr><td>motion: ", f);
-            pl_html(f, t.labels[j][c]);
+            html_in(f, "<tr><td>motion: ", t.labels[j][c], "");
             fprintf(f, "</td><td>%zu</td><td>%.1f %%</td></tr>\n", n, 100.0 * (double)n / (double)t.nrows);
         }
     }
@@ -649,13 +640,9 @@ int pl_report_changed_keys(FILE *f, const char *path, char *err, size_t errlen)
         key_value(d, &schema[i], given, dv, sizeof dv);
         key_value(c, &schema[i], given, v, sizeof v);
         if (!strcmp(v, dv)) continue;
-        fprintf(f, "%s<code>", shown++ ? ", " : "");
-        pl_html(f, schema[i].section);
-        fputc('.', f);
-        pl_html(f, schema[i].key);
-        fputs(" = ", f);
-        pl_html(f, v);
-        fputs("</code>", f);
+        html_in(f, shown++ ? ", <code>" : "<code>", schema[i].section, ".");
+        html_in(f, "", schema[i].key, " = ");
+        html_in(f, "", v, "</code>");
     }
     sd_config_free(c);
     sd_config_free(d);
@@ -685,9 +672,7 @@ static int parameter_table(FILE *f, const char *dir, char *err, size_t errlen)
         const char *cells[6] = {schema[i].section, schema[i].key, v, schema[i].unit, dv, schema[i].doc};
         fprintf(f, "<tr%s>", changed ? " class=\"changed\"" : "");
         for (int k = 0; k < 6; ++k) {
-            fputs("<td>", f);
-            pl_html(f, cells[k]);
-            fputs("</td>", f);
+            html_in(f, "<td>", cells[k], "</td>");
         }
         fputs("</tr>\n", f);
     }
@@ -732,13 +717,10 @@ int pl_report_embed_png(FILE *f, const char *id, const unsigned char *png, size_
         snprintf(err, errlen, "out of memory");
         return SD_PLOT_ERR_OUTPUT;
     }
-    fputs("<figure id=\"fig-", f);
-    pl_html(f, id);
-    fputs("\"><img alt=\"", f);
-    pl_html(f, id);
-    fprintf(f, "\" src=\"data:image/png;base64,%s\">\n<figcaption>", b64);
-    pl_html(f, caption);
-    fputs("</figcaption></figure>\n", f);
+    html_in(f, "<figure id=\"fig-", id, "\"><img alt=\"");
+    html_in(f, "", id, "\" src=\"data:image/png;base64,");
+    fprintf(f, "%s\">\n", b64);
+    html_in(f, "<figcaption>", caption, "</figcaption></figure>\n");
     free(b64);
     return 0;
 }
@@ -817,8 +799,8 @@ int sd_report_write_with(const char *dir, const sd_report_kind *extra, size_t ne
     sd_outfile *out = sd_outfile_open(dir, "report.html", err, errlen);
     if (!out) return SD_PLOT_ERR_OUTPUT;
     FILE *f = sd_outfile_stream(out);
-    fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>spurdyn report: ", f);
-    pl_html(f, dir);
+    html_in(f, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>spurdyn report: ",
+            dir, "");
     fputs("</title>\n<style>\n"
           "body{font-family:'DejaVu Sans',Verdana,sans-serif;max-width:1100px;margin:1.5em auto;padding:0 1em;"
           "color:#1a1a1a;line-height:1.4}\n"
@@ -831,9 +813,8 @@ int sd_report_write_with(const char *dir, const sd_report_kind *extra, size_t ne
           "figcaption{font-size:.9em;color:#444;margin-top:.3em}.meta{color:#555}\n"
           "</style>\n</head>\n<body>\n<h1>spurdyn report</h1>\n<p class=\"meta\">", f);
     fprintf(f, "spurdyn %s, %s results in <code>", SPURDYN_VERSION, k->name);
-    pl_html(f, dir);
-    fputs("</code>. The model's variables are dimensionless (README.md, &ldquo;Output files&rdquo;; docs/MODEL.md).</p>\n",
-          f);
+    html_in(f, "", dir, "</code>. The model's variables are dimensionless (README.md, &ldquo;Output files&rdquo;; "
+                        "docs/MODEL.md).</p>\n");
     int rc = k->tables(f, dir, err, errlen);
     if (!rc) {
         fputs("<h2>Figures</h2>\n", f);
