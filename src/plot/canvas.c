@@ -217,17 +217,20 @@ void pl_range_pad(double *lo, double *hi, double frac)
     *hi += frac * span;
 }
 
-void pl_range(const double *v, size_t n, size_t stride, double frac, double *lo, double *hi)
+void pl_range_include(double *lo, double *hi, const double *v, size_t n)
 {
-    double a = INFINITY, b = -INFINITY;
     for (size_t i = 0; i < n; ++i) {
-        double x = v[i * stride];
-        if (!isfinite(x)) continue;
-        if (x < a) a = x;
-        if (x > b) b = x;
+        if (!isfinite(v[i])) continue;
+        if (v[i] < *lo) *lo = v[i];
+        if (v[i] > *hi) *hi = v[i];
     }
-    *lo = a;
-    *hi = b;
+}
+
+void pl_range(const double *v, size_t n, double frac, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    pl_range_include(lo, hi, v, n);
     pl_range_pad(lo, hi, frac);
 }
 

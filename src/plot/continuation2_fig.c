@@ -165,13 +165,9 @@ int pl_plot_continuation2(pl_fig *f, const sd_plot_request *r, char *err, size_t
     }
     const char *title = r->title ? r->title : "Bifurcation curves in two parameters";
     if (!r->dir2) {
-        double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-        pl_range_include(&xlo, &xhi, c.x, c.cv.nrows);
-        pl_range_include(&ylo, &yhi, c.y, c.cv.nrows);
-        pl_range_pad(&xlo, &xhi, 0.04);
-        pl_range_pad(&ylo, &yhi, 0.06);
         pl_axes a = pl_one_panel(f);
-        a.xmin = xlo, a.xmax = xhi, a.ymin = ylo, a.ymax = yhi;
+        pl_range(c.x, c.cv.nrows, 0.04, &a.xmin, &a.xmax);
+        pl_range(c.y, c.cv.nrows, 0.06, &a.ymin, &a.ymax);
         a.xlabel = swap ? ylabel : xlabel;
         a.ylabel = swap ? xlabel : ylabel;
         a.title = title;

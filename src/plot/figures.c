@@ -166,15 +166,6 @@ pl_axes pl_one_panel(const pl_fig *f)
                      .xmin = 0, .xmax = 1, .ymin = 0, .ymax = 1};
 }
 
-void pl_range_include(double *lo, double *hi, const double *v, size_t n)
-{
-    for (size_t i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) continue;
-        if (v[i] < *lo) *lo = v[i];
-        if (v[i] > *hi) *hi = v[i];
-    }
-}
-
 
 /* ----- phase portrait --------------------------------------------------------- */
 
@@ -786,13 +777,9 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
         t.h = total - a.h;
         a.no_xticklabels = 1;
     }
-    double vlo = INFINITY, vhi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
-    pl_range_include(&vlo, &vhi, sv, s.nrows);
-    pl_range_include(&xlo, &xhi, bx, b.nrows);
-    pl_range_pad(&vlo, &vhi, 0.02);
-    pl_range_pad(&xlo, &xhi, 0.05);
-    a.xmin = t.xmin = vlo, a.xmax = t.xmax = vhi;
-    a.ymin = xlo, a.ymax = xhi;
+    pl_range(sv, s.nrows, 0.02, &a.xmin, &a.xmax);
+    pl_range(bx, b.nrows, 0.05, &a.ymin, &a.ymax);
+    t.xmin = a.xmin, t.xmax = a.xmax;
     a.xlabel = t.xlabel = xlabel;
     a.ylabel = r->physical ? "Poincaré x̄ = x D_c (µm)" : "Poincaré x (dimensionless)";
     a.title = have_eta ? NULL : r->title ? r->title : "Bifurcation diagram";
@@ -1026,10 +1013,10 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
     a[2].y = a[1].y + a[1].h + 14.0;
     a[0].no_xticklabels = a[1].no_xticklabels = 1;
     for (int j = 0; j < 3; ++j) a[j].xmin = 0.0, a[j].xmax = 1.0;
-    pl_range(kv, N, 1, 0.08, &a[0].ymin, &a[0].ymax);
+    pl_range(kv, N, 0.08, &a[0].ymin, &a[0].ymax);
     if (tca) {
         double lo = a[0].ymin, hi = a[0].ymax;
-        pl_range(kl, N, 1, 0.08, &a[0].ymin, &a[0].ymax);
+        pl_range(kl, N, 0.08, &a[0].ymin, &a[0].ymax);
         a[0].ymin = fmin(a[0].ymin, lo);
         a[0].ymax = fmax(a[0].ymax, hi);
     }

@@ -456,9 +456,8 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     }
     /* room for the title and, beneath it, the legend row above the first panel */
     double H = pl_fig_height(f), gap = 10.0, top = 24.0, total = H - 46.0 - top - 52.0 - 3 * gap;
-    double vlo = INFINITY, vhi = -INFINITY;
-    pl_range_include(&vlo, &vhi, val, t.nrows);
-    pl_range_pad(&vlo, &vhi, 0.02);
+    double vlo, vhi;
+    pl_range(val, t.nrows, 0.02, &vlo, &vhi);
     int seen[2][2] = {{0, 0}, {0, 0}};
     for (size_t i = 0; i < t.nrows; ++i) seen[(int)imp[i] == on][(int)dir[i] == down] = 1;
     pl_marker_style mk[2][2];
@@ -581,7 +580,7 @@ void pl_draw_stiffness_cycle(pl_fig *f, const double *s, const double *k, size_t
 {
     pl_axes a = pl_one_panel(f);
     a.xmin = 0.0, a.xmax = 1.0;
-    pl_range(k, n, 1, 0.08, &a.ymin, &a.ymax);
+    pl_range(k, n, 0.08, &a.ymin, &a.ymax);
     if (a.ymin > 0.0 && a.ymin < 0.25 * a.ymax) a.ymin = 0.0;
     a.xlabel = "mesh phase s (dimensionless; s = 0 at mesh-in point A)";
     a.ylabel = "mesh stiffness k (N/µm)";

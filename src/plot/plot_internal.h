@@ -79,7 +79,7 @@ typedef struct {
 
 /* Range of finite values (NaN-safe) padded by frac of the span; a
  * degenerate range is widened around its value. */
-void pl_range(const double *v, size_t n, size_t stride, double frac, double *lo, double *hi);
+void pl_range(const double *v, size_t n, double frac, double *lo, double *hi);
 void pl_range_pad(double *lo, double *hi, double frac);
 /* Nice tick positions covering [lo, hi]; returns the count (<= max) and the step. */
 int pl_ticks(double lo, double hi, int target, double *ticks, int max, double *step);
