@@ -185,8 +185,6 @@ typedef struct {
     pl_units u;
 } series;
 
-static void series_free(series *s) { pl_csv_free(&s->ts); }
-
 /* physical: tau in ms, x in um, v in m/s, F in N (the run's own scales). */
 static int series_load(const char *dir, double periods, int force_default, int physical, series *s, char *err,
                        size_t errlen)
@@ -269,11 +267,6 @@ static void events_load(const char *dir, eventlist *e, const pl_units *u)
     if (!e->ok) pl_csv_free(&e->t);
 }
 
-static void events_free(eventlist *e)
-{
-    if (e->ok) pl_csv_free(&e->t);
-}
-
 /* The sampled trajectory with the events' exact states inserted between
  * samples, coloured by state class; a jump (an impact changes v) breaks
  * the line instead of drawing a chord across it. */
@@ -348,7 +341,7 @@ static int summary_period(const char *dir)
 
 int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 {
-    series s, s2;
+    series s, s2 = {.first = 0}; /* s2, ev2 empty without a comparison run */
     int rc = series_load(r->dir, r->periods, 0, r->physical, &s, err, errlen);
     if (rc) return rc;
     int have2 = 0;
@@ -359,12 +352,12 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
         double per2 = r->periods;
         if (p2 > 0 && (per2 <= 0.0 || per2 > p2)) per2 = p2 + 0.01;
         if ((rc = series_load(r->dir2, per2, 0, r->physical, &s2, err, errlen))) {
-            series_free(&s);
+            pl_csv_free(&s.ts);
             return rc;
         }
         have2 = 1;
     }
-    eventlist ev, ev2;
+    eventlist ev, ev2 = {.ok = 0};
     events_load(r->dir, &ev, r->physical ? &s.u : NULL);
     if (have2) events_load(r->dir2, &ev2, r->physical ? &s2.u : NULL);
     err[0] = '\0';
@@ -463,12 +456,10 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
                  *lv[2] = {s.v + s.first, have2 ? s2.v + s2.first : NULL};
     size_t ln[2] = {s.ts.nrows - s.first, have2 ? s2.ts.nrows - s2.first : 0};
     if (!r->no_legend) pl_legend(f, &a, e, ne, pl_legend_best_corner(f, &a, e, ne, lx, lv, ln, have2 ? 2 : 1));
-    series_free(&s);
-    events_free(&ev);
-    if (have2) {
-        series_free(&s2);
-        events_free(&ev2);
-    }
+    pl_csv_free(&s.ts);
+    pl_csv_free(&ev.t);
+    pl_csv_free(&s2.ts);
+    pl_csv_free(&ev2.t);
     return 0;
 }
 
@@ -517,7 +508,7 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
         events_load(r->dir, &ev, r->physical ? &s.u : NULL);
         const pl_rgb light = PL_RGB8(170, 170, 170);
         draw_trajectory(f, &a, &s, &ev, 0, 1.0, &light);
-        events_free(&ev);
+        pl_csv_free(&ev.t);
     }
     pl_marker_style m = {.shape = PL_MK_CIRCLE, .size = t.nrows > 2000 ? 2.5 : 5.0, .color = C_RED};
     for (size_t i = 0; i < t.nrows; ++i) pl_marker(f, &a, x[i], v[i], &m);
@@ -527,7 +518,7 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
                              .line = {.color = PL_RGB8(170, 170, 170), .width = 1.5}}};
     pl_legend(f, &a, e, have_ts ? 2 : 1, 0);
     pl_csv_free(&t);
-    if (have_ts) series_free(&s);
+    if (have_ts) pl_csv_free(&s.ts);
     return 0;
 }
 
@@ -572,7 +563,7 @@ int pl_plot_force(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     pl_legend_entry e[2] = {{.label = "F(x, τ)", .has_line = 1, .line = ls},
                             {.label = "switching-impact interval", .has_patch = 1, .patch = C_ORANGE, .patch_alpha = 0.35}};
     pl_legend_auto(f, &a, e, nimp ? 2 : 1, s.tau + s.first, s.F + s.first, n);
-    series_free(&s);
+    pl_csv_free(&s.ts);
     return 0;
 }
 
