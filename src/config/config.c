@@ -1106,22 +1106,17 @@ static int load_stream(sd_config *c, const char *path, FILE *given, char *err, s
     char **files = realloc(c->files, (c->nfiles + 1) * sizeof *files);
     if (files)
         c->files = files;
+    int status = 0;
     if (!x || !pend || !dir || !path_copy || !files) {
         if (given) fclose(given);
-        free(x);
-        free(pend);
-        free(dir);
-        free(path_copy);
-        sb_printf(&msg, "%s: out of memory", path);
-        return SD_CFG_ERR_NOMEM;
+        status = sb_fail(&msg, SD_CFG_ERR_NOMEM, "%s: out of memory", path);
+        goto done;
     }
     x->cfg = c;
     x->path = path;
     x->dir = dir;
     x->pend = pend;
     x->msg = msg;
-
-    int status = 0;
     x->fp = given ? given : fopen(path, "rb");
     if (!x->fp) {
         sb_printf(&x->msg, "%s: cannot read: %s", path, strerror(errno));
@@ -1161,7 +1156,8 @@ static int load_stream(sd_config *c, const char *path, FILE *given, char *err, s
             s->line = pend[i].line;
         }
     }
-    for (size_t i = 0; i < c->n; ++i)
+done:
+    for (size_t i = 0; pend && i < c->n; ++i)
         free(pend[i].s);
     free(pend);
     free(path_copy);

@@ -40,18 +40,10 @@ pl_fig *pl_fig_new(sd_plot_format fmt, double w, double h, const char *path, cha
         free(f);
         return NULL;
     }
-    switch (fmt) {
-    case SD_PLOT_SVG:
-        f->surface = path ? cairo_svg_surface_create(path, w, h) : NULL;
-        break;
-    case SD_PLOT_PDF:
-        f->surface = path ? cairo_pdf_surface_create(path, w, h) : NULL;
-        break;
-    default:
-        f->surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)ceil(w * PL_PNG_SCALE),
-                                                (int)ceil(h * PL_PNG_SCALE));
-        break;
-    }
+    if (fmt == SD_PLOT_SVG) f->surface = path ? cairo_svg_surface_create(path, w, h) : NULL;
+    else if (fmt == SD_PLOT_PDF) f->surface = path ? cairo_pdf_surface_create(path, w, h) : NULL;
+    else f->surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)ceil(w * PL_PNG_SCALE),
+                                                 (int)ceil(h * PL_PNG_SCALE));
     if (!f->surface || cairo_surface_status(f->surface) != CAIRO_STATUS_SUCCESS) {
         set_err(err, errlen, "%s: cannot create the figure: %s", path ? path : "(memory)",
                 f->surface ? cairo_status_to_string(cairo_surface_status(f->surface)) : "no path for a vector format");
@@ -270,13 +262,8 @@ const char *pl_tick_label(double v, double step, char *buf, size_t n)
     if (fabs(mant - round(mant)) > 1e-6) ++dec;
     if (dec > 10) dec = 10;
     snprintf(buf, n, "%.*f", dec, v);
-    if (!strcmp(buf, "-0") || !strncmp(buf, "-0.", 3)) {
-        /* "-0.00" for a rounded zero */
-        int zero = 1;
-        for (const char *c = buf + 1; *c; ++c)
-            if (*c != '0' && *c != '.') zero = 0;
-        if (zero) memmove(buf, buf + 1, strlen(buf));
-    }
+    /* not "-0.00" for a rounded zero */
+    if (buf[0] == '-' && strtod(buf, NULL) == 0.0) memmove(buf, buf + 1, strlen(buf));
     return buf;
 }
 

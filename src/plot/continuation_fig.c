@@ -12,15 +12,11 @@
 
 static pl_rgb period_colour(int period)
 {
-    switch (period) {
-    case 1: return PL_RGB8(0, 0, 0);
-    case 2: return PL_RGB8(31, 90, 200);
-    case 4: return PL_RGB8(20, 140, 60);
-    case 8: return PL_RGB8(214, 39, 40);
-    case 16: return PL_RGB8(150, 60, 170);
-    case 3: return PL_RGB8(255, 140, 0);
-    default: return PL_RGB8(140, 90, 40);
-    }
+    static const unsigned char c[][4] = {{1, 0, 0, 0},       {2, 31, 90, 200}, {4, 20, 140, 60},
+                                         {8, 214, 39, 40},   {16, 150, 60, 170}, {3, 255, 140, 0}};
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; ++i)
+        if (c[i][0] == period) return PL_RGB8(c[i][1], c[i][2], c[i][3]);
+    return PL_RGB8(140, 90, 40);
 }
 
 static const char *short_label(const char *type)
