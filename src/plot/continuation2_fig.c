@@ -137,16 +137,13 @@ int pl_plot_continuation2(pl_fig *f, const sd_plot_request *r, char *err, size_t
         char mx[128] = "", my[128] = "";
         pl_provenance_arg(r->dir2, "map.csv", "--x ", mx, sizeof mx);
         pl_provenance_arg(r->dir2, "map.csv", "--y ", my, sizeof my);
-        if (!pl_file_exists(r->dir2, "map.csv")) {
-            snprintf(err, errlen, "%s/map.csv: cannot read (continuation2 draws the curves over a 'spurdyn map')", r->dir2);
-            return curves_free(&c), SD_PLOT_ERR_INPUT;
-        }
+        if (!pl_file_exists(r->dir2, "map.csv"))
+            return curves_free(&c), pl_fail(NULL, err, errlen, "%s/map.csv: cannot read (continuation2 draws the "
+                                            "curves over a 'spurdyn map')", r->dir2);
         if (!strcmp(mx, c.key2) && !strcmp(my, c.key)) swap = 1;
-        else if (strcmp(mx, c.key) || strcmp(my, c.key2)) {
-            snprintf(err, errlen, "%s/map.csv: keys (--x %s, --y %s) are not the curves' (%s, %s)", r->dir2, mx, my, c.key,
-                     c.key2);
-            return curves_free(&c), SD_PLOT_ERR_INPUT;
-        }
+        else if (strcmp(mx, c.key) || strcmp(my, c.key2))
+            return curves_free(&c), pl_fail(NULL, err, errlen, "%s/map.csv: keys (--x %s, --y %s) are not the "
+                                            "curves' (%s, %s)", r->dir2, mx, my, c.key, c.key2);
     }
     if (r->physical) {
         pl_units u;

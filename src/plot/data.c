@@ -5,6 +5,7 @@
  * bounded however long the run was). */
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,16 @@ const char *pl_path(char *buf, size_t n, const char *dir, const char *name)
     size_t l = strlen(dir);
     snprintf(buf, n, "%s%s%s", dir, (l && dir[l - 1] == '/') ? "" : "/", name);
     return buf;
+}
+
+int pl_fail(pl_csv *t, char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+    if (t) pl_csv_free(t);
+    return SD_PLOT_ERR_INPUT;
 }
 
 void pl_csv_free(pl_csv *t)

@@ -63,18 +63,9 @@ static int read_checked(const char *dir, const char *name, size_t max_rows, pl_c
     int rc = pl_csv_read(pl_path(p, sizeof p, dir, name), max_rows, t, err, errlen);
     if (rc || (!rows && !t->nrows)) return rc;
     for (; need && *need; ++need) {
-        if (!pl_csv_col(t, *need)) {
-            snprintf(err, errlen, "%s: no column '%s'", p, *need);
-            pl_csv_free(t);
-            return SD_PLOT_ERR_INPUT;
-        }
+        if (!pl_csv_col(t, *need)) return pl_fail(t, err, errlen, "%s: no column '%s'", p, *need);
     }
-    if (!t->nrows) {
-        snprintf(err, errlen, "%s: no data rows", p);
-        pl_csv_free(t);
-        return SD_PLOT_ERR_INPUT;
-    }
-    return 0;
+    return t->nrows ? 0 : pl_fail(t, err, errlen, "%s: no data rows", p);
 }
 
 int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
@@ -94,11 +85,10 @@ int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *c
 static int missing_pair_file(const char *dir, const char *name, char *err, size_t errlen)
 {
     char p[4096];
-    snprintf(err, errlen,
-             "%s: missing (written with the results since spurdyn records the pair's scales and mesh cycle; re-run "
-             "the command that wrote %s)",
-             pl_path(p, sizeof p, dir, name), dir);
-    return SD_PLOT_ERR_INPUT;
+    return pl_fail(NULL, err, errlen,
+                   "%s: missing (written with the results since spurdyn records the pair's scales and mesh cycle; "
+                   "re-run the command that wrote %s)",
+                   pl_path(p, sizeof p, dir, name), dir);
 }
 
 int pl_units_load(const char *dir, pl_units *u, char *err, size_t errlen)
@@ -703,12 +693,11 @@ static int bifurcation_physical(const char *dir, const char *param, pl_csv *b, p
     int rc = pl_units_load(dir, &u, err, errlen);
     if (rc) return rc;
     const double *sv = pl_csv_col(s, "value"), *sl = pl_csv_col(s, "length_um");
-    if (!sl) {
-        char p[4096];
-        snprintf(err, errlen, "%s: no column 'length_um' (written since spurdyn records D_c per row; re-run the sweep)",
-                 pl_path(p, sizeof p, dir, "sweep.csv"));
-        return SD_PLOT_ERR_INPUT;
-    }
+    char p[4096];
+    if (!sl)
+        return pl_fail(NULL, err, errlen,
+                       "%s: no column 'length_um' (written since spurdyn records D_c per row; re-run the sweep)",
+                       pl_path(p, sizeof p, dir, "sweep.csv"));
     double *bv = pl_csv_col_rw(b, "value"), *bx = pl_csv_col_rw(b, "x");
     size_t j = 0;
     for (size_t i = 0; i < b->nrows; ++i) {
@@ -920,12 +909,10 @@ static int plot_revolution(pl_fig *f, const sd_plot_request *r, const pl_units *
     size_t n = 0;
     while (n < t.nrows && (int)part[n] != closeup) ++n;
     size_t nz = t.nrows - n;
-    if (!n || !nz) {
-        char p[4096];
-        snprintf(err, errlen, "%s: needs the parts revolution and closeup", pl_path(p, sizeof p, r->dir, "revolution.csv"));
-        pl_csv_free(&t);
-        return SD_PLOT_ERR_INPUT;
-    }
+    char p[4096];
+    if (!n || !nz)
+        return pl_fail(&t, err, errlen, "%s: needs the parts revolution and closeup",
+                       pl_path(p, sizeof p, r->dir, "revolution.csv"));
     const double *s = ts, *kf = tf, *kh = th, *sz = ts + n, *kfz = tf + n, *khz = th + n;
     double H = pl_fig_height(f), total = H - 46.0 - 52.0 - 76.0;
     pl_axes a[2];

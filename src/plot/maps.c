@@ -208,18 +208,11 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
     size_t ntle = 0;
     for (size_t i = 0; i < t.nrows; ++i)
         if (isfinite(tv[i])) ++ntle;
-    if (tle && !ntle) {
-        snprintf(err, errlen, "%s/map.csv: the tle column is empty (run 'spurdyn map --tle')", r->dir);
-        pl_csv_free(&t);
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (tle && !ntle)
+        return pl_fail(&t, err, errlen, "%s/map.csv: the tle column is empty (run 'spurdyn map --tle')", r->dir);
     pl_range_include(&tlo, &thi, tv, t.nrows);
     grid g;
-    if (grid_make(&g, xv, yv, t.nrows)) {
-        snprintf(err, errlen, "%s/map.csv: no grid values", r->dir);
-        pl_csv_free(&t);
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (grid_make(&g, xv, yv, t.nrows)) return pl_fail(&t, err, errlen, "%s/map.csv: no grid values", r->dir);
     snprintf(title, sizeof title, "%s over %zu x %zu points%s",
              tle ? "Top Lyapunov exponent" : "Period of the steady state", g.nx, g.ny,
              t.incomplete ? " (incomplete)" : "");
@@ -333,10 +326,8 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
                  *av = pl_csv_col(&at, "v");
     grid g;
     if (grid_make(&g, x0, v0, c.nrows)) {
-        snprintf(err, errlen, "%s/basins.csv: no grid values", r->dir);
-        pl_csv_free(&c);
         pl_csv_free(&at);
-        return SD_PLOT_ERR_INPUT;
+        return pl_fail(&c, err, errlen, "%s/basins.csv: no grid values", r->dir);
     }
     /* attractors: number, period, basin size */
     enum { MAXA = 64 };
@@ -428,23 +419,18 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     const char *const *cols = r->physical ? pcols : dcols, *const *ylab = r->physical ? plab : dlab;
     if (r->physical) {
         for (int p = 0; p < 4; ++p)
-            if (!pl_csv_col(&t, pcols[p])) {
-                snprintf(err, errlen, "%s/response.csv: no column %s (--units physical needs a response.csv of this version)",
-                         r->dir, pcols[p]);
-                pl_csv_free(&t);
-                return SD_PLOT_ERR_INPUT;
-            }
+            if (!pl_csv_col(&t, pcols[p]))
+                return pl_fail(&t, err, errlen,
+                               "%s/response.csv: no column %s (--units physical needs a response.csv of this version)",
+                               r->dir, pcols[p]);
     }
     char param[128] = "value", xlabel[256];
     pl_provenance_arg(r->dir, "response.csv", "--param ", param, sizeof param);
     pl_key_label(param, xlabel, sizeof xlabel);
     if (r->physical && (!strcmp(param, "model.omega") || !strcmp(param, "operating.speed"))) {
         /* a frequency response: over the pinion speed whatever the key */
-        if (!(val = pl_csv_col(&t, "speed_rpm"))) {
-            snprintf(err, errlen, "%s/response.csv: no column speed_rpm", r->dir);
-            pl_csv_free(&t);
-            return SD_PLOT_ERR_INPUT;
-        }
+        if (!(val = pl_csv_col(&t, "speed_rpm")))
+            return pl_fail(&t, err, errlen, "%s/response.csv: no column speed_rpm", r->dir);
         snprintf(xlabel, sizeof xlabel, "pinion speed (rpm)");
     } else if (r->physical) {
         pl_units u;

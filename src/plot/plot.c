@@ -72,10 +72,8 @@ int sd_plot_available(const char *dir, int kind)
 
 int pl_draw_kind(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 {
-    if (r->kind < 0 || r->kind >= SD_PLOT_KIND_COUNT) {
-        snprintf(err, errlen, "unknown plot kind %d", r->kind);
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (r->kind < 0 || r->kind >= SD_PLOT_KIND_COUNT)
+        return pl_fail(NULL, err, errlen, "unknown plot kind %d", r->kind);
     return kinds[r->kind].draw(f, r, err, errlen);
 }
 
@@ -85,14 +83,9 @@ static int draw(const sd_plot_request *r, const char *path, unsigned char **png,
     char dummy[8];
     if (!err || !errlen) err = dummy, errlen = sizeof dummy;
     err[0] = '\0';
-    if (r->kind < 0 || r->kind >= SD_PLOT_KIND_COUNT) {
-        snprintf(err, errlen, "unknown plot kind %d", r->kind);
-        return SD_PLOT_ERR_INPUT;
-    }
-    if (!r->dir) {
-        snprintf(err, errlen, "%s: no result directory", kinds[r->kind].name);
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (r->kind < 0 || r->kind >= SD_PLOT_KIND_COUNT)
+        return pl_fail(NULL, err, errlen, "unknown plot kind %d", r->kind);
+    if (!r->dir) return pl_fail(NULL, err, errlen, "%s: no result directory", kinds[r->kind].name);
     /* continuation2 over a map: two panels side by side */
     int wide = r->kind == SD_PLOT_CONTINUATION2 && r->dir2;
     double w = r->width > 0.0 ? r->width : wide ? 1400.0 : kinds[r->kind].w;

@@ -144,6 +144,12 @@ typedef struct {
 
 int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t errlen);
 void pl_csv_free(pl_csv *t);
+/* Bad input: the message in err, t (if not NULL) freed; returns SD_PLOT_ERR_INPUT. */
+int pl_fail(pl_csv *t, char *err, size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
 /* Column by name, NULL if absent. */
 const double *pl_csv_col(const pl_csv *t, const char *name);
 double *pl_csv_col_rw(pl_csv *t, const char *name);
