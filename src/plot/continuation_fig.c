@@ -36,19 +36,13 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     int rc = pl_read_table(r->dir, "branch.csv", 0, &br, need, err, errlen);
     if (rc) return rc;
     memset(&sw, 0, sizeof sw);
-    if ((rc = pl_read_optional(r->dir, "bifurcations.csv", &bi, need_b, err, errlen))) {
-        pl_csv_free(&br);
-        return rc;
-    }
+    if ((rc = pl_read_optional(r->dir, "bifurcations.csv", &bi, need_b, err, errlen))) return pl_csv_free(&br), rc;
     const char *sweep_dir = r->dir2 ? r->dir2 : r->dir;
     int have_sweep = pl_file_exists(sweep_dir, "bifurcation.csv");
     if (have_sweep) {
         static const char *const need_s[] = {"value", "x", NULL};
-        if ((rc = pl_read_table(sweep_dir, "bifurcation.csv", 0, &sw, need_s, err, errlen))) {
-            pl_csv_free(&br);
-            pl_csv_free(&bi);
-            return rc;
-        }
+        if ((rc = pl_read_table(sweep_dir, "bifurcation.csv", 0, &sw, need_s, err, errlen)))
+            return pl_csv_free(&br), pl_csv_free(&bi), rc;
     }
     const double *bb = pl_csv_col(&br, "branch"), *bv = pl_csv_col(&br, "value"), *bp = pl_csv_col(&br, "period"),
                  *bx = pl_csv_col(&br, "x"), *bs = pl_csv_col(&br, "stable");

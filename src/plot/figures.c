@@ -341,10 +341,7 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
         int p2 = summary_period(r->dir2);
         double per2 = r->periods;
         if (p2 > 0 && (per2 <= 0.0 || per2 > p2)) per2 = p2 + 0.01;
-        if ((rc = series_load(r->dir2, per2, 0, r->physical, &s2, err, errlen))) {
-            pl_csv_free(&s.ts);
-            return rc;
-        }
+        if ((rc = series_load(r->dir2, per2, 0, r->physical, &s2, err, errlen))) return pl_csv_free(&s.ts), rc;
         have2 = 1;
     }
     eventlist ev, ev2 = {.ok = 0};
@@ -463,10 +460,7 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     if (rc) return rc;
     if (r->physical) {
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&t);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&t), rc;
         pl_csv_scale(&t, "x", u.um);
         pl_csv_scale(&t, "v", u.m_s);
     }
@@ -833,10 +827,7 @@ int pl_plot_spectrum(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     double hz = 1.0;
     if (r->physical) {
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&t);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&t), rc;
         pl_csv_scale(&t, "amp_x", u.um);
         pl_csv_scale(&t, "amp_F", u.newton);
         hz = u.hz_per_order;

@@ -195,10 +195,7 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
     if (r->physical) {
         /* the axes with the scales of the base configuration */
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&t);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&t), rc;
         pl_csv_scale(&t, "x_value", pl_key_physical(xkey, &u, xlabel, sizeof xlabel));
         pl_csv_scale(&t, "y_value", pl_key_physical(ykey, &u, ylabel, sizeof ylabel));
     }
@@ -305,17 +302,10 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
     pl_csv c, at;
     int rc = pl_read_table(r->dir, "basins.csv", 0, &c, need_c, err, errlen);
     if (rc) return rc;
-    if ((rc = pl_read_table(r->dir, "attractors.csv", 0, &at, need_a, err, errlen))) {
-        pl_csv_free(&c);
-        return rc;
-    }
+    if ((rc = pl_read_table(r->dir, "attractors.csv", 0, &at, need_a, err, errlen))) return pl_csv_free(&c), rc;
     if (r->physical) {
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&c);
-            pl_csv_free(&at);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&c), pl_csv_free(&at), rc;
         pl_csv_scale(&c, "x0", u.um);
         pl_csv_scale(&c, "v0", u.m_s);
         pl_csv_scale(&at, "x", u.um);
@@ -434,10 +424,7 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
         snprintf(xlabel, sizeof xlabel, "pinion speed (rpm)");
     } else if (r->physical) {
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&t);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&t), rc;
         pl_csv_scale(&t, "value", pl_key_physical(param, &u, xlabel, sizeof xlabel));
     }
     /* room for the title and, beneath it, the legend row above the first panel */

@@ -567,10 +567,7 @@ static int basins_tables(FILE *f, const char *dir, char *err, size_t errlen)
     pl_csv c, a;
     int rc = pl_read_table(dir, "basins.csv", 0, &c, need_c, err, errlen);
     if (rc) return rc;
-    if ((rc = pl_read_table(dir, "attractors.csv", 0, &a, need_a, err, errlen))) {
-        pl_csv_free(&c);
-        return rc;
-    }
+    if ((rc = pl_read_table(dir, "attractors.csv", 0, &a, need_a, err, errlen))) return pl_csv_free(&c), rc;
     const double *x0 = pl_csv_col(&c, "x0"), *v0 = pl_csv_col(&c, "v0"), *cat = pl_csv_col(&c, "attractor"),
                  *aid = pl_csv_col(&a, "attractor"), *aper = pl_csv_col(&a, "period"), *ax = pl_csv_col(&a, "x"),
                  *av = pl_csv_col(&a, "v");
