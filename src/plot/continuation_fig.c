@@ -67,15 +67,10 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     pl_clip(f, &a);
     /* A sweep with impact on and off (`--impact both`, `spurdyn paper`):
      * only its impact-on points, the model `spurdyn paper` continues. */
-    int sweep_both = 0, on_code = -1;
+    /* (a label has a code once it occurs) */
     const double *simp = have_sweep ? pl_csv_col(&sw, "impact") : NULL;
-    if (simp) {
-        on_code = pl_csv_code(&sw, "impact", "on");
-        int off_code = pl_csv_code(&sw, "impact", "off");
-        int has_on = 0, has_off = 0;
-        for (size_t i = 0; i < sw.nrows; ++i) has_on |= (int)simp[i] == on_code, has_off |= (int)simp[i] == off_code;
-        sweep_both = has_on && has_off && on_code >= 0 && off_code >= 0;
-    }
+    int on_code = pl_csv_code(&sw, "impact", "on");
+    int sweep_both = simp && on_code >= 0 && pl_csv_code(&sw, "impact", "off") >= 0;
     if (have_sweep) {
         pl_marker_style ms = {.shape = PL_MK_CIRCLE, .size = 1.6, .color = PL_RGB8(170, 170, 170)};
         const double *sv = pl_csv_col(&sw, "value"), *sx = pl_csv_col(&sw, "x");
