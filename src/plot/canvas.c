@@ -423,14 +423,10 @@ void pl_line_end(pl_fig *f)
 void pl_polyline(pl_fig *f, const pl_axes *a, const double *x, const double *y, size_t n, const pl_line_style *s)
 {
     pl_line_begin(f, s);
-    int gap = 1;
+    int gap = 1; /* a non-finite point breaks the line (pl_line_to skips it) */
     for (size_t i = 0; i < n; ++i) {
-        if (!isfinite(x[i]) || !isfinite(y[i])) {
-            gap = 1;
-            continue;
-        }
         pl_line_to(f, a, x[i], y[i], gap);
-        gap = 0;
+        gap = !isfinite(x[i]) || !isfinite(y[i]);
     }
     pl_line_end(f);
 }

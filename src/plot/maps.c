@@ -455,7 +455,6 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
         a.ymin = lo, a.ymax = hi;
         a.xlabel = xlabel;
         a.ylabel = ylab[p];
-        a.title = NULL;
         pl_axes_draw(f, &a);
         if (p == 0)
             pl_text(f, a.x, a.y - top - 8.0, r->title ? r->title : "Response curves: amplitude measures of the steady state",
@@ -468,12 +467,8 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
                 int first = 1;
                 for (size_t i = 0; i < t.nrows; ++i) {
                     if (((int)imp[i] == on) != o || ((int)dir[i] == down) != d) continue;
-                    if (!isfinite(y[i])) {
-                        first = 1;
-                        continue;
-                    }
-                    pl_line_to(f, &a, val[i], y[i], first);
-                    first = 0;
+                    pl_line_to(f, &a, val[i], y[i], first); /* a missing value breaks the line */
+                    first = !isfinite(y[i]);
                 }
                 pl_line_end(f);
                 for (size_t i = 0; i < t.nrows; ++i)
