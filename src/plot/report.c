@@ -248,20 +248,13 @@ static int simulate_report_tables(FILE *f, const char *dir, char *err, size_t er
     char *text = pl_slurp(pl_path(p, sizeof p, dir, "summary.json"), NULL);
     const char *q = text ? jskip(text) : NULL;
     if (!q || *q != '{') {
-        snprintf(err, errlen, "%s: not a JSON object", p);
         free(text);
-        return SD_PLOT_ERR_INPUT;
+        return pl_fail(NULL, err, errlen, "%s: not a JSON object", p);
     }
-    jflat *j = calloc(1, sizeof *j);
-    if (!j) {
-        free(text);
-        snprintf(err, errlen, "out of memory");
-        return SD_PLOT_ERR_OUTPUT;
-    }
-    jobject(j, q, "", 0);
+    jflat j = {.n = 0};
+    jobject(&j, q, "", 0);
     free(text);
-    simulate_tables(f, j);
-    free(j);
+    simulate_tables(f, &j);
     return 0;
 }
 
@@ -789,10 +782,8 @@ int sd_report_write_with(const char *dir, const sd_report_kind *extra, size_t ne
         if (at >= 0 && (size_t)at < errlen) snprintf(err + at, errlen - (size_t)at, ")");
         return SD_PLOT_ERR_INPUT;
     }
-    if (!k->app && !pl_file_exists(dir, "config.ini")) {
-        snprintf(err, errlen, "%s: cannot read", pl_path(p, sizeof p, dir, "config.ini"));
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (!k->app && !pl_file_exists(dir, "config.ini"))
+        return pl_fail(NULL, err, errlen, "%s: cannot read", pl_path(p, sizeof p, dir, "config.ini"));
     sd_outfile *out = sd_outfile_open(dir, "report.html", err, errlen);
     if (!out) return SD_PLOT_ERR_OUTPUT;
     FILE *f = sd_outfile_stream(out);
