@@ -14,18 +14,6 @@
 /* Rows read from a time series at most (the last ones): bounded memory. */
 #define MAX_SERIES_ROWS 2000000
 
-
-/* ----- colours ------------------------------------------------------------- */
-
-#define C_DOUBLE PL_RGB8(0, 204, 255)
-#define C_SINGLE PL_RGB8(255, 0, 255)
-#define C_FREE PL_RGB8(150, 150, 150)
-#define C_BLACK PL_RGB8(0, 0, 0)
-#define C_RED PL_RGB8(214, 39, 40)
-#define C_BLUE PL_RGB8(31, 90, 200)
-#define C_DARK PL_RGB8(30, 50, 110)
-#define C_ORANGE PL_RGB8(255, 160, 40)
-#define C_GREEN PL_RGB8(20, 140, 60)
 /* the comparison run of a phase portrait (dashed, over the state colours) */
 static const pl_rgb C_DASHED = {.r = 0.0, .g = 0.0, .b = 0.0};
 

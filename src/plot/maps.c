@@ -10,13 +10,6 @@
 
 #include "plot_internal.h"
 
-#define C_DOUBLE PL_RGB8(0, 204, 255)
-#define C_SINGLE PL_RGB8(255, 0, 255)
-#define C_RED PL_RGB8(214, 39, 40)
-#define C_BLUE PL_RGB8(31, 90, 200)
-#define C_DARK PL_RGB8(30, 50, 110)
-#define C_GREEN PL_RGB8(20, 140, 60)
-
 /* ----- grids of values ----------------------------------------------------- */
 
 static int cmp_double(const void *a, const void *b)

@@ -23,6 +23,17 @@ typedef struct {
 
 #define PL_RGB8(R, G, B) ((pl_rgb){.r = (R) / 255.0, .g = (G) / 255.0, .b = (B) / 255.0})
 
+/* The figures' colours: meshing states, impact on (red) and off (blue), curves. */
+#define C_DOUBLE PL_RGB8(0, 204, 255)
+#define C_SINGLE PL_RGB8(255, 0, 255)
+#define C_FREE PL_RGB8(150, 150, 150)
+#define C_BLACK PL_RGB8(0, 0, 0)
+#define C_RED PL_RGB8(214, 39, 40)
+#define C_BLUE PL_RGB8(31, 90, 200)
+#define C_DARK PL_RGB8(30, 50, 110)
+#define C_ORANGE PL_RGB8(255, 160, 40)
+#define C_GREEN PL_RGB8(20, 140, 60)
+
 enum { PL_SOLID = 0, PL_DASHED = 1, PL_DOTTED = 2 };
 enum { PL_MK_NONE = 0, PL_MK_CIRCLE, PL_MK_TRI_UP, PL_MK_TRI_DOWN, PL_MK_SQUARE, PL_MK_CROSS, PL_MK_PLUS };
 
