@@ -965,23 +965,10 @@ static char *ini_reader_cb(char *str, int num, void *stream)
     x->text = s;
     x->text_len = len;
 
-    if (len == 0) {
-        x->cls = CLS_BLANK;
-        str[0] = '\n';
-        str[1] = '\0';
-        return str;
-    }
-    if (*s == '[') {
-        x->cls = CLS_SECTION;
-        if (check_header(x, s, len))
-            return NULL;
-        /* Known names are short, so the header fits inih's buffer. */
-        memcpy(str, s, len);
-        str[len] = '\n';
-        str[len + 1] = '\0';
-        return str;
-    }
-    x->cls = CLS_PAIR;
+    x->cls = len == 0 ? CLS_BLANK : *s == '[' ? CLS_SECTION : CLS_PAIR;
+    if (x->cls == CLS_SECTION && check_header(x, s, len))
+        return NULL;
+    /* Known section names are short, so only a key line may not fit. */
     size_t room = (size_t)num - 2;
     x->handed = len < room ? len : room;
     memcpy(str, s, x->handed);
