@@ -11,14 +11,19 @@
 
 #include "plot_internal.h"
 
+/* The codimension-two types of codim2.csv: the mark's label and the legend's words. */
+static const char *const codim2_types[][3] = {
+    {"cusp", "C", "cusp"},           {"fold-flip", "FF", "fold-flip"},
+    {"resonance-1:1", "R1", "1:1"},  {"resonance-1:2", "R2", "1:2"},
+    {"fold-grazing", "FG", "fold-grazing"},        {"flip-grazing", "PG", "flip-grazing"},
+    {"degenerate-grazing", "DG", "degenerate grazing"}, {"double-grazing", "2G", "double grazing"},
+    {"event-change", "E", "event change"}};
+#define N_CODIM2 (sizeof codim2_types / sizeof codim2_types[0])
+
 static const char *short_label(const char *type)
 {
-    static const char *const names[][2] = {{"cusp", "C"},          {"fold-flip", "FF"},
-                                           {"resonance-1:1", "R1"}, {"resonance-1:2", "R2"},
-                                           {"fold-grazing", "FG"},  {"flip-grazing", "PG"},
-                                           {"degenerate-grazing", "DG"}, {"double-grazing", "2G"}};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i)
-        if (!strcmp(type, names[i][0])) return names[i][1];
+    for (size_t i = 0; i < N_CODIM2; ++i)
+        if (!strcmp(type, codim2_types[i][0])) return codim2_types[i][1];
     return "E";
 }
 
@@ -82,24 +87,15 @@ static void legend(pl_fig *f, const pl_axes *a, const curves *c)
     /* The codimension-two kinds present, by their labels. */
     char lab[400] = "codim 2:";
     if (c->have_c2 && c->c2.nrows) {
-        static const char *const kinds[][2] = {{"cusp", "C cusp"},
-                                               {"fold-flip", "FF fold-flip"},
-                                               {"resonance-1:1", "R1 1:1"},
-                                               {"resonance-1:2", "R2 1:2"},
-                                               {"fold-grazing", "FG fold-grazing"},
-                                               {"flip-grazing", "PG flip-grazing"},
-                                               {"degenerate-grazing", "DG degenerate grazing"},
-                                               {"double-grazing", "2G double grazing"},
-                                               {"event-change", "E event change"}};
         const double *st = pl_csv_col(&c->c2, "type");
         int first = 1;
-        for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; ++k) {
+        for (size_t k = 0; k < N_CODIM2; ++k) {
             int present = 0;
             for (size_t i = 0; i < c->c2.nrows && !present; ++i)
-                present = !strcmp(pl_csv_label(&c->c2, "type", st[i]), kinds[k][0]);
+                present = !strcmp(pl_csv_label(&c->c2, "type", st[i]), codim2_types[k][0]);
             if (!present) continue;
             size_t l = strlen(lab);
-            snprintf(lab + l, sizeof lab - l, "%s %s", first ? "" : ",", kinds[k][1]);
+            snprintf(lab + l, sizeof lab - l, "%s %s %s", first ? "" : ",", codim2_types[k][1], codim2_types[k][2]);
             first = 0;
         }
         e[n++] = (pl_legend_entry){.label = lab, .has_marker = 1,
