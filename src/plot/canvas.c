@@ -280,6 +280,12 @@ double pl_Y(const pl_axes *a, double y)
     return a->y + a->h - (y - a->ymin) / (a->ymax - a->ymin) * a->h;
 }
 
+static void segment(cairo_t *cr, double x0, double y0, double x1, double y1)
+{
+    cairo_move_to(cr, x0, y0);
+    cairo_line_to(cr, x1, y1);
+}
+
 #define FS_TICK 10.5
 #define FS_LABEL 12.0
 #define FS_TITLE 13.0
@@ -296,11 +302,7 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
     cairo_set_line_width(cr, 0.5);
     cairo_set_source_rgb(cr, 0.86, 0.86, 0.86);
     int nx = pl_ticks(a->xmin, a->xmax, (int)fmax(3.0, a->w / 85.0), ticks, 64, &step);
-    for (int i = 0; i < nx; ++i) {
-        double px = pl_X(a, ticks[i]);
-        cairo_move_to(cr, px, a->y);
-        cairo_line_to(cr, px, a->y + a->h);
-    }
+    for (int i = 0; i < nx; ++i) segment(cr, pl_X(a, ticks[i]), a->y, pl_X(a, ticks[i]), a->y + a->h);
     double yt[64], ystep = 1.0;
     int ny;
     if (a->ylog) {
@@ -311,11 +313,7 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
     } else {
         ny = pl_ticks(a->ymin, a->ymax, (int)fmax(3.0, a->h / 55.0), yt, 64, &ystep);
     }
-    for (int i = 0; i < ny; ++i) {
-        double py = pl_Y(a, yt[i]);
-        cairo_move_to(cr, a->x, py);
-        cairo_line_to(cr, a->x + a->w, py);
-    }
+    for (int i = 0; i < ny; ++i) segment(cr, a->x, pl_Y(a, yt[i]), a->x + a->w, pl_Y(a, yt[i]));
     cairo_stroke(cr);
     /* frame and ticks */
     cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
@@ -324,17 +322,13 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
     cairo_stroke(cr);
     for (int i = 0; i < nx; ++i) {
         double px = pl_X(a, ticks[i]);
-        cairo_move_to(cr, px, a->y + a->h);
-        cairo_line_to(cr, px, a->y + a->h - 4.0);
-        cairo_move_to(cr, px, a->y);
-        cairo_line_to(cr, px, a->y + 4.0);
+        segment(cr, px, a->y + a->h, px, a->y + a->h - 4.0);
+        segment(cr, px, a->y, px, a->y + 4.0);
     }
     for (int i = 0; i < ny; ++i) {
         double py = pl_Y(a, yt[i]);
-        cairo_move_to(cr, a->x, py);
-        cairo_line_to(cr, a->x + 4.0, py);
-        cairo_move_to(cr, a->x + a->w, py);
-        cairo_line_to(cr, a->x + a->w - 4.0, py);
+        segment(cr, a->x, py, a->x + 4.0, py);
+        segment(cr, a->x + a->w, py, a->x + a->w - 4.0, py);
     }
     cairo_stroke(cr);
     if (!a->no_xticklabels) {
@@ -497,16 +491,14 @@ void pl_vspan(pl_fig *f, const pl_axes *a, double x0, double x1, pl_rgb c, doubl
 void pl_hline(pl_fig *f, const pl_axes *a, double y, const pl_line_style *s)
 {
     pl_line_begin(f, s);
-    cairo_move_to(f->cr, a->x, pl_Y(a, y));
-    cairo_line_to(f->cr, a->x + a->w, pl_Y(a, y));
+    segment(f->cr, a->x, pl_Y(a, y), a->x + a->w, pl_Y(a, y));
     pl_line_end(f);
 }
 
 void pl_vline(pl_fig *f, const pl_axes *a, double x, const pl_line_style *s)
 {
     pl_line_begin(f, s);
-    cairo_move_to(f->cr, pl_X(a, x), a->y);
-    cairo_line_to(f->cr, pl_X(a, x), a->y + a->h);
+    segment(f->cr, pl_X(a, x), a->y, pl_X(a, x), a->y + a->h);
     pl_line_end(f);
 }
 
@@ -569,8 +561,7 @@ static void legend_sample(pl_fig *f, const pl_legend_entry *e, double x, double 
     if (e->has_line) {
         cairo_save(cr);
         apply_line(cr, &e->line);
-        cairo_move_to(cr, x, cy);
-        cairo_line_to(cr, x + sw, cy);
+        segment(cr, x, cy, x + sw, cy);
         cairo_stroke(cr);
         cairo_restore(cr);
     }
