@@ -95,15 +95,12 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
 {
     memset(t, 0, sizeof *t);
     FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno));
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (!f) return pl_fail(NULL, err, errlen, "%s: cannot read: %s", path, strerror(errno));
     char *line = NULL;
     size_t cap = 0, rowcap = 0, ring = 0;
     long len, lineno = 0;
     int rc = 0, nomem = 0;
-    while ((len = read_line(f, &line, &cap)) >= 0) {
+    while (!rc && !nomem && (len = read_line(f, &line, &cap)) >= 0) {
         ++lineno;
         if (line[0] == '#') {
             if (!strncmp(line, "# INCOMPLETE", 12)) t->incomplete = 1;
@@ -120,7 +117,7 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
             t->nlabels = calloc(nc, sizeof *t->nlabels);
             if (!t->names || !t->cols || !t->labels || !t->nlabels) {
                 nomem = 1;
-                break;
+                continue;
             }
             char *p = line;
             for (size_t j = 0; j < nc; ++j) {
@@ -139,15 +136,12 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
             if (t->nrows == rowcap) {
                 size_t nc = rowcap ? 2 * rowcap : 1024;
                 if (max_rows && nc > max_rows) nc = max_rows;
-                for (size_t j = 0; j < t->ncols; ++j) {
+                for (size_t j = 0; j < t->ncols && !nomem; ++j) {
                     double *nb = realloc(t->cols[j], nc * sizeof *nb);
-                    if (!nb) {
-                        nomem = 1;
-                        break;
-                    }
-                    t->cols[j] = nb;
+                    if (nb) t->cols[j] = nb;
+                    nomem = !nb;
                 }
-                if (nomem) break;
+                if (nomem) continue;
                 rowcap = nc;
             }
             slot = t->nrows++;
@@ -165,30 +159,19 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
             }
             p = q + 1;
         }
-        if (j != t->ncols) {
-            snprintf(err, errlen, "%s:%ld: %zu fields (the header has %zu)", path, lineno, j, t->ncols);
-            rc = SD_PLOT_ERR_INPUT;
-            break;
-        }
-        if (nomem) break;
+        if (j != t->ncols)
+            rc = pl_fail(NULL, err, errlen, "%s:%ld: %zu fields (the header has %zu)", path, lineno, j, t->ncols);
     }
     if (len == -2) nomem = 1;
     free(line);
     fclose(f);
-    if (!rc && nomem) {
-        snprintf(err, errlen, "%s: out of memory", path);
-        rc = SD_PLOT_ERR_INPUT;
-    }
-    if (!rc && !t->names) {
-        snprintf(err, errlen, "%s: no header row", path);
-        rc = SD_PLOT_ERR_INPUT;
-    }
+    if (!rc && nomem) rc = pl_fail(NULL, err, errlen, "%s: out of memory", path);
+    if (!rc && !t->names) rc = pl_fail(NULL, err, errlen, "%s: no header row", path);
     if (!rc && ring) {
         /* oldest row first: rotate the ring left by `ring` */
         double *tmp = malloc(ring * sizeof *tmp);
         if (!tmp) {
-            snprintf(err, errlen, "%s: out of memory", path);
-            rc = SD_PLOT_ERR_INPUT;
+            rc = pl_fail(NULL, err, errlen, "%s: out of memory", path);
         } else {
             for (size_t c = 0; c < t->ncols; ++c) {
                 double *col = t->cols[c];
