@@ -451,9 +451,7 @@ static const char *string_problem(const char *text)
         return "starts with a comment character";
     for (const char *p = text; *p; ++p) {
         unsigned char ch = (unsigned char)*p;
-        if (ch < 0x20 && ch != '\t')
-            return "contains a control character";
-        if (ch == 0x7f)
+        if ((ch < 0x20 && ch != '\t') || ch == 0x7f)
             return "contains a control character";
         if ((ch == ';' || ch == '#') && p > text && is_blank((unsigned char)p[-1]))
             return "contains a comment character after whitespace";
@@ -1342,12 +1340,11 @@ int sd_config_error(const sd_config *c, const char *name, char *err, size_t errl
     const sd_config_key *k = &c->schema[i];
     const slot *s = &c->slots[i];
     sbuf b = sb_make(err, errlen);
-    if (s->origin == ORIGIN_FILE)
-        sb_printf(&b, "%s:%ld: %s.%s: ", c->files[s->file], s->line, k->section, k->key);
-    else if (s->origin == ORIGIN_SET)
+    if (s->origin == ORIGIN_SET)
         sb_printf(&b, "--set %s.%s=%s: ", k->section, k->key, s->set_text);
     else
-        sb_printf(&b, "%s.%s (default): ", k->section, k->key);
+        prefix_key(&b, &(source){ s->origin, s->origin == ORIGIN_FILE ? c->files[s->file] : NULL, s->line, NULL },
+                   k->section, k->key);
     va_list ap;
     va_start(ap, fmt);
     sb_vprintf(&b, fmt, ap);
