@@ -120,19 +120,17 @@ int pl_plot_continuation2(pl_fig *f, const sd_plot_request *r, char *err, size_t
     if (rc) return rc;
     if ((rc = pl_read_optional(r->dir, "codim2.csv", &c.c2, need2, err, errlen))) return curves_free(&c), rc;
     c.have_c2 = c.c2.nrows > 0;
-    snprintf(c.key, sizeof c.key, "value");
-    snprintf(c.key2, sizeof c.key2, "value2");
-    pl_provenance_arg(r->dir, "curves.csv", "--param ", c.key, sizeof c.key);
-    pl_provenance_arg(r->dir, "curves.csv", "--param2 ", c.key2, sizeof c.key2);
+    pl_provenance_arg(r->dir, "curves.csv", "--param ", "value", c.key, sizeof c.key);
+    pl_provenance_arg(r->dir, "curves.csv", "--param2 ", "value2", c.key2, sizeof c.key2);
     char xlabel[256], ylabel[256];
     pl_key_label(c.key, xlabel, sizeof xlabel);
     pl_key_label(c.key2, ylabel, sizeof ylabel);
     /* The map's axes decide which key is horizontal. */
     int swap = 0;
     if (r->dir2) {
-        char mx[128] = "", my[128] = "";
-        pl_provenance_arg(r->dir2, "map.csv", "--x ", mx, sizeof mx);
-        pl_provenance_arg(r->dir2, "map.csv", "--y ", my, sizeof my);
+        char mx[128], my[128];
+        pl_provenance_arg(r->dir2, "map.csv", "--x ", "", mx, sizeof mx);
+        pl_provenance_arg(r->dir2, "map.csv", "--y ", "", my, sizeof my);
         if (!pl_file_exists(r->dir2, "map.csv"))
             return curves_free(&c), pl_fail(NULL, err, errlen, "%s/map.csv: cannot read (continuation2 draws the "
                                             "curves over a 'spurdyn map')", r->dir2);

@@ -46,8 +46,8 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     }
     const double *bb = pl_csv_col(&br, "branch"), *bv = pl_csv_col(&br, "value"), *bp = pl_csv_col(&br, "period"),
                  *bx = pl_csv_col(&br, "x"), *bs = pl_csv_col(&br, "stable");
-    char key[128] = "value", xlabel[256];
-    pl_provenance_arg(r->dir, "branch.csv", "--param ", key, sizeof key);
+    char key[128], xlabel[256];
+    pl_provenance_arg(r->dir, "branch.csv", "--param ", "value", key, sizeof key);
     pl_key_label(key, xlabel, sizeof xlabel);
     double vlo = INFINITY, vhi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
     pl_range_include(&vlo, &vhi, bv, br.nrows);

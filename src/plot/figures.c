@@ -541,9 +541,10 @@ int pl_plot_force(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 
 /* ----- bifurcation ------------------------------------------------------------------ */
 
-void pl_provenance_arg(const char *dir, const char *file, const char *flag, char *name, size_t n)
+void pl_provenance_arg(const char *dir, const char *file, const char *flag, const char *dflt, char *name, size_t n)
 {
     char p[4096], line[1024];
+    snprintf(name, n, "%s", dflt);
     FILE *f = fopen(pl_path(p, sizeof p, dir, file), "r");
     if (!f) return;
     if (fgets(line, sizeof line, f)) {
@@ -558,13 +559,6 @@ void pl_provenance_arg(const char *dir, const char *file, const char *flag, char
         }
     }
     fclose(f);
-}
-
-/* "--param NAME" from the first comment line of a sweep CSV. */
-static void sweep_param(const char *dir, char *name, size_t n)
-{
-    snprintf(name, n, "swept value");
-    pl_provenance_arg(dir, "sweep.csv", "--param ", name, n);
 }
 
 /* Axis label for a configuration key: "model.omega (dimensionless)". */
@@ -716,7 +710,7 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     int seen[2][2] = {{0, 0}, {0, 0}}; /* [impact on][down] */
     for (size_t i = 0; i < b.nrows; ++i) seen[(int)bi[i] == b_on][(int)bd[i] == b_down] = 1;
     char param[128], xlabel[256];
-    sweep_param(r->dir, param, sizeof param);
+    pl_provenance_arg(r->dir, "sweep.csv", "--param ", "swept value", param, sizeof param);
     pl_key_label(param, xlabel, sizeof xlabel);
     if (r->physical && (rc = bifurcation_physical(r->dir, param, &b, &s, xlabel, sizeof xlabel, err, errlen)))
         goto done;

@@ -180,9 +180,9 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
     pl_csv t;
     int rc = pl_read_table(r->dir, "map.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
-    char xkey[128] = "x", ykey[128] = "y", xlabel[256], ylabel[256], title[256];
-    pl_provenance_arg(r->dir, "map.csv", "--x ", xkey, sizeof xkey);
-    pl_provenance_arg(r->dir, "map.csv", "--y ", ykey, sizeof ykey);
+    char xkey[128], ykey[128], xlabel[256], ylabel[256], title[256];
+    pl_provenance_arg(r->dir, "map.csv", "--x ", "x", xkey, sizeof xkey);
+    pl_provenance_arg(r->dir, "map.csv", "--y ", "y", ykey, sizeof ykey);
     pl_key_label(xkey, xlabel, sizeof xlabel);
     pl_key_label(ykey, ylabel, sizeof ylabel);
     if (r->physical) {
@@ -407,8 +407,8 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
                                "%s/response.csv: no column %s (--units physical needs a response.csv of this version)",
                                r->dir, pcols[p]);
     }
-    char param[128] = "value", xlabel[256];
-    pl_provenance_arg(r->dir, "response.csv", "--param ", param, sizeof param);
+    char param[128], xlabel[256];
+    pl_provenance_arg(r->dir, "response.csv", "--param ", "value", param, sizeof param);
     pl_key_label(param, xlabel, sizeof xlabel);
     if (r->physical && (!strcmp(param, "model.omega") || !strcmp(param, "operating.speed"))) {
         /* a frequency response: over the pinion speed whatever the key */

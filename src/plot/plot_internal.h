@@ -218,8 +218,8 @@ void pl_range_include(double *lo, double *hi, const double *v, size_t n);
 /* "model.omega (dimensionless)", "pinion.face_width (mm)" from the schema. */
 void pl_key_label(const char *key, char *buf, size_t n);
 /* The word after flag (up to a space or ':') in the first line of DIR/FILE
- * (the provenance line, e.g. flag "--param "); name unchanged if absent. */
-void pl_provenance_arg(const char *dir, const char *file, const char *flag, char *name, size_t n);
+ * (the provenance line, e.g. flag "--param "); dflt if absent. */
+void pl_provenance_arg(const char *dir, const char *file, const char *flag, const char *dflt, char *name, size_t n);
 /* The time-series and mesh-cycle figures (figures.c). */
 int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
 int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);

@@ -276,13 +276,6 @@ static void segment_label(const pl_csv *t, size_t i, char *buf, size_t n)
     snprintf(buf, n, "%.8s, impact %.4s", d, m);
 }
 
-/* The swept key from the provenance line ("--param KEY"), "value" if absent. */
-static void swept_key(const char *dir, const char *file, const char *flag, char *key, size_t n)
-{
-    snprintf(key, n, "value");
-    pl_provenance_arg(dir, file, flag, key, n);
-}
-
 /* The "# period: UNIT" comment of DIR/FILE ("mesh periods" if none). */
 static void period_unit(const char *dir, const char *file, char *unit, size_t n)
 {
@@ -313,7 +306,7 @@ static int sweep_tables(FILE *f, const char *dir, char *err, size_t errlen)
                  *dis = pl_csv_col(&t, "disengaged_fraction"), *back = pl_csv_col(&t, "back_contact"),
                  *mot = pl_csv_col(&t, "motion");
     char key[128], unit[128];
-    swept_key(dir, "sweep.csv", "--param ", key, sizeof key);
+    pl_provenance_arg(dir, "sweep.csv", "--param ", "value", key, sizeof key);
     period_unit(dir, "sweep.csv", unit, sizeof unit);
     fputs("<h2>Classification</h2>\n<p>Consecutive values of one segment with the same period and motion class "
           "are one row.</p>\n<table id=\"summary\" class=\"classification\">\n<tr><th>direction, impact</th><th>", f);
@@ -396,7 +389,7 @@ static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
                  *fm = pl_csv_col(&t, "F_mean"), *df = pl_csv_col(&t, "dynamic_factor"),
                  *dte = pl_csv_col(&t, "dte_rms");
     char key[128];
-    swept_key(dir, "response.csv", "--param ", key, sizeof key);
+    pl_provenance_arg(dir, "response.csv", "--param ", "value", key, sizeof key);
     fputs("<h2>Response</h2>\n<p>One row per segment: the peaks of the curves and where they occur (values of ", f);
     pl_html(f, key);
     fputs("; x in units of D<sub>c</sub>, F dimensionless). The dynamic factor F_peak / F_mean is left empty "
@@ -508,8 +501,8 @@ static int map_tables(FILE *f, const char *dir, char *err, size_t errlen)
                  *tle = pl_csv_col(&t, "tle"), *dis = pl_csv_col(&t, "disengaged_fraction"),
                  *back = pl_csv_col(&t, "back_contact"), *mot = pl_csv_col(&t, "motion");
     char kx[128], ky[128];
-    swept_key(dir, "map.csv", "--x ", kx, sizeof kx);
-    swept_key(dir, "map.csv", "--y ", ky, sizeof ky);
+    pl_provenance_arg(dir, "map.csv", "--x ", "value", kx, sizeof kx);
+    pl_provenance_arg(dir, "map.csv", "--y ", "value", ky, sizeof ky);
     double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY, tlo = INFINITY, thi = -INFINITY;
     pl_range_include(&xlo, &xhi, xv, t.nrows);
     pl_range_include(&ylo, &yhi, yv, t.nrows);
