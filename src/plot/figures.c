@@ -580,45 +580,27 @@ void pl_key_label(const char *key, char *buf, size_t n)
 }
 
 /* The eta_T top axis of a model.load bifurcation diagram: eta_T is affine
- * in the load (scales.csv). */
-typedef struct {
-    double eta0, per_load, critical, load_critical;
-} eta_axis;
-
-/* *have = 1 with the axis; 0 for a pair without one (not the paper's and no
- * scales.output_torque, MODEL.md 8) or a directory without config.ini (a
- * user family's sweep). Returns 0, or the error of a gear directory without
- * scales.csv. */
-static int eta_axis_init(const char *dir, eta_axis *e, int *have, char *err, size_t errlen)
+ * in the load (scales.csv's eta_T columns in e). *have = 1 with the axis; 0
+ * for a pair without one (not the paper's and no scales.output_torque,
+ * MODEL.md 8) or a directory without config.ini (a user family's sweep).
+ * Returns 0, or the error of a gear directory without scales.csv. */
+static int eta_axis_init(const char *dir, pl_units *e, int *have, char *err, size_t errlen)
 {
-    memset(e, 0, sizeof *e);
     *have = 0;
     if (!pl_file_exists(dir, "config.ini")) return 0;
-    pl_units u;
-    int rc = pl_units_load(dir, &u, err, errlen);
-    if (rc) return rc;
-    if (!isfinite(u.eta_per_load) || u.eta_per_load == 0.0) return 0;
-    e->eta0 = u.eta0;
-    e->per_load = u.eta_per_load;
-    e->critical = u.eta_critical;
-    e->load_critical = (e->critical - e->eta0) / e->per_load;
-    *have = 1;
-    return 0;
+    int rc = pl_units_load(dir, e, err, errlen);
+    *have = !rc && isfinite(e->eta_per_load) && e->eta_per_load != 0.0;
+    return rc;
 }
 
-static double eta_of(const eta_axis *e, double load) { return e->eta0 + e->per_load * load; }
-static double load_of(const eta_axis *e, double eta) { return (eta - e->eta0) / e->per_load; }
+static double eta_of(const pl_units *e, double load) { return e->eta0 + e->eta_per_load * load; }
+static double load_of(const pl_units *e, double eta) { return (eta - e->eta0) / e->eta_per_load; }
 
 /* Ticks and labels of eta_T along the top edge of a (whose x is the load),
  * the axis title above them. */
-static void eta_axis_draw(pl_fig *f, const pl_axes *a, eta_axis *e)
+static void eta_axis_draw(pl_fig *f, const pl_axes *a, const pl_units *e)
 {
-    double lo = eta_of(e, a->xmin), hi = eta_of(e, a->xmax);
-    if (lo > hi) {
-        double tmp = lo;
-        lo = hi;
-        hi = tmp;
-    }
+    double lo = fmin(eta_of(e, a->xmin), eta_of(e, a->xmax)), hi = fmax(eta_of(e, a->xmin), eta_of(e, a->xmax));
     double ticks[64], step;
     char lab[64];
     int n = pl_ticks(lo, hi, (int)fmax(3.0, a->w / 85.0), ticks, 64, &step);
@@ -644,17 +626,18 @@ static void eta_axis_draw(pl_fig *f, const pl_axes *a, eta_axis *e)
 }
 
 /* [eta_T] as a dotted vertical line in a, labelled when label is set. */
-static void eta_axis_mark(pl_fig *f, const pl_axes *a, const eta_axis *e, int label)
+static void eta_axis_mark(pl_fig *f, const pl_axes *a, const pl_units *e, int label)
 {
-    if (!(e->load_critical >= a->xmin && e->load_critical <= a->xmax)) return;
+    double load = load_of(e, e->eta_critical);
+    if (!(load >= a->xmin && load <= a->xmax)) return;
     pl_line_style ls = {.color = PL_RGB8(60, 60, 60), .width = 1.3, .dash = PL_DOTTED};
     pl_clip(f, a);
-    pl_vline(f, a, e->load_critical, &ls);
+    pl_vline(f, a, load, &ls);
     pl_unclip(f);
     if (label) {
         char lab[64];
-        snprintf(lab, sizeof lab, "[η_T] = %.4g", e->critical);
-        pl_text(f, pl_X(a, e->load_critical) + 3.0, a->y + 4.0, lab, 9.5, 0, 0.0, 0.0, 0.0);
+        snprintf(lab, sizeof lab, "[η_T] = %.4g", e->eta_critical);
+        pl_text(f, pl_X(a, load) + 3.0, a->y + 4.0, lab, 9.5, 0, 0.0, 0.0, 0.0);
     }
 }
 
@@ -718,7 +701,7 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     double H = pl_fig_height(f);
     /* model.load: the torque ratio eta_T on a top axis (needs room above);
      * with physical units the axis is the torque itself */
-    eta_axis eta;
+    pl_units eta;
     int have_eta = 0;
     if (!r->physical && !strcmp(param, "model.load") && (rc = eta_axis_init(r->dir, &eta, &have_eta, err, errlen)))
         goto done;
