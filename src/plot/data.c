@@ -3,6 +3,8 @@
  * row, numeric cells as doubles, text cells as per-column codes, and an
  * optional cap that keeps only the last rows (a ring buffer, so memory is
  * bounded however long the run was). */
+#define _POSIX_C_SOURCE 200809L /* getline */
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -46,24 +48,14 @@ void pl_csv_free(pl_csv *t)
     memset(t, 0, sizeof *t);
 }
 
-/* Reads one line of any length into *buf; returns its length or -1 at EOF. */
+/* Reads one line of any length into *buf without its LF or CRLF; returns
+ * its length, -1 at EOF or -2 when out of memory. */
 static long read_line(FILE *f, char **buf, size_t *cap)
 {
-    size_t n = 0;
-    int c;
-    while ((c = fgetc(f)) != EOF) {
-        if (n + 2 > *cap) {
-            size_t nc = *cap ? 2 * *cap : 256;
-            char *nb = realloc(*buf, nc);
-            if (!nb) return -2;
-            *buf = nb;
-            *cap = nc;
-        }
-        if (c == '\n') break;
-        (*buf)[n++] = (char)c;
-    }
-    if (c == EOF && n == 0) return -1;
-    if (!*buf) return -1;
+    errno = 0;
+    ssize_t n = getline(buf, cap, f);
+    if (n < 0) return errno == ENOMEM ? -2 : -1;
+    if (n && (*buf)[n - 1] == '\n') --n;
     if (n && (*buf)[n - 1] == '\r') --n;
     (*buf)[n] = '\0';
     return (long)n;

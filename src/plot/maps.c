@@ -85,7 +85,6 @@ static int grid_make(grid *g, const double *x, const double *y, size_t n)
     memset(g, 0, sizeof *g);
     if (!grid_axis(x, n, &g->ux, &g->ex, &g->nx) && !grid_axis(y, n, &g->uy, &g->ey, &g->ny)) return 0;
     grid_free(g);
-    memset(g, 0, sizeof *g);
     return 1;
 }
 
@@ -229,9 +228,7 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
         for (int k = 0; k < 7; ++k) {
             double y0 = by + ch * k;
             fill_rect(f, bx, y0, bx + bw, y0 + ch, period_colours[k]);
-            char lab[64];
-            snprintf(lab, sizeof lab, "%s", period_labels[k]);
-            pl_text(f, bx + bw + 5.0, y0 + 0.5 * ch, lab, 10.0, counts[k] > 0, 0.0, 0.5, 0.0);
+            pl_text(f, bx + bw + 5.0, y0 + 0.5 * ch, period_labels[k], 10.0, counts[k] > 0, 0.0, 0.5, 0.0);
         }
         frame_rect(f, bx, by, bw, bh);
     } else {
