@@ -934,7 +934,6 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
                  *T1 = pl_csv_col(&t, "share1_loaded"), *T2 = pl_csv_col(&t, "share2_loaded"),
                  *L1 = pl_csv_col(&t, "L1_drive"), *L2 = pl_csv_col(&t, "L2_drive"), *hd = pl_csv_col(&t, "h_drive"),
                  *hk = pl_csv_col(&t, "h_back");
-    double kmean = u.k_mean;
     double H = pl_fig_height(f), eps = u.contact_ratio;
     double total = H - 46.0 - 52.0 - 2 * 14.0;
     pl_axes a[3];
@@ -956,13 +955,12 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
     }
     if (a[0].ymin > 0.0 && a[0].ymin < 0.25 * a[0].ymax) a[0].ymin = 0.0;
     a[1].ymin = 0.0, a[1].ymax = 1.1;
-    double hlo = INFINITY, hhi = -INFINITY;
-    pl_range_include(&hlo, &hhi, hd, N);
-    pl_range_include(&hlo, &hhi, hk, N);
-    pl_range_pad(&hlo, &hhi, 0.12);
-    a[2].ymin = hlo, a[2].ymax = hhi;
+    a[2].ymin = INFINITY, a[2].ymax = -INFINITY;
+    pl_range_include(&a[2].ymin, &a[2].ymax, hd, N);
+    pl_range_include(&a[2].ymin, &a[2].ymax, hk, N);
+    pl_range_pad(&a[2].ymin, &a[2].ymax, 0.12);
     char title[160];
-    snprintf(title, sizeof title, "Mesh cycle: contact ratio %.4g, k_mean = %.4g N/µm", eps, kmean / 1e6);
+    snprintf(title, sizeof title, "Mesh cycle: contact ratio %.4g, k_mean = %.4g N/µm", eps, u.k_mean / 1e6);
     a[0].title = r->title ? r->title : title;
     a[0].ylabel = "mesh stiffness k (N/µm)";
     a[1].ylabel = "load share L";
@@ -974,39 +972,37 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
         pl_vspan(f, &a[j], 0.0, eps - 1.0, C_DOUBLE, 0.16);
         pl_unclip(f);
     }
-    pl_line_style lk = {.color = C_DARK, .width = 1.8};
-    pl_clip(f, &a[0]);
-    pl_polyline(f, &a[0], s, kv, N, &lk);
-    pl_line_style lm = {.color = C_RED, .width = 1.8, .dash = PL_DASHED};
-    if (tca) pl_polyline(f, &a[0], s, kl, N, &lm);
-    pl_unclip(f);
-    pl_line_style l1 = {.color = C_SINGLE, .width = 1.8}, l2 = {.color = C_GREEN, .width = 1.8, .dash = PL_DASHED};
-    pl_clip(f, &a[1]);
-    pl_polyline(f, &a[1], s, L1, N, &l1);
-    pl_polyline(f, &a[1], s, L2, N, &l2);
-    pl_line_style t1 = {.color = C_SINGLE, .width = 1.2, .dash = PL_DOTTED}, t2 = {.color = C_GREEN, .width = 1.2, .dash = PL_DOTTED};
-    if (tca) {
-        pl_polyline(f, &a[1], s, T1, N, &t1);
-        pl_polyline(f, &a[1], s, T2, N, &t2);
+    /* the curves by panel; the loaded ones only with ste.model = loaded */
+    const struct {
+        int panel, loaded;
+        const double *y;
+        pl_line_style ls;
+    } c[] = {{0, 0, kv, {.color = C_DARK, .width = 1.8}},
+             {0, 1, kl, {.color = C_RED, .width = 1.8, .dash = PL_DASHED}},
+             {1, 0, L1, {.color = C_SINGLE, .width = 1.8}},
+             {1, 0, L2, {.color = C_GREEN, .width = 1.8, .dash = PL_DASHED}},
+             {1, 1, T1, {.color = C_SINGLE, .width = 1.2, .dash = PL_DOTTED}},
+             {1, 1, T2, {.color = C_GREEN, .width = 1.2, .dash = PL_DOTTED}},
+             {2, 0, hd, {.color = C_RED, .width = 1.6}},
+             {2, 0, hk, {.color = C_BLUE, .width = 1.6, .dash = PL_DASHED}}};
+    for (int j = 0; j < 3; ++j) {
+        pl_clip(f, &a[j]);
+        for (size_t k = 0; k < sizeof c / sizeof c[0]; ++k)
+            if (c[k].panel == j && (tca || !c[k].loaded)) pl_polyline(f, &a[j], s, c[k].y, N, &c[k].ls);
+        pl_unclip(f);
     }
-    pl_unclip(f);
-    pl_line_style ld = {.color = C_RED, .width = 1.6}, lb = {.color = C_BLUE, .width = 1.6, .dash = PL_DASHED};
-    pl_clip(f, &a[2]);
-    pl_polyline(f, &a[2], s, hd, N, &ld);
-    pl_polyline(f, &a[2], s, hk, N, &lb);
-    pl_unclip(f);
     char lml[96];
     if (tca) snprintf(lml, sizeof lml, "loaded, modified: k_L = W / (delta - e) at W = %.4g N", u.tca_load);
-    pl_legend_entry e0[3] = {{.label = tca ? "unmodified k(s)" : "k(s)", .has_line = 1, .line = lk},
+    pl_legend_entry e0[3] = {{.label = tca ? "unmodified k(s)" : "k(s)", .has_line = 1, .line = c[0].ls},
                              {.label = "double-pair zone", .has_patch = 1, .patch = C_DOUBLE, .patch_alpha = 0.3},
-                             {.label = lml, .has_line = 1, .line = lm}};
+                             {.label = lml, .has_line = 1, .line = c[1].ls}};
     pl_legend(f, &a[0], e0, tca ? 3 : 2, 0);
-    pl_legend_entry e1[3] = {{.label = "entering pair (pair 1)", .has_line = 1, .line = l1},
-                             {.label = "leaving pair (pair 2)", .has_line = 1, .line = l2},
-                             {.label = "loaded contact analysis (dotted)", .has_line = 1, .line = t1}};
+    pl_legend_entry e1[3] = {{.label = "entering pair (pair 1)", .has_line = 1, .line = c[2].ls},
+                             {.label = "leaving pair (pair 2)", .has_line = 1, .line = c[3].ls},
+                             {.label = "loaded contact analysis (dotted)", .has_line = 1, .line = c[4].ls}};
     pl_legend(f, &a[1], e1, tca ? 3 : 2, 3);
-    pl_legend_entry e2[2] = {{.label = "drive flank h_d", .has_line = 1, .line = ld},
-                             {.label = "back flank h_k", .has_line = 1, .line = lb}};
+    pl_legend_entry e2[2] = {{.label = "drive flank h_d", .has_line = 1, .line = c[6].ls},
+                             {.label = "back flank h_k", .has_line = 1, .line = c[7].ls}};
     pl_legend(f, &a[2], e2, 2, 3);
     pl_csv_free(&t);
     return 0;
