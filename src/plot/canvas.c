@@ -117,34 +117,29 @@ void pl_fig_free(pl_fig *f)
 
 int pl_fig_finish(pl_fig *f, unsigned char **png, size_t *len, char *err, size_t errlen)
 {
-    int rc = 0;
+    membuf m = {NULL, 0, 0};
     cairo_status_t st = cairo_status(f->cr);
     if (st == CAIRO_STATUS_SUCCESS) {
         cairo_destroy(f->cr);
         f->cr = NULL;
         if (f->fmt == SD_PLOT_PNG) {
             cairo_surface_flush(f->surface);
-            if (f->path) {
-                st = cairo_surface_write_to_png(f->surface, f->path);
-            } else {
-                membuf m = {NULL, 0, 0};
-                st = cairo_surface_write_to_png_stream(f->surface, mem_write, &m);
-                if (st == CAIRO_STATUS_SUCCESS) {
-                    *png = m.buf;
-                    *len = m.len;
-                } else {
-                    free(m.buf);
-                }
-            }
+            st = f->path ? cairo_surface_write_to_png(f->surface, f->path)
+                         : cairo_surface_write_to_png_stream(f->surface, mem_write, &m);
         } else {
             cairo_surface_finish(f->surface);
             st = cairo_surface_status(f->surface);
         }
     }
+    int rc = 0;
     if (st != CAIRO_STATUS_SUCCESS) {
+        free(m.buf);
         set_err(err, errlen, "%s: cannot write the figure: %s", f->path ? f->path : "(memory)",
                 cairo_status_to_string(st));
         rc = SD_PLOT_ERR_OUTPUT;
+    } else if (f->fmt == SD_PLOT_PNG && !f->path) {
+        *png = m.buf;
+        *len = m.len;
     }
     pl_fig_free(f);
     return rc;
@@ -339,13 +334,8 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
     }
     double maxw = 0.0;
     for (int i = 0; i < ny; ++i) {
-        const char *s;
-        if (a->ylog) {
-            snprintf(lab, sizeof lab, "1e%d", (int)lround(log10(yt[i])));
-            s = lab;
-        } else {
-            s = pl_tick_label(yt[i], ystep, lab, sizeof lab);
-        }
+        if (a->ylog) snprintf(lab, sizeof lab, "1e%d", (int)lround(log10(yt[i])));
+        const char *s = a->ylog ? lab : pl_tick_label(yt[i], ystep, lab, sizeof lab);
         double tw = text_width(f, s, FS_TICK, 0);
         if (tw > maxw) maxw = tw;
         pl_text(f, a->x - 5.0, pl_Y(a, yt[i]), s, FS_TICK, 0, 1.0, 0.5, 0.0);
