@@ -71,12 +71,8 @@ static double cell_value(pl_csv *t, size_t j, const char *s, int *nomem)
     for (size_t k = 0; k < t->nlabels[j]; ++k)
         if (!strcmp(t->labels[j][k], s)) return (double)k;
     char **nl = realloc(t->labels[j], (t->nlabels[j] + 1) * sizeof *nl);
-    if (!nl) {
-        *nomem = 1;
-        return NAN;
-    }
-    t->labels[j] = nl;
-    if (!(nl[t->nlabels[j]] = strdup(s))) {
+    if (nl) t->labels[j] = nl;
+    if (!nl || !(nl[t->nlabels[j]] = strdup(s))) {
         *nomem = 1;
         return NAN;
     }
@@ -107,15 +103,12 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
             t->cols = calloc(nc, sizeof *t->cols);
             t->labels = calloc(nc, sizeof *t->labels);
             t->nlabels = calloc(nc, sizeof *t->nlabels);
-            if (!t->names || !t->cols || !t->labels || !t->nlabels) {
-                nomem = 1;
-                continue;
-            }
+            nomem = !t->names || !t->cols || !t->labels || !t->nlabels;
             char *p = line;
-            for (size_t j = 0; j < nc; ++j) {
+            for (size_t j = 0; j < nc && !nomem; ++j) {
                 char *q = strchr(p, ',');
                 if (q) *q = '\0';
-                if (!(t->names[j] = strdup(p))) nomem = 1;
+                nomem = !(t->names[j] = strdup(p));
                 p = q ? q + 1 : p + strlen(p);
             }
             continue;
