@@ -150,15 +150,8 @@ static int period_class(double p)
 static pl_rgb tle_colour(double v, double lo, double hi)
 {
     pl_rgb w = {.r = 1.0, .g = 1.0, .b = 1.0}, b = {.r = 0.13, .g = 0.30, .b = 0.75}, r = {.r = 0.80, .g = 0.10, .b = 0.12};
-    double t;
-    pl_rgb e;
-    if (v < 0.0) {
-        t = lo < 0.0 ? fmin(1.0, v / lo) : 1.0;
-        e = b;
-    } else {
-        t = hi > 0.0 ? fmin(1.0, v / hi) : 1.0;
-        e = r;
-    }
+    pl_rgb e = v < 0.0 ? b : r;
+    double t = v < 0.0 ? (lo < 0.0 ? fmin(1.0, v / lo) : 1.0) : (hi > 0.0 ? fmin(1.0, v / hi) : 1.0);
     if (!(t >= 0.0)) t = 0.0;
     return (pl_rgb){.r = w.r + t * (e.r - w.r), .g = w.g + t * (e.g - w.g), .b = w.b + t * (e.b - w.b)};
 }
@@ -526,12 +519,8 @@ void pl_draw_load_sharing(pl_fig *f, const double *s, const double *L1d, const d
                             {.label = "L1 entering pair, back flank", .has_line = 1, .line = st[2]},
                             {.label = "L2 leaving pair, back flank", .has_line = 1, .line = st[3]},
                             {.label = "double-pair zone", .has_patch = 1, .patch = C_DOUBLE, .patch_alpha = 0.3}};
-    if (L1b && L2b) {
-        pl_legend(f, &a, e, 5, 2);
-    } else {
-        e[2] = e[4];
-        pl_legend(f, &a, e, 3, 2);
-    }
+    if (!(L1b && L2b)) e[2] = e[4]; /* no back flank: the zone's entry third */
+    pl_legend(f, &a, e, L1b && L2b ? 5 : 3, 2);
 }
 
 void pl_draw_stiffness_cycle(pl_fig *f, const double *s, const double *k, size_t n, double eps, const char *title)
