@@ -116,9 +116,9 @@ static void sb_printf(sbuf *b, const char *fmt, ...)
     va_end(ap);
 }
 
-/* User text inside messages: quoted, clipped, and made single-line even if
- * it came from argv. */
-static void sb_echo(sbuf *b, const char *text, size_t len)
+/* User text inside messages: clipped and made single-line even if it came
+ * from argv; quoted unless bare. */
+static void sb_clip(sbuf *b, const char *text, size_t len, int bare)
 {
     enum { CLIP = 64 };
     char tmp[CLIP + 4];
@@ -128,8 +128,10 @@ static void sb_echo(sbuf *b, const char *text, size_t len)
         tmp[k] = (ch < 0x20 || ch == 0x7f) ? '?' : (char)ch;
     }
     tmp[k] = '\0';
-    sb_printf(b, "'%s%s'", tmp, len > CLIP ? "..." : "");
+    sb_printf(b, bare ? "%s%s" : "'%s%s'", tmp, len > CLIP ? "..." : "");
 }
+
+static void sb_echo(sbuf *b, const char *text, size_t len) { sb_clip(b, text, len, 0); }
 
 static void sb_echo_str(sbuf *b, const char *text) { sb_echo(b, text, strlen(text)); }
 
@@ -1156,16 +1158,9 @@ done:
 int sd_config_set(sd_config *c, const char *assignment, char *err, size_t errlen)
 {
     sbuf b = sb_make(err, errlen);
-    char shown[256];
-    {
-        /* The assignment echoed in the prefix, single-line and clipped. */
-        sbuf e = sb_make(shown, sizeof shown);
-        sb_echo_str(&e, assignment);
-        size_t l = strlen(shown); /* strip the quotes sb_echo adds */
-        memmove(shown, shown + 1, l);
-        if (l >= 2)
-            shown[l - 2] = '\0';
-    }
+    char shown[256]; /* the assignment echoed in the prefix */
+    sbuf e = sb_make(shown, sizeof shown);
+    sb_clip(&e, assignment, strlen(assignment), 1);
     const char *eq = strchr(assignment, '=');
     const char *dot = eq ? memchr(assignment, '.', (size_t)(eq - assignment)) : NULL;
     if (!eq || !dot) {

@@ -304,9 +304,10 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
     }
     /* attractors: number, period, basin size */
     enum { MAXA = 64 };
-    int period[MAXA];
+    int period[MAXA]; /* -1: in no basin's attractor list */
     size_t cells[MAXA] = {0};
     int na = 0;
+    for (int k = 0; k < MAXA; ++k) period[k] = -1;
     for (size_t i = 0; i < at.nrows; ++i) {
         int k = (int)aa[i];
         if (k >= 1 && k <= MAXA) {
@@ -318,10 +319,7 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
         int k = (int)ca[i];
         if (k >= 1 && k <= MAXA) {
             ++cells[k - 1];
-            if (k > na) {
-                for (int j = na; j < k; ++j) period[j] = -1;
-                na = k;
-            }
+            if (k > na) na = k;
         }
     }
     pl_axes a = pl_one_panel(f);
