@@ -155,17 +155,14 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
     if (!rc && ring) {
         /* oldest row first: rotate the ring left by `ring` */
         double *tmp = malloc(ring * sizeof *tmp);
-        if (!tmp) {
-            rc = pl_fail(NULL, err, errlen, "%s: out of memory", path);
-        } else {
-            for (size_t c = 0; c < t->ncols; ++c) {
-                double *col = t->cols[c];
-                memcpy(tmp, col, ring * sizeof *tmp);
-                memmove(col, col + ring, (t->nrows - ring) * sizeof *col);
-                memcpy(col + t->nrows - ring, tmp, ring * sizeof *tmp);
-            }
-            free(tmp);
+        if (!tmp) rc = pl_fail(NULL, err, errlen, "%s: out of memory", path);
+        for (size_t c = 0; tmp && c < t->ncols; ++c) {
+            double *col = t->cols[c];
+            memcpy(tmp, col, ring * sizeof *tmp);
+            memmove(col, col + ring, (t->nrows - ring) * sizeof *col);
+            memcpy(col + t->nrows - ring, tmp, ring * sizeof *tmp);
         }
+        free(tmp);
     }
     if (rc) pl_csv_free(t);
     return rc;
