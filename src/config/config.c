@@ -859,7 +859,8 @@ static int read_line(load_ctx *x)
             break;
         if (len == SD_CONFIG_LINE_MAX) {
             x->lineno = lineno;
-            return fail_at(x, SD_CFG_ERR_LONG_LINE, "line too long (more than %d bytes)", SD_CONFIG_LINE_MAX), -1;
+            return fail_at(x, SD_CFG_ERR_LONG_LINE, "line too long (more than %d bytes)",
+                           SD_CONFIG_LINE_MAX), -1;
         }
         if (ch == 0 || (ch < 0x20 && ch != '\t' && ch != '\r') || ch == 0x7f) {
             x->lineno = lineno;

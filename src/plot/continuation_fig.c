@@ -36,7 +36,8 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     int rc = pl_read_table(r->dir, "branch.csv", 0, &br, need, err, errlen);
     if (rc) return rc;
     memset(&sw, 0, sizeof sw);
-    if ((rc = pl_read_optional(r->dir, "bifurcations.csv", &bi, need_b, err, errlen))) return pl_csv_free(&br), rc;
+    if ((rc = pl_read_optional(r->dir, "bifurcations.csv", &bi, need_b, err, errlen)))
+        return pl_csv_free(&br), rc;
     const char *sweep_dir = r->dir2 ? r->dir2 : r->dir;
     int have_sweep = pl_file_exists(sweep_dir, "bifurcation.csv");
     if (have_sweep) {

@@ -62,7 +62,8 @@ int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t,
     return read_checked(dir, name, max_rows, t, need, 1, err, errlen);
 }
 
-int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err, size_t errlen)
+int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err,
+                     size_t errlen)
 {
     memset(t, 0, sizeof *t);
     return pl_file_exists(dir, name) ? read_checked(dir, name, 0, t, need, 0, err, errlen) : 0;
@@ -329,7 +330,8 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
         int p2 = summary_period(r->dir2);
         double per2 = r->periods;
         if (p2 > 0 && (per2 <= 0.0 || per2 > p2)) per2 = p2 + 0.01;
-        if ((rc = series_load(r->dir2, per2, 0, r->physical, &s2, err, errlen))) return pl_csv_free(&s.ts), rc;
+        if ((rc = series_load(r->dir2, per2, 0, r->physical, &s2, err, errlen)))
+            return pl_csv_free(&s.ts), rc;
         have2 = 1;
     }
     eventlist ev, ev2 = {.ok = 0};
@@ -600,7 +602,7 @@ static double load_of(const pl_units *e, double eta) { return (eta - e->eta0) / 
  * the axis title above them. */
 static void eta_axis_draw(pl_fig *f, const pl_axes *a, const pl_units *e)
 {
-    double lo = fmin(eta_of(e, a->xmin), eta_of(e, a->xmax)), hi = fmax(eta_of(e, a->xmin), eta_of(e, a->xmax));
+    double e0 = eta_of(e, a->xmin), e1 = eta_of(e, a->xmax), lo = fmin(e0, e1), hi = fmax(e0, e1);
     double ticks[64], step;
     char lab[64];
     int n = pl_ticks(lo, hi, (int)fmax(3.0, a->w / 85.0), ticks, 64, &step);
@@ -744,7 +746,8 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     size_t ne = 0;
     for (int o = 1; o >= 0; --o)
         for (int d = 0; d < 2; ++d)
-            if (seen[o][d]) e[ne++] = (pl_legend_entry){.label = names[o][d], .has_marker = 1, .marker = mk[o][d]};
+            if (seen[o][d])
+                e[ne++] = (pl_legend_entry){.label = names[o][d], .has_marker = 1, .marker = mk[o][d]};
     for (size_t k = 0; k < ne; ++k) e[k].marker.size *= 1.8;
     pl_legend_auto(f, &a, e, ne, bv, bx, b.nrows);
     if (have_tle) {

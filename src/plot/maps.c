@@ -285,7 +285,8 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
     pl_csv c, at;
     int rc = pl_read_table(r->dir, "basins.csv", 0, &c, need_c, err, errlen);
     if (rc) return rc;
-    if ((rc = pl_read_table(r->dir, "attractors.csv", 0, &at, need_a, err, errlen))) return pl_csv_free(&c), rc;
+    if ((rc = pl_read_table(r->dir, "attractors.csv", 0, &at, need_a, err, errlen)))
+        return pl_csv_free(&c), rc;
     if (r->physical) {
         pl_units u;
         if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&c), pl_csv_free(&at), rc;
@@ -332,7 +333,8 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
     a.title = r->title ? r->title : title;
     grid_axes(f, &a, &g);
     for (size_t i = 0; i < c.nrows; ++i)
-        grid_cell(f, &a, &g, x0[i], v0[i], ca[i] >= 1 ? basin_colours[((int)ca[i] - 1) % 10] : PL_RGB8(255, 255, 255));
+        grid_cell(f, &a, &g, x0[i], v0[i],
+                  ca[i] >= 1 ? basin_colours[((int)ca[i] - 1) % 10] : PL_RGB8(255, 255, 255));
     for (size_t i = 0; i < at.nrows; ++i)
         if ((int)aa[i] >= 1 && isfinite(ax[i]) && isfinite(av[i]))
             attractor_mark(f, pl_X(&a, ax[i]), pl_Y(&a, av[i]), basin_colours[((int)aa[i] - 1) % 10]);

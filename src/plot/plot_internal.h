@@ -184,7 +184,8 @@ int pl_map_has_tle(const char *dir);
 int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
                   size_t errlen);
 /* The same for a table that may be absent (t empty) or have no rows. */
-int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err, size_t errlen);
+int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err,
+                     size_t errlen);
 /* The run's effective operating point and the factors from its
  * dimensionless quantities to the units the physical plots use, with the
  * pair's mesh-cycle scalars: DIR/scales.csv (spurdyn/pair_output.h). */
