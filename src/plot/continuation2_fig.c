@@ -95,8 +95,8 @@ static void legend(pl_fig *f, const pl_axes *a, const curves *c)
                 present = !strcmp(pl_csv_label(&c->c2, "type", st[i]), codim2_types[k][0]);
             if (!present) continue;
             size_t l = strlen(lab);
-            const char *const *ty = codim2_types[k];
-            snprintf(lab + l, sizeof lab - l, "%s %s %s", first ? "" : ",", ty[1], ty[2]);
+            const char *const *kind = codim2_types[k];
+            snprintf(lab + l, sizeof lab - l, "%s %s %s", first ? "" : ",", kind[1], kind[2]);
             first = 0;
         }
         e[n++] = (pl_legend_entry){.label = lab, .has_marker = 1,
