@@ -459,17 +459,16 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     int have_ts = pl_file_exists(r->dir, "timeseries.csv") &&
                   series_load(r->dir, 0.0, 1, r->physical, &s, err, errlen) == 0;
     err[0] = '\0';
-    double xlo = INFINITY, xhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
-    pl_range_include(&xlo, &xhi, x, t.nrows);
-    pl_range_include(&vlo, &vhi, v, t.nrows);
-    if (have_ts) {
-        pl_range_include(&xlo, &xhi, s.x + s.first, s.ts.nrows - s.first);
-        pl_range_include(&vlo, &vhi, s.v + s.first, s.ts.nrows - s.first);
-    }
-    pl_range_pad(&xlo, &xhi, 0.06);
-    pl_range_pad(&vlo, &vhi, 0.08);
     pl_axes a = pl_one_panel(f);
-    a.xmin = xlo, a.xmax = xhi, a.ymin = vlo, a.ymax = vhi;
+    a.xmin = a.ymin = INFINITY, a.xmax = a.ymax = -INFINITY;
+    pl_range_include(&a.xmin, &a.xmax, x, t.nrows);
+    pl_range_include(&a.ymin, &a.ymax, v, t.nrows);
+    if (have_ts) {
+        pl_range_include(&a.xmin, &a.xmax, s.x + s.first, s.ts.nrows - s.first);
+        pl_range_include(&a.ymin, &a.ymax, s.v + s.first, s.ts.nrows - s.first);
+    }
+    pl_range_pad(&a.xmin, &a.xmax, 0.06);
+    pl_range_pad(&a.ymin, &a.ymax, 0.08);
     a.xlabel = r->physical ? "x̄ = x D_c at the section (µm)" : "x at the section (dimensionless)";
     a.ylabel = r->physical ? "dx̄/dt at the section (m/s)" : "v at the section (dimensionless)";
     char title[128];
@@ -505,12 +504,11 @@ int pl_plot_force(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     if (rc) return rc;
     size_t n = s.ts.nrows - s.first;
     pl_axes a = pl_one_panel(f);
-    double flo = 0.0, fhi = 0.0;
-    pl_range_include(&flo, &fhi, s.F + s.first, n);
-    pl_range_pad(&flo, &fhi, 0.06);
+    a.ymin = a.ymax = 0.0; /* the range includes F = 0 */
+    pl_range_include(&a.ymin, &a.ymax, s.F + s.first, n);
+    pl_range_pad(&a.ymin, &a.ymax, 0.06);
     a.xmin = s.tau[s.first], a.xmax = s.tau[s.ts.nrows - 1];
     if (!(a.xmax > a.xmin)) a.xmax = a.xmin + 1.0;
-    a.ymin = flo, a.ymax = fhi;
     a.xlabel = r->physical ? "time t (ms)" : "time τ = ω_n t (dimensionless)";
     a.ylabel = r->physical ? "dynamic mesh force (N)" : "dynamic mesh force F (dimensionless)";
     char title[128];

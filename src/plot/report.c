@@ -435,10 +435,8 @@ static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
             if (strncmp(seg[b].name, "down,", 5) || strcmp(strchr(seg[a].name, ','), strchr(seg[b].name, ',')))
                 continue;
             double lo = INFINITY, hi = -INFINITY, span = fabs(val[seg[a].e] - val[seg[a].i]);
-            for (size_t k = seg[a].i; k <= seg[a].e; ++k)
-                if (isfinite(xr[k])) lo = fmin(lo, xr[k]), hi = fmax(hi, xr[k]);
-            for (size_t k = seg[b].i; k <= seg[b].e; ++k)
-                if (isfinite(xr[k])) lo = fmin(lo, xr[k]), hi = fmax(hi, xr[k]);
+            pl_range_include(&lo, &hi, xr + seg[a].i, seg[a].e - seg[a].i + 1);
+            pl_range_include(&lo, &hi, xr + seg[b].i, seg[b].e - seg[b].i + 1);
             size_t compared = 0, differ = 0;
             double vfrom = NAN, vto = NAN, dmax = 0;
             for (size_t k = seg[a].i; k <= seg[a].e; ++k)
