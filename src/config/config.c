@@ -229,24 +229,6 @@ static size_t edit_distance(const char *a, const char *b)
     return d[la][lb];
 }
 
-/* Tracks the best suggestion among candidates offered one at a time. A
- * candidate counts only if it is within 2 edits and shorter edits than its
- * own length (so "x" is never "close" to "y"). */
-typedef struct {
-    const char *want;
-    const char *best;
-    size_t dist;
-} suggester;
-
-static void suggest_offer(suggester *s, const char *cand)
-{
-    size_t d = edit_distance(s->want, cand);
-    if (d <= 2 && d < strlen(cand) && (!s->best || d < s->dist)) {
-        s->best = cand;
-        s->dist = d;
-    }
-}
-
 /* ----------------------------------------------------------- the schema */
 
 static int section_seen_before(const sd_config_key *schema, size_t i)
@@ -305,13 +287,21 @@ static void sb_belongs(sbuf *b, const sd_config_key *schema, size_t n, const cha
 static void msg_unknown_in(sbuf *b, const sd_config_key *schema, size_t n, const char *section,
                            const char *want)
 {
-    suggester s = { want, NULL, 0 };
-    for (size_t i = 0; i < n; ++i)
-        if (listed_name(schema, i, section))
-            suggest_offer(&s, listed_name(schema, i, section));
+    /* The nearest name, if within 2 edits and fewer edits than its own length
+     * (so "x" is never "close" to "y"). */
+    const char *best = NULL;
+    size_t dist = SIZE_MAX;
+    for (size_t i = 0; i < n; ++i) {
+        const char *cand = listed_name(schema, i, section);
+        size_t d = cand ? edit_distance(want, cand) : SIZE_MAX;
+        if (d <= 2 && d < strlen(cand) && d < dist) {
+            best = cand;
+            dist = d;
+        }
+    }
     sb_printf(b, section ? "unknown key" : "unknown section");
-    if (s.best)
-        sb_printf(b, section ? ", did you mean '%s'?" : ", did you mean [%s]?", s.best);
+    if (best)
+        sb_printf(b, section ? ", did you mean '%s'?" : ", did you mean [%s]?", best);
     else if (section)
         sb_belongs(b, schema, n, want);
     sb_printf(b, " (allowed: ");
