@@ -50,17 +50,16 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     char key[128], xlabel[256];
     pl_provenance_arg(r->dir, "branch.csv", "--param ", "value", key, sizeof key);
     pl_key_label(key, xlabel, sizeof xlabel);
-    double vlo = INFINITY, vhi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
-    pl_range_include(&vlo, &vhi, bv, br.nrows);
-    pl_range_include(&xlo, &xhi, bx, br.nrows);
-    if (have_sweep) {
-        pl_range_include(&vlo, &vhi, pl_csv_col(&sw, "value"), sw.nrows);
-        pl_range_include(&xlo, &xhi, pl_csv_col(&sw, "x"), sw.nrows);
-    }
-    pl_range_pad(&vlo, &vhi, 0.02);
-    pl_range_pad(&xlo, &xhi, 0.06);
     pl_axes a = pl_one_panel(f);
-    a.xmin = vlo, a.xmax = vhi, a.ymin = xlo, a.ymax = xhi;
+    a.xmin = a.ymin = INFINITY, a.xmax = a.ymax = -INFINITY;
+    pl_range_include(&a.xmin, &a.xmax, bv, br.nrows);
+    pl_range_include(&a.ymin, &a.ymax, bx, br.nrows);
+    if (have_sweep) {
+        pl_range_include(&a.xmin, &a.xmax, pl_csv_col(&sw, "value"), sw.nrows);
+        pl_range_include(&a.ymin, &a.ymax, pl_csv_col(&sw, "x"), sw.nrows);
+    }
+    pl_range_pad(&a.xmin, &a.xmax, 0.02);
+    pl_range_pad(&a.ymin, &a.ymax, 0.06);
     a.xlabel = xlabel;
     a.ylabel = "section x of the orbit (dimensionless)";
     a.title = r->title ? r->title : "Continuation: periodic orbits and their bifurcations";

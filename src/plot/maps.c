@@ -431,11 +431,10 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
         a.y += top + p * (a.h + gap);
         a.no_xticklabels = p < 3;
         a.xmin = vlo, a.xmax = vhi;
-        double lo = INFINITY, hi = -INFINITY;
-        pl_range_include(&lo, &hi, y, t.nrows);
-        if (lo > 0.0 && lo < 0.3 * hi) lo = 0.0;
-        pl_range_pad(&lo, &hi, 0.08);
-        a.ymin = lo, a.ymax = hi;
+        a.ymin = INFINITY, a.ymax = -INFINITY;
+        pl_range_include(&a.ymin, &a.ymax, y, t.nrows);
+        if (a.ymin > 0.0 && a.ymin < 0.3 * a.ymax) a.ymin = 0.0;
+        pl_range_pad(&a.ymin, &a.ymax, 0.08);
         a.xlabel = xlabel;
         a.ylabel = ylab[p];
         pl_axes_draw(f, &a);

@@ -362,20 +362,14 @@ static int sweep_tables(FILE *f, const char *dir, char *err, size_t errlen)
 
 /* ----- response: response.csv ---------------------------------------------------------- */
 
-/* Index of the largest finite v[i .. e], or e + 1 when none is finite. */
-static size_t argmax(const double *v, size_t i, size_t e)
+/* The largest finite v[i .. e] and the value it occurs at (empty if none is finite). */
+static void cell_max_at(FILE *f, const double *v, const double *val, size_t i, size_t e)
 {
     size_t best = e + 1;
     for (size_t k = i; k <= e; ++k)
         if (isfinite(v[k]) && (best > e || v[k] > v[best])) best = k;
-    return best;
-}
-
-static void cell_max_at(FILE *f, const double *v, const double *val, size_t i, size_t e)
-{
-    size_t k = argmax(v, i, e);
-    if (k > e) fputs("<td></td>", f);
-    else fprintf(f, "<td>%.6g at %.6g</td>", v[k], val[k]);
+    if (best > e) fputs("<td></td>", f);
+    else fprintf(f, "<td>%.6g at %.6g</td>", v[best], val[best]);
 }
 
 static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
