@@ -749,10 +749,9 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     for (size_t k = 0; k < ne; ++k) e[k].marker.size *= 1.8;
     pl_legend_auto(f, &a, e, ne, bv, bx, b.nrows);
     if (have_tle) {
-        double tlo = 0.0, thi = 0.0;
-        pl_range_include(&tlo, &thi, st, s.nrows);
-        pl_range_pad(&tlo, &thi, 0.08);
-        t.ymin = tlo, t.ymax = thi;
+        t.ymin = t.ymax = 0.0; /* the range includes TLE = 0 */
+        pl_range_include(&t.ymin, &t.ymax, st, s.nrows);
+        pl_range_pad(&t.ymin, &t.ymax, 0.08);
         t.ylabel = "TLE (per unit τ)";
         pl_axes_draw(f, &t);
         if (have_eta) eta_axis_mark(f, &t, &eta, 0);
