@@ -40,18 +40,10 @@ pl_fig *pl_fig_new(sd_plot_format fmt, double w, double h, const char *path, cha
         free(f);
         return NULL;
     }
-    switch (fmt) {
-    case SD_PLOT_SVG:
-        f->surface = path ? cairo_svg_surface_create(path, w, h) : NULL;
-        break;
-    case SD_PLOT_PDF:
-        f->surface = path ? cairo_pdf_surface_create(path, w, h) : NULL;
-        break;
-    default:
-        f->surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)ceil(w * PL_PNG_SCALE),
-                                                (int)ceil(h * PL_PNG_SCALE));
-        break;
-    }
+    if (fmt == SD_PLOT_SVG) f->surface = path ? cairo_svg_surface_create(path, w, h) : NULL;
+    else if (fmt == SD_PLOT_PDF) f->surface = path ? cairo_pdf_surface_create(path, w, h) : NULL;
+    else f->surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)ceil(w * PL_PNG_SCALE),
+                                                 (int)ceil(h * PL_PNG_SCALE));
     if (!f->surface || cairo_surface_status(f->surface) != CAIRO_STATUS_SUCCESS) {
         set_err(err, errlen, "%s: cannot create the figure: %s", path ? path : "(memory)",
                 f->surface ? cairo_status_to_string(cairo_surface_status(f->surface)) : "no path for a vector format");
@@ -125,34 +117,29 @@ void pl_fig_free(pl_fig *f)
 
 int pl_fig_finish(pl_fig *f, unsigned char **png, size_t *len, char *err, size_t errlen)
 {
-    int rc = 0;
+    membuf m = {NULL, 0, 0};
     cairo_status_t st = cairo_status(f->cr);
     if (st == CAIRO_STATUS_SUCCESS) {
         cairo_destroy(f->cr);
         f->cr = NULL;
         if (f->fmt == SD_PLOT_PNG) {
             cairo_surface_flush(f->surface);
-            if (f->path) {
-                st = cairo_surface_write_to_png(f->surface, f->path);
-            } else {
-                membuf m = {NULL, 0, 0};
-                st = cairo_surface_write_to_png_stream(f->surface, mem_write, &m);
-                if (st == CAIRO_STATUS_SUCCESS) {
-                    *png = m.buf;
-                    *len = m.len;
-                } else {
-                    free(m.buf);
-                }
-            }
+            st = f->path ? cairo_surface_write_to_png(f->surface, f->path)
+                         : cairo_surface_write_to_png_stream(f->surface, mem_write, &m);
         } else {
             cairo_surface_finish(f->surface);
             st = cairo_surface_status(f->surface);
         }
     }
+    int rc = 0;
     if (st != CAIRO_STATUS_SUCCESS) {
+        free(m.buf);
         set_err(err, errlen, "%s: cannot write the figure: %s", f->path ? f->path : "(memory)",
                 cairo_status_to_string(st));
         rc = SD_PLOT_ERR_OUTPUT;
+    } else if (f->fmt == SD_PLOT_PNG && !f->path) {
+        *png = m.buf;
+        *len = m.len;
     }
     pl_fig_free(f);
     return rc;
@@ -167,7 +154,7 @@ static void font(pl_fig *f, double size, int bold)
     cairo_set_font_size(f->cr, size);
 }
 
-double pl_text_width(pl_fig *f, const char *s, double size, int bold)
+static double text_width(pl_fig *f, const char *s, double size, int bold)
 {
     cairo_text_extents_t e;
     font(f, size, bold);
@@ -217,17 +204,20 @@ void pl_range_pad(double *lo, double *hi, double frac)
     *hi += frac * span;
 }
 
-void pl_range(const double *v, size_t n, size_t stride, double frac, double *lo, double *hi)
+void pl_range_include(double *lo, double *hi, const double *v, size_t n)
 {
-    double a = INFINITY, b = -INFINITY;
     for (size_t i = 0; i < n; ++i) {
-        double x = v[i * stride];
-        if (!isfinite(x)) continue;
-        if (x < a) a = x;
-        if (x > b) b = x;
+        if (!isfinite(v[i])) continue;
+        if (v[i] < *lo) *lo = v[i];
+        if (v[i] > *hi) *hi = v[i];
     }
-    *lo = a;
-    *hi = b;
+}
+
+void pl_range(const double *v, size_t n, double frac, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    pl_range_include(lo, hi, v, n);
     pl_range_pad(lo, hi, frac);
 }
 
@@ -267,13 +257,8 @@ const char *pl_tick_label(double v, double step, char *buf, size_t n)
     if (fabs(mant - round(mant)) > 1e-6) ++dec;
     if (dec > 10) dec = 10;
     snprintf(buf, n, "%.*f", dec, v);
-    if (!strcmp(buf, "-0") || !strncmp(buf, "-0.", 3)) {
-        /* "-0.00" for a rounded zero */
-        int zero = 1;
-        for (const char *c = buf + 1; *c; ++c)
-            if (*c != '0' && *c != '.') zero = 0;
-        if (zero) memmove(buf, buf + 1, strlen(buf));
-    }
+    /* not "-0.00" for a rounded zero */
+    if (buf[0] == '-' && strtod(buf, NULL) == 0.0) memmove(buf, buf + 1, strlen(buf));
     return buf;
 }
 
@@ -288,6 +273,12 @@ double pl_Y(const pl_axes *a, double y)
         return a->y + a->h - (ly - log10(a->ymin)) / (log10(a->ymax) - log10(a->ymin)) * a->h;
     }
     return a->y + a->h - (y - a->ymin) / (a->ymax - a->ymin) * a->h;
+}
+
+static void segment(cairo_t *cr, double x0, double y0, double x1, double y1)
+{
+    cairo_move_to(cr, x0, y0);
+    cairo_line_to(cr, x1, y1);
 }
 
 #define FS_TICK 10.5
@@ -306,11 +297,7 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
     cairo_set_line_width(cr, 0.5);
     cairo_set_source_rgb(cr, 0.86, 0.86, 0.86);
     int nx = pl_ticks(a->xmin, a->xmax, (int)fmax(3.0, a->w / 85.0), ticks, 64, &step);
-    for (int i = 0; i < nx; ++i) {
-        double px = pl_X(a, ticks[i]);
-        cairo_move_to(cr, px, a->y);
-        cairo_line_to(cr, px, a->y + a->h);
-    }
+    for (int i = 0; i < nx; ++i) segment(cr, pl_X(a, ticks[i]), a->y, pl_X(a, ticks[i]), a->y + a->h);
     double yt[64], ystep = 1.0;
     int ny;
     if (a->ylog) {
@@ -321,11 +308,7 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
     } else {
         ny = pl_ticks(a->ymin, a->ymax, (int)fmax(3.0, a->h / 55.0), yt, 64, &ystep);
     }
-    for (int i = 0; i < ny; ++i) {
-        double py = pl_Y(a, yt[i]);
-        cairo_move_to(cr, a->x, py);
-        cairo_line_to(cr, a->x + a->w, py);
-    }
+    for (int i = 0; i < ny; ++i) segment(cr, a->x, pl_Y(a, yt[i]), a->x + a->w, pl_Y(a, yt[i]));
     cairo_stroke(cr);
     /* frame and ticks */
     cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
@@ -334,17 +317,13 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
     cairo_stroke(cr);
     for (int i = 0; i < nx; ++i) {
         double px = pl_X(a, ticks[i]);
-        cairo_move_to(cr, px, a->y + a->h);
-        cairo_line_to(cr, px, a->y + a->h - 4.0);
-        cairo_move_to(cr, px, a->y);
-        cairo_line_to(cr, px, a->y + 4.0);
+        segment(cr, px, a->y + a->h, px, a->y + a->h - 4.0);
+        segment(cr, px, a->y, px, a->y + 4.0);
     }
     for (int i = 0; i < ny; ++i) {
         double py = pl_Y(a, yt[i]);
-        cairo_move_to(cr, a->x, py);
-        cairo_line_to(cr, a->x + 4.0, py);
-        cairo_move_to(cr, a->x + a->w, py);
-        cairo_line_to(cr, a->x + a->w - 4.0, py);
+        segment(cr, a->x, py, a->x + 4.0, py);
+        segment(cr, a->x + a->w, py, a->x + a->w - 4.0, py);
     }
     cairo_stroke(cr);
     if (!a->no_xticklabels) {
@@ -355,14 +334,9 @@ void pl_axes_draw(pl_fig *f, const pl_axes *a)
     }
     double maxw = 0.0;
     for (int i = 0; i < ny; ++i) {
-        const char *s;
-        if (a->ylog) {
-            snprintf(lab, sizeof lab, "1e%d", (int)lround(log10(yt[i])));
-            s = lab;
-        } else {
-            s = pl_tick_label(yt[i], ystep, lab, sizeof lab);
-        }
-        double tw = pl_text_width(f, s, FS_TICK, 0);
+        if (a->ylog) snprintf(lab, sizeof lab, "1e%d", (int)lround(log10(yt[i])));
+        const char *s = a->ylog ? lab : pl_tick_label(yt[i], ystep, lab, sizeof lab);
+        double tw = text_width(f, s, FS_TICK, 0);
         if (tw > maxw) maxw = tw;
         pl_text(f, a->x - 5.0, pl_Y(a, yt[i]), s, FS_TICK, 0, 1.0, 0.5, 0.0);
     }
@@ -381,6 +355,13 @@ void pl_unclip(pl_fig *f) { cairo_restore(f->cr); }
 
 /* ----- marks -------------------------------------------------------------------- */
 
+/* alpha 0: opaque (the styles' default). */
+static void set_colour(cairo_t *cr, pl_rgb c, double alpha)
+{
+    if (alpha > 0.0) cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+    else cairo_set_source_rgb(cr, c.r, c.g, c.b);
+}
+
 static void apply_line(cairo_t *cr, const pl_line_style *s)
 {
     double w = s->width > 0.0 ? s->width : 1.2;
@@ -396,8 +377,7 @@ static void apply_line(cairo_t *cr, const pl_line_style *s)
     } else {
         cairo_set_dash(cr, NULL, 0, 0.0);
     }
-    if (s->alpha > 0.0) cairo_set_source_rgba(cr, s->color.r, s->color.g, s->color.b, s->alpha);
-    else cairo_set_source_rgb(cr, s->color.r, s->color.g, s->color.b);
+    set_colour(cr, s->color, s->alpha);
 }
 
 void pl_line_begin(pl_fig *f, const pl_line_style *s)
@@ -427,14 +407,10 @@ void pl_line_end(pl_fig *f)
 void pl_polyline(pl_fig *f, const pl_axes *a, const double *x, const double *y, size_t n, const pl_line_style *s)
 {
     pl_line_begin(f, s);
-    int gap = 1;
+    int gap = 1; /* a non-finite point breaks the line (pl_line_to skips it) */
     for (size_t i = 0; i < n; ++i) {
-        if (!isfinite(x[i]) || !isfinite(y[i])) {
-            gap = 1;
-            continue;
-        }
         pl_line_to(f, a, x[i], y[i], gap);
-        gap = 0;
+        gap = !isfinite(x[i]) || !isfinite(y[i]);
     }
     pl_line_end(f);
 }
@@ -445,39 +421,32 @@ void pl_marker_at(pl_fig *f, double px, double py, const pl_marker_style *m)
     double r = (m->size > 0.0 ? m->size : 4.0) * 0.5;
     cairo_save(cr);
     cairo_set_dash(cr, NULL, 0, 0.0);
-    if (m->alpha > 0.0) cairo_set_source_rgba(cr, m->color.r, m->color.g, m->color.b, m->alpha);
-    else cairo_set_source_rgb(cr, m->color.r, m->color.g, m->color.b);
+    set_colour(cr, m->color, m->alpha);
     cairo_set_line_width(cr, fmax(0.7, 0.3 * r));
     cairo_new_path(cr);
     int fill = !m->open;
+    /* the two strokes of a cross and a plus: x0, y0, x1, y1 in units of r */
+    static const double strokes[2][2][4] = {{{-1, -1, 1, 1}, {-1, 1, 1, -1}}, {{-1, 0, 1, 0}, {0, -1, 0, 1}}};
     switch (m->shape) {
     case PL_MK_TRI_UP:
-        cairo_move_to(cr, px, py - 1.2 * r);
-        cairo_line_to(cr, px + 1.05 * r, py + 0.65 * r);
-        cairo_line_to(cr, px - 1.05 * r, py + 0.65 * r);
+    case PL_MK_TRI_DOWN: {
+        double up = m->shape == PL_MK_TRI_UP ? 1.0 : -1.0;
+        cairo_move_to(cr, px, py - up * 1.2 * r);
+        cairo_line_to(cr, px + 1.05 * r, py + up * 0.65 * r);
+        cairo_line_to(cr, px - 1.05 * r, py + up * 0.65 * r);
         cairo_close_path(cr);
         break;
-    case PL_MK_TRI_DOWN:
-        cairo_move_to(cr, px, py + 1.2 * r);
-        cairo_line_to(cr, px + 1.05 * r, py - 0.65 * r);
-        cairo_line_to(cr, px - 1.05 * r, py - 0.65 * r);
-        cairo_close_path(cr);
-        break;
+    }
     case PL_MK_SQUARE:
         cairo_rectangle(cr, px - 0.85 * r, py - 0.85 * r, 1.7 * r, 1.7 * r);
         break;
     case PL_MK_CROSS:
-        cairo_move_to(cr, px - r, py - r);
-        cairo_line_to(cr, px + r, py + r);
-        cairo_move_to(cr, px - r, py + r);
-        cairo_line_to(cr, px + r, py - r);
-        fill = 0;
-        break;
     case PL_MK_PLUS:
-        cairo_move_to(cr, px - r, py);
-        cairo_line_to(cr, px + r, py);
-        cairo_move_to(cr, px, py - r);
-        cairo_line_to(cr, px, py + r);
+        for (int k = 0; k < 2; ++k) {
+            const double *q = strokes[m->shape == PL_MK_PLUS][k];
+            cairo_move_to(cr, px + q[0] * r, py + q[1] * r);
+            cairo_line_to(cr, px + q[2] * r, py + q[3] * r);
+        }
         fill = 0;
         break;
     default:
@@ -512,16 +481,14 @@ void pl_vspan(pl_fig *f, const pl_axes *a, double x0, double x1, pl_rgb c, doubl
 void pl_hline(pl_fig *f, const pl_axes *a, double y, const pl_line_style *s)
 {
     pl_line_begin(f, s);
-    cairo_move_to(f->cr, a->x, pl_Y(a, y));
-    cairo_line_to(f->cr, a->x + a->w, pl_Y(a, y));
+    segment(f->cr, a->x, pl_Y(a, y), a->x + a->w, pl_Y(a, y));
     pl_line_end(f);
 }
 
 void pl_vline(pl_fig *f, const pl_axes *a, double x, const pl_line_style *s)
 {
     pl_line_begin(f, s);
-    cairo_move_to(f->cr, pl_X(a, x), a->y);
-    cairo_line_to(f->cr, pl_X(a, x), a->y + a->h);
+    segment(f->cr, pl_X(a, x), a->y, pl_X(a, x), a->y + a->h);
     pl_line_end(f);
 }
 
@@ -529,11 +496,12 @@ void pl_vline(pl_fig *f, const pl_axes *a, double x, const pl_line_style *s)
 
 #define FS_LEGEND 10.0
 
-void pl_legend_box(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner, double *x0,
-                   double *y0, double *bw, double *bh)
+/* The box of a legend in corner 0..3 (figure points). */
+static void legend_box(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner, double *x0,
+                       double *y0, double *bw, double *bh)
 {
     double row = 15.0, sw = 24.0, pad = 6.0, tw = 0.0;
-    for (size_t i = 0; i < n; ++i) tw = fmax(tw, pl_text_width(f, e[i].label, FS_LEGEND, 0));
+    for (size_t i = 0; i < n; ++i) tw = fmax(tw, text_width(f, e[i].label, FS_LEGEND, 0));
     *bw = pad + sw + 5.0 + tw + pad;
     *bh = pad + row * (double)n + pad - 3.0;
     *x0 = (corner == 1 || corner == 3) ? a->x + 8.0 : a->x + a->w - 8.0 - *bw;
@@ -545,10 +513,9 @@ int pl_legend_best_corner(pl_fig *f, const pl_axes *a, const pl_legend_entry *e,
 {
     int best = 0;
     size_t best_count = (size_t)-1;
-    static const int order[4] = {0, 1, 2, 3};
     for (int k = 0; k < 4; ++k) {
         double x0, y0, bw, bh;
-        pl_legend_box(f, a, e, n, order[k], &x0, &y0, &bw, &bh);
+        legend_box(f, a, e, n, k, &x0, &y0, &bw, &bh);
         size_t count = 0;
         for (size_t j = 0; j < nseries; ++j) {
             /* every sample of a long series is not needed for a count */
@@ -560,50 +527,59 @@ int pl_legend_best_corner(pl_fig *f, const pl_axes *a, const pl_legend_entry *e,
         }
         if (count < best_count) {
             best_count = count;
-            best = order[k];
+            best = k;
         }
     }
     return best;
+}
+
+void pl_legend_auto(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, const double *x,
+                    const double *y, size_t len)
+{
+    pl_legend(f, a, e, n, pl_legend_best_corner(f, a, e, n, &x, &y, &len, 1));
+}
+
+/* An entry's sample (patch, line, marker) sw wide from x, centred on cy. */
+static void legend_sample(pl_fig *f, const pl_legend_entry *e, double x, double cy, double sw)
+{
+    cairo_t *cr = f->cr;
+    if (e->has_patch) {
+        cairo_set_source_rgba(cr, e->patch.r, e->patch.g, e->patch.b, e->patch_alpha > 0 ? e->patch_alpha : 1.0);
+        cairo_rectangle(cr, x, cy - 5.0, sw, 10.0);
+        cairo_fill(cr);
+    }
+    if (e->has_line) {
+        cairo_save(cr);
+        apply_line(cr, &e->line);
+        segment(cr, x, cy, x + sw, cy);
+        cairo_stroke(cr);
+        cairo_restore(cr);
+    }
+    if (e->has_marker) pl_marker_at(f, x + 0.5 * sw, cy, &e->marker);
 }
 
 void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner)
 {
     if (!n) return;
     cairo_t *cr = f->cr;
-    double row = 15.0, sw = 24.0, pad = 6.0, tw = 0.0;
-    for (size_t i = 0; i < n; ++i) tw = fmax(tw, pl_text_width(f, e[i].label, FS_LEGEND, 0));
+    double row = 15.0, sw = 24.0, pad = 6.0;
     double bw, bh, x0, y0;
     if (corner == 4) {
         /* one row above the axes, entries side by side */
         double total = 0.0;
-        for (size_t i = 0; i < n; ++i) total += sw + 4.0 + pl_text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
+        for (size_t i = 0; i < n; ++i) total += sw + 4.0 + text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
         x0 = a->x + a->w - total;
         if (x0 < a->x) x0 = a->x;
         y0 = a->y - row - 2.0;
-        double x = x0;
+        double x = x0, cy = y0 + 0.5 * row;
         for (size_t i = 0; i < n; ++i) {
-            double cy = y0 + 0.5 * row;
-            if (e[i].has_patch) {
-                cairo_set_source_rgba(cr, e[i].patch.r, e[i].patch.g, e[i].patch.b,
-                                      e[i].patch_alpha > 0 ? e[i].patch_alpha : 1.0);
-                cairo_rectangle(cr, x, cy - 5.0, sw, 10.0);
-                cairo_fill(cr);
-            }
-            if (e[i].has_line) {
-                cairo_save(cr);
-                apply_line(cr, &e[i].line);
-                cairo_move_to(cr, x, cy);
-                cairo_line_to(cr, x + sw, cy);
-                cairo_stroke(cr);
-                cairo_restore(cr);
-            }
-            if (e[i].has_marker) pl_marker_at(f, x + 0.5 * sw, cy, &e[i].marker);
+            legend_sample(f, &e[i], x, cy, sw);
             pl_text(f, x + sw + 4.0, cy, e[i].label, FS_LEGEND, 0, 0.0, 0.5, 0.0);
-            x += sw + 4.0 + pl_text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
+            x += sw + 4.0 + text_width(f, e[i].label, FS_LEGEND, 0) + 14.0;
         }
         return;
     }
-    pl_legend_box(f, a, e, n, corner, &x0, &y0, &bw, &bh);
+    legend_box(f, a, e, n, corner, &x0, &y0, &bw, &bh);
     cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
     cairo_rectangle(cr, x0, y0, bw, bh);
     cairo_fill_preserve(cr);
@@ -611,22 +587,8 @@ void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, 
     cairo_set_line_width(cr, 0.6);
     cairo_stroke(cr);
     for (size_t i = 0; i < n; ++i) {
-        double cy = y0 + pad + row * ((double)i + 0.5) - 1.5, x = x0 + pad;
-        if (e[i].has_patch) {
-            cairo_set_source_rgba(cr, e[i].patch.r, e[i].patch.g, e[i].patch.b,
-                                  e[i].patch_alpha > 0 ? e[i].patch_alpha : 1.0);
-            cairo_rectangle(cr, x, cy - 5.0, sw, 10.0);
-            cairo_fill(cr);
-        }
-        if (e[i].has_line) {
-            cairo_save(cr);
-            apply_line(cr, &e[i].line);
-            cairo_move_to(cr, x, cy);
-            cairo_line_to(cr, x + sw, cy);
-            cairo_stroke(cr);
-            cairo_restore(cr);
-        }
-        if (e[i].has_marker) pl_marker_at(f, x + 0.5 * sw, cy, &e[i].marker);
-        pl_text(f, x + sw + 5.0, cy, e[i].label, FS_LEGEND, 0, 0.0, 0.5, 0.0);
+        double cy = y0 + pad + row * ((double)i + 0.5) - 1.5;
+        legend_sample(f, &e[i], x0 + pad, cy, sw);
+        pl_text(f, x0 + pad + sw + 5.0, cy, e[i].label, FS_LEGEND, 0, 0.0, 0.5, 0.0);
     }
 }

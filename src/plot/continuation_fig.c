@@ -12,15 +12,11 @@
 
 static pl_rgb period_colour(int period)
 {
-    switch (period) {
-    case 1: return PL_RGB8(0, 0, 0);
-    case 2: return PL_RGB8(31, 90, 200);
-    case 4: return PL_RGB8(20, 140, 60);
-    case 8: return PL_RGB8(214, 39, 40);
-    case 16: return PL_RGB8(150, 60, 170);
-    case 3: return PL_RGB8(255, 140, 0);
-    default: return PL_RGB8(140, 90, 40);
-    }
+    static const unsigned char c[][4] = {{1, 0, 0, 0},       {2, 31, 90, 200}, {4, 20, 140, 60},
+                                         {8, 214, 39, 40},   {16, 150, 60, 170}, {3, 255, 140, 0}};
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; ++i)
+        if (c[i][0] == period) return PL_RGB8(c[i][1], c[i][2], c[i][3]);
+    return PL_RGB8(140, 90, 40);
 }
 
 static const char *short_label(const char *type)
@@ -39,51 +35,31 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     pl_csv br, bi, sw;
     int rc = pl_read_table(r->dir, "branch.csv", 0, &br, need, err, errlen);
     if (rc) return rc;
-    memset(&bi, 0, sizeof bi);
     memset(&sw, 0, sizeof sw);
-    /* bifurcations.csv may have no rows: read it without pl_read_table's
-     * at-least-one-row rule, but with its columns. */
-    if (pl_file_exists(r->dir, "bifurcations.csv")) {
-        char p[4200];
-        rc = pl_csv_read(pl_path(p, sizeof p, r->dir, "bifurcations.csv"), 0, &bi, err, errlen);
-        /* (a header alone has no columns to look up: nothing to mark) */
-        for (int k = 0; !rc && bi.nrows && need_b[k]; ++k)
-            if (!pl_csv_col(&bi, need_b[k])) {
-                snprintf(err, errlen, "%s: no column '%s'", p, need_b[k]);
-                rc = SD_PLOT_ERR_INPUT;
-            }
-        if (rc) {
-            pl_csv_free(&br);
-            pl_csv_free(&bi);
-            return rc;
-        }
-    }
+    if ((rc = pl_read_optional(r->dir, "bifurcations.csv", &bi, need_b, err, errlen)))
+        return pl_csv_free(&br), rc;
     const char *sweep_dir = r->dir2 ? r->dir2 : r->dir;
     int have_sweep = pl_file_exists(sweep_dir, "bifurcation.csv");
     if (have_sweep) {
         static const char *const need_s[] = {"value", "x", NULL};
-        if ((rc = pl_read_table(sweep_dir, "bifurcation.csv", 0, &sw, need_s, err, errlen))) {
-            pl_csv_free(&br);
-            pl_csv_free(&bi);
-            return rc;
-        }
+        if ((rc = pl_read_table(sweep_dir, "bifurcation.csv", 0, &sw, need_s, err, errlen)))
+            return pl_csv_free(&br), pl_csv_free(&bi), rc;
     }
     const double *bb = pl_csv_col(&br, "branch"), *bv = pl_csv_col(&br, "value"), *bp = pl_csv_col(&br, "period"),
                  *bx = pl_csv_col(&br, "x"), *bs = pl_csv_col(&br, "stable");
-    char key[128] = "value", xlabel[256];
-    pl_provenance_arg(r->dir, "branch.csv", "--param ", key, sizeof key);
+    char key[128], xlabel[256];
+    pl_provenance_arg(r->dir, "branch.csv", "--param ", "value", key, sizeof key);
     pl_key_label(key, xlabel, sizeof xlabel);
-    double vlo = INFINITY, vhi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
-    pl_range_include(&vlo, &vhi, bv, br.nrows);
-    pl_range_include(&xlo, &xhi, bx, br.nrows);
-    if (have_sweep) {
-        pl_range_include(&vlo, &vhi, pl_csv_col(&sw, "value"), sw.nrows);
-        pl_range_include(&xlo, &xhi, pl_csv_col(&sw, "x"), sw.nrows);
-    }
-    pl_range_pad(&vlo, &vhi, 0.02);
-    pl_range_pad(&xlo, &xhi, 0.06);
     pl_axes a = pl_one_panel(f);
-    a.xmin = vlo, a.xmax = vhi, a.ymin = xlo, a.ymax = xhi;
+    a.xmin = a.ymin = INFINITY, a.xmax = a.ymax = -INFINITY;
+    pl_range_include(&a.xmin, &a.xmax, bv, br.nrows);
+    pl_range_include(&a.ymin, &a.ymax, bx, br.nrows);
+    if (have_sweep) {
+        pl_range_include(&a.xmin, &a.xmax, pl_csv_col(&sw, "value"), sw.nrows);
+        pl_range_include(&a.ymin, &a.ymax, pl_csv_col(&sw, "x"), sw.nrows);
+    }
+    pl_range_pad(&a.xmin, &a.xmax, 0.02);
+    pl_range_pad(&a.ymin, &a.ymax, 0.06);
     a.xlabel = xlabel;
     a.ylabel = "section x of the orbit (dimensionless)";
     a.title = r->title ? r->title : "Continuation: periodic orbits and their bifurcations";
@@ -91,15 +67,10 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     pl_clip(f, &a);
     /* A sweep with impact on and off (`--impact both`, `spurdyn paper`):
      * only its impact-on points, the model `spurdyn paper` continues. */
-    int sweep_both = 0, on_code = -1;
+    /* (a label has a code once it occurs) */
     const double *simp = have_sweep ? pl_csv_col(&sw, "impact") : NULL;
-    if (simp) {
-        on_code = pl_csv_code(&sw, "impact", "on");
-        int off_code = pl_csv_code(&sw, "impact", "off");
-        int has_on = 0, has_off = 0;
-        for (size_t i = 0; i < sw.nrows; ++i) has_on |= (int)simp[i] == on_code, has_off |= (int)simp[i] == off_code;
-        sweep_both = has_on && has_off && on_code >= 0 && off_code >= 0;
-    }
+    int on_code = pl_csv_code(&sw, "impact", "on");
+    int sweep_both = simp && on_code >= 0 && pl_csv_code(&sw, "impact", "off") >= 0;
     if (have_sweep) {
         pl_marker_style ms = {.shape = PL_MK_CIRCLE, .size = 1.6, .color = PL_RGB8(170, 170, 170)};
         const double *sv = pl_csv_col(&sw, "value"), *sx = pl_csv_col(&sw, "x");
@@ -127,16 +98,13 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     /* Bifurcations: a marker and a short label (F, PD, NS, G, E). */
     if (bi.nrows) {
         const double *tv = pl_csv_col(&bi, "value"), *tx = pl_csv_col(&bi, "x"), *tt = pl_csv_col(&bi, "type");
-        size_t jt = 0;
-        for (size_t j = 0; j < bi.ncols; ++j)
-            if (!strcmp(bi.names[j], "type")) jt = j;
         pl_marker_style mk = {.shape = PL_MK_SQUARE, .size = 4.5, .color = PL_RGB8(255, 160, 40)};
         for (size_t i = 0; i < bi.nrows; ++i) {
             if (!(tv[i] >= a.xmin && tv[i] <= a.xmax && tx[i] >= a.ymin && tx[i] <= a.ymax)) continue;
-            const char *type = (size_t)tt[i] < bi.nlabels[jt] ? bi.labels[jt][(size_t)tt[i]] : "event-change";
-            /* Event changes are many on a gear branch: a small mark without
-             * a label, so the smooth and grazing bifurcations stay legible. */
-            if (!strcmp(type, "event-change")) {
+            const char *type = pl_csv_label(&bi, "type", tt[i]);
+            /* Event changes (and unknown types) are many on a gear branch: a small
+             * mark without a label, so the smooth and grazing bifurcations stay legible. */
+            if (!*type || !strcmp(type, "event-change")) {
                 pl_marker_style small = {.shape = PL_MK_SQUARE, .size = 2.4, .color = PL_RGB8(255, 160, 40)};
                 pl_marker(f, &a, tv[i], tx[i], &small);
                 continue;
@@ -163,11 +131,7 @@ int pl_plot_continuation(pl_fig *f, const sd_plot_request *r, char *err, size_t 
     if (have_sweep)
         e[ne++] = (pl_legend_entry){.label = sweep_both ? "brute-force sweep (impact on)" : "brute-force sweep", .has_marker = 1,
                                     .marker = {.shape = PL_MK_CIRCLE, .size = 4, .color = PL_RGB8(170, 170, 170)}};
-    {
-        const double *lx[1] = {bv}, *ly[1] = {bx};
-        size_t ln[1] = {br.nrows};
-        pl_legend(f, &a, e, ne, pl_legend_best_corner(f, &a, e, ne, lx, ly, ln, 1));
-    }
+    pl_legend_auto(f, &a, e, ne, bv, bx, br.nrows);
     pl_csv_free(&br);
     pl_csv_free(&bi);
     pl_csv_free(&sw);

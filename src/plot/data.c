@@ -3,8 +3,11 @@
  * row, numeric cells as doubles, text cells as per-column codes, and an
  * optional cap that keeps only the last rows (a ring buffer, so memory is
  * bounded however long the run was). */
+#define _POSIX_C_SOURCE 200809L /* getline */
+
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +19,16 @@ const char *pl_path(char *buf, size_t n, const char *dir, const char *name)
     size_t l = strlen(dir);
     snprintf(buf, n, "%s%s%s", dir, (l && dir[l - 1] == '/') ? "" : "/", name);
     return buf;
+}
+
+int pl_fail(pl_csv *t, char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+    if (t) pl_csv_free(t);
+    return SD_PLOT_ERR_INPUT;
 }
 
 void pl_csv_free(pl_csv *t)
@@ -35,24 +48,14 @@ void pl_csv_free(pl_csv *t)
     memset(t, 0, sizeof *t);
 }
 
-/* Reads one line of any length into *buf; returns its length or -1 at EOF. */
+/* Reads one line of any length into *buf without its LF or CRLF; returns
+ * its length, -1 at EOF or -2 when out of memory. */
 static long read_line(FILE *f, char **buf, size_t *cap)
 {
-    size_t n = 0;
-    int c;
-    while ((c = fgetc(f)) != EOF) {
-        if (n + 2 > *cap) {
-            size_t nc = *cap ? 2 * *cap : 256;
-            char *nb = realloc(*buf, nc);
-            if (!nb) return -2;
-            *buf = nb;
-            *cap = nc;
-        }
-        if (c == '\n') break;
-        (*buf)[n++] = (char)c;
-    }
-    if (c == EOF && n == 0) return -1;
-    if (!*buf) return -1;
+    errno = 0;
+    ssize_t n = getline(buf, cap, f);
+    if (n < 0) return errno == ENOMEM ? -2 : -1;
+    if (n && (*buf)[n - 1] == '\n') --n;
     if (n && (*buf)[n - 1] == '\r') --n;
     (*buf)[n] = '\0';
     return (long)n;
@@ -68,12 +71,8 @@ static double cell_value(pl_csv *t, size_t j, const char *s, int *nomem)
     for (size_t k = 0; k < t->nlabels[j]; ++k)
         if (!strcmp(t->labels[j][k], s)) return (double)k;
     char **nl = realloc(t->labels[j], (t->nlabels[j] + 1) * sizeof *nl);
-    if (!nl) {
-        *nomem = 1;
-        return NAN;
-    }
-    t->labels[j] = nl;
-    if (!(nl[t->nlabels[j]] = strdup(s))) {
+    if (nl) t->labels[j] = nl;
+    if (!nl || !(nl[t->nlabels[j]] = strdup(s))) {
         *nomem = 1;
         return NAN;
     }
@@ -84,15 +83,12 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
 {
     memset(t, 0, sizeof *t);
     FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno));
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (!f) return pl_fail(NULL, err, errlen, "%s: cannot read: %s", path, strerror(errno));
     char *line = NULL;
     size_t cap = 0, rowcap = 0, ring = 0;
     long len, lineno = 0;
     int rc = 0, nomem = 0;
-    while ((len = read_line(f, &line, &cap)) >= 0) {
+    while (!rc && !nomem && (len = read_line(f, &line, &cap)) >= 0) {
         ++lineno;
         if (line[0] == '#') {
             if (!strncmp(line, "# INCOMPLETE", 12)) t->incomplete = 1;
@@ -107,15 +103,12 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
             t->cols = calloc(nc, sizeof *t->cols);
             t->labels = calloc(nc, sizeof *t->labels);
             t->nlabels = calloc(nc, sizeof *t->nlabels);
-            if (!t->names || !t->cols || !t->labels || !t->nlabels) {
-                nomem = 1;
-                break;
-            }
+            nomem = !t->names || !t->cols || !t->labels || !t->nlabels;
             char *p = line;
-            for (size_t j = 0; j < nc; ++j) {
+            for (size_t j = 0; j < nc && !nomem; ++j) {
                 char *q = strchr(p, ',');
                 if (q) *q = '\0';
-                if (!(t->names[j] = strdup(p))) nomem = 1;
+                nomem = !(t->names[j] = strdup(p));
                 p = q ? q + 1 : p + strlen(p);
             }
             continue;
@@ -128,15 +121,12 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
             if (t->nrows == rowcap) {
                 size_t nc = rowcap ? 2 * rowcap : 1024;
                 if (max_rows && nc > max_rows) nc = max_rows;
-                for (size_t j = 0; j < t->ncols; ++j) {
+                for (size_t j = 0; j < t->ncols && !nomem; ++j) {
                     double *nb = realloc(t->cols[j], nc * sizeof *nb);
-                    if (!nb) {
-                        nomem = 1;
-                        break;
-                    }
-                    t->cols[j] = nb;
+                    if (nb) t->cols[j] = nb;
+                    nomem = !nb;
                 }
-                if (nomem) break;
+                if (nomem) continue;
                 rowcap = nc;
             }
             slot = t->nrows++;
@@ -154,98 +144,76 @@ int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t 
             }
             p = q + 1;
         }
-        if (j != t->ncols) {
-            snprintf(err, errlen, "%s:%ld: %zu fields (the header has %zu)", path, lineno, j, t->ncols);
-            rc = SD_PLOT_ERR_INPUT;
-            break;
-        }
-        if (nomem) break;
+        if (j != t->ncols)
+            rc = pl_fail(NULL, err, errlen, "%s:%ld: %zu fields (the header has %zu)", path, lineno, j, t->ncols);
     }
     if (len == -2) nomem = 1;
     free(line);
     fclose(f);
-    if (!rc && nomem) {
-        snprintf(err, errlen, "%s: out of memory", path);
-        rc = SD_PLOT_ERR_INPUT;
-    }
-    if (!rc && !t->names) {
-        snprintf(err, errlen, "%s: no header row", path);
-        rc = SD_PLOT_ERR_INPUT;
-    }
+    if (!rc && nomem) rc = pl_fail(NULL, err, errlen, "%s: out of memory", path);
+    if (!rc && !t->names) rc = pl_fail(NULL, err, errlen, "%s: no header row", path);
     if (!rc && ring) {
         /* oldest row first: rotate the ring left by `ring` */
         double *tmp = malloc(ring * sizeof *tmp);
-        if (!tmp) {
-            snprintf(err, errlen, "%s: out of memory", path);
-            rc = SD_PLOT_ERR_INPUT;
-        } else {
-            for (size_t c = 0; c < t->ncols; ++c) {
-                double *col = t->cols[c];
-                memcpy(tmp, col, ring * sizeof *tmp);
-                memmove(col, col + ring, (t->nrows - ring) * sizeof *col);
-                memcpy(col + t->nrows - ring, tmp, ring * sizeof *tmp);
-            }
-            free(tmp);
+        if (!tmp) rc = pl_fail(NULL, err, errlen, "%s: out of memory", path);
+        for (size_t c = 0; tmp && c < t->ncols; ++c) {
+            double *col = t->cols[c];
+            memcpy(tmp, col, ring * sizeof *tmp);
+            memmove(col, col + ring, (t->nrows - ring) * sizeof *col);
+            memcpy(col + t->nrows - ring, tmp, ring * sizeof *tmp);
         }
+        free(tmp);
     }
     if (rc) pl_csv_free(t);
     return rc;
 }
 
-void pl_csv_scale(pl_csv *t, const char *name, double k)
+/* Index of the named column, ncols if absent. */
+static size_t col_index(const pl_csv *t, const char *name)
 {
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], name))
-            for (size_t i = 0; i < t->nrows; ++i) t->cols[j][i] *= k;
+    size_t j = 0;
+    while (j < t->ncols && strcmp(t->names[j], name)) ++j;
+    return j;
 }
 
-const double *pl_csv_col(const pl_csv *t, const char *name)
+void pl_csv_scale(pl_csv *t, const char *name, double k)
 {
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], name)) return t->cols[j];
-    return NULL;
+    double *c = pl_csv_col_rw(t, name);
+    for (size_t i = 0; c && i < t->nrows; ++i) c[i] *= k;
 }
+
+double *pl_csv_col_rw(pl_csv *t, const char *name)
+{
+    size_t j = col_index(t, name);
+    return j < t->ncols ? t->cols[j] : NULL;
+}
+
+const double *pl_csv_col(const pl_csv *t, const char *name) { return pl_csv_col_rw((pl_csv *)t, name); }
 
 int pl_csv_code(const pl_csv *t, const char *name, const char *label)
 {
-    for (size_t j = 0; j < t->ncols; ++j) {
-        if (strcmp(t->names[j], name)) continue;
-        for (size_t k = 0; k < t->nlabels[j]; ++k)
-            if (!strcmp(t->labels[j][k], label)) return (int)k;
-        return -1;
-    }
+    size_t j = col_index(t, name);
+    for (size_t k = 0; j < t->ncols && k < t->nlabels[j]; ++k)
+        if (!strcmp(t->labels[j][k], label)) return (int)k;
     return -1;
 }
 
-/* Does DIR/map.csv have a filled tle column (map --tle)? Reads the header
- * and the first data row. */
+const char *pl_csv_label(const pl_csv *t, const char *name, double code)
+{
+    size_t j = col_index(t, name);
+    int ok = j < t->ncols && isfinite(code) && code >= 0 && (size_t)code < t->nlabels[j];
+    return ok ? t->labels[j][(size_t)code] : "";
+}
+
+/* Does DIR/map.csv have a filled tle column (map --tle)? */
 int pl_map_has_tle(const char *dir)
 {
-    char p[4096], line[4096];
-    FILE *f = fopen(pl_path(p, sizeof p, dir, "map.csv"), "r");
-    if (!f) return 0;
-    int col = -1, found = 0;
-    while (fgets(line, sizeof line, f)) {
-        if (line[0] == '#' || line[0] == '\n') continue;
-        line[strcspn(line, "\r\n")] = '\0';
-        char *q = line;
-        if (col < 0) {
-            for (int j = 0; q; ++j) {
-                char *c = strchr(q, ',');
-                size_t l = c ? (size_t)(c - q) : strlen(q);
-                if (l == 3 && !strncmp(q, "tle", 3)) col = j;
-                q = c ? c + 1 : NULL;
-            }
-            if (col < 0) break;
-            continue;
-        }
-        for (int j = 0; j < col && q; ++j) {
-            q = strchr(q, ',');
-            if (q) ++q;
-        }
-        found = q && *q && *q != ',';
-        break;
-    }
-    fclose(f);
+    char p[4096], err[256];
+    pl_csv t;
+    if (pl_csv_read(pl_path(p, sizeof p, dir, "map.csv"), 0, &t, err, sizeof err)) return 0;
+    const double *tle = pl_csv_col(&t, "tle");
+    int found = 0;
+    for (size_t i = 0; tle && i < t.nrows && !found; ++i) found = isfinite(tle[i]);
+    pl_csv_free(&t);
     return found;
 }

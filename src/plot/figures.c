@@ -14,22 +14,10 @@
 /* Rows read from a time series at most (the last ones): bounded memory. */
 #define MAX_SERIES_ROWS 2000000
 
-
-/* ----- colours ------------------------------------------------------------- */
-
-#define C_DOUBLE PL_RGB8(0, 204, 255)
-#define C_SINGLE PL_RGB8(255, 0, 255)
-#define C_FREE PL_RGB8(150, 150, 150)
-#define C_BLACK PL_RGB8(0, 0, 0)
-#define C_RED PL_RGB8(214, 39, 40)
-#define C_BLUE PL_RGB8(31, 90, 200)
-#define C_DARK PL_RGB8(30, 50, 110)
-#define C_ORANGE PL_RGB8(255, 160, 40)
-#define C_GREEN PL_RGB8(20, 140, 60)
 /* the comparison run of a phase portrait (dashed, over the state colours) */
 static const pl_rgb C_DASHED = {.r = 0.0, .g = 0.0, .b = 0.0};
 
-static int file_exists(const char *dir, const char *name)
+int pl_file_exists(const char *dir, const char *name)
 {
     char p[4096];
     struct stat st;
@@ -54,47 +42,42 @@ static sd_config *dir_config(const char *dir, char *err, size_t errlen)
     return c;
 }
 
-static int read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need,
-                      char *err, size_t errlen)
+/* rows: a table without rows fails; else it passes without its columns
+ * (a header alone has none to look up). */
+static int read_checked(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need,
+                        int rows, char *err, size_t errlen)
 {
     char p[4096];
     int rc = pl_csv_read(pl_path(p, sizeof p, dir, name), max_rows, t, err, errlen);
-    if (rc) return rc;
+    if (rc || (!rows && !t->nrows)) return rc;
     for (; need && *need; ++need) {
-        if (!pl_csv_col(t, *need)) {
-            snprintf(err, errlen, "%s: no column '%s'", p, *need);
-            pl_csv_free(t);
-            return SD_PLOT_ERR_INPUT;
-        }
+        if (!pl_csv_col(t, *need)) return pl_fail(t, err, errlen, "%s: no column '%s'", p, *need);
     }
-    if (!t->nrows) {
-        snprintf(err, errlen, "%s: no data rows", p);
-        pl_csv_free(t);
-        return SD_PLOT_ERR_INPUT;
-    }
-    return 0;
+    return t->nrows ? 0 : pl_fail(t, err, errlen, "%s: no data rows", p);
 }
-
-int pl_file_exists(const char *dir, const char *name) { return file_exists(dir, name); }
 
 int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
                   size_t errlen)
 {
-    return read_table(dir, name, max_rows, t, need, err, errlen);
+    return read_checked(dir, name, max_rows, t, need, 1, err, errlen);
 }
 
-sd_config *pl_dir_config(const char *dir, char *err, size_t errlen) { return dir_config(dir, err, errlen); }
+int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err,
+                     size_t errlen)
+{
+    memset(t, 0, sizeof *t);
+    return pl_file_exists(dir, name) ? read_checked(dir, name, 0, t, need, 0, err, errlen) : 0;
+}
 
 /* A gear result directory written before its pair's scales and mesh cycle
  * were recorded: the one-line error naming the command to re-run. */
 static int missing_pair_file(const char *dir, const char *name, char *err, size_t errlen)
 {
     char p[4096];
-    snprintf(err, errlen,
-             "%s: missing (written with the results since spurdyn records the pair's scales and mesh cycle; re-run "
-             "the command that wrote %s)",
-             pl_path(p, sizeof p, dir, name), dir);
-    return SD_PLOT_ERR_INPUT;
+    return pl_fail(NULL, err, errlen,
+                   "%s: missing (written with the results since spurdyn records the pair's scales and mesh cycle; "
+                   "re-run the command that wrote %s)",
+                   pl_path(p, sizeof p, dir, name), dir);
 }
 
 int pl_units_load(const char *dir, pl_units *u, char *err, size_t errlen)
@@ -105,9 +88,9 @@ int pl_units_load(const char *dir, pl_units *u, char *err, size_t errlen)
                                        "k_mean_N_per_m", "tca_load_N", "revolution_cycles",
                                        "revolution_k_mean_N_per_m", NULL};
     memset(u, 0, sizeof *u);
-    if (!file_exists(dir, "scales.csv")) return missing_pair_file(dir, "scales.csv", err, errlen);
+    if (!pl_file_exists(dir, "scales.csv")) return missing_pair_file(dir, "scales.csv", err, errlen);
     pl_csv t;
-    int rc = read_table(dir, "scales.csv", 0, &t, need, err, errlen);
+    int rc = pl_read_table(dir, "scales.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
 #define COL(name) pl_csv_col(&t, name)[0]
     double length = COL("length_m"), omega_n = COL("omega_n_rad_s");
@@ -155,25 +138,13 @@ double pl_key_physical(const char *key, const pl_units *u, char *label, size_t n
     return 1.0;
 }
 
-/* Standard single-panel axes box in a w x h figure. */
-static pl_axes one_panel(const pl_fig *f)
+pl_axes pl_one_panel(const pl_fig *f)
 {
     double w = pl_fig_width(f), h = pl_fig_height(f);
     return (pl_axes){.x = 78.0, .y = 46.0, .w = w - 78.0 - 22.0, .h = h - 46.0 - 52.0,
                      .xmin = 0, .xmax = 1, .ymin = 0, .ymax = 1};
 }
 
-static void range_include(double *lo, double *hi, const double *v, size_t n)
-{
-    for (size_t i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) continue;
-        if (v[i] < *lo) *lo = v[i];
-        if (v[i] > *hi) *hi = v[i];
-    }
-}
-
-pl_axes pl_one_panel(const pl_fig *f) { return one_panel(f); }
-void pl_range_include(double *lo, double *hi, const double *v, size_t n) { range_include(lo, hi, v, n); }
 
 /* ----- phase portrait --------------------------------------------------------- */
 
@@ -193,8 +164,6 @@ typedef struct {
     pl_units u;
 } series;
 
-static void series_free(series *s) { pl_csv_free(&s->ts); }
-
 /* physical: tau in ms, x in um, v in m/s, F in N (the run's own scales). */
 static int series_load(const char *dir, double periods, int force_default, int physical, series *s, char *err,
                        size_t errlen)
@@ -209,7 +178,7 @@ static int series_load(const char *dir, double periods, int force_default, int p
     if (pl_units_load(dir, &s->u, err, errlen)) return SD_PLOT_ERR_INPUT;
     s->D = s->u.D;
     s->omega = s->u.omega;
-    int rc = read_table(dir, "timeseries.csv", MAX_SERIES_ROWS, &s->ts, need, err, errlen);
+    int rc = pl_read_table(dir, "timeseries.csv", MAX_SERIES_ROWS, &s->ts, need, err, errlen);
     if (rc) return rc;
     s->physical = physical;
     if (physical) {
@@ -258,7 +227,7 @@ static void events_load(const char *dir, eventlist *e, const pl_units *u)
 {
     char p[4096], err[256];
     memset(e, 0, sizeof *e);
-    if (!file_exists(dir, "events.csv") || pl_csv_read(pl_path(p, sizeof p, dir, "events.csv"), 0, &e->t, err, sizeof err))
+    if (!pl_file_exists(dir, "events.csv") || pl_csv_read(pl_path(p, sizeof p, dir, "events.csv"), 0, &e->t, err, sizeof err))
         return;
     if (u) {
         pl_csv_scale(&e->t, "tau", u->ms);
@@ -275,11 +244,6 @@ static void events_load(const char *dir, eventlist *e, const pl_units *u)
     e->va = pl_csv_col(&e->t, "v_after");
     e->ok = e->tau && e->kind && e->xb && e->vb && e->xa && e->va;
     if (!e->ok) pl_csv_free(&e->t);
-}
-
-static void events_free(eventlist *e)
-{
-    if (e->ok) pl_csv_free(&e->t);
 }
 
 /* The sampled trajectory with the events' exact states inserted between
@@ -356,7 +320,7 @@ static int summary_period(const char *dir)
 
 int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 {
-    series s, s2;
+    series s, s2 = {.first = 0}; /* s2, ev2 empty without a comparison run */
     int rc = series_load(r->dir, r->periods, 0, r->physical, &s, err, errlen);
     if (rc) return rc;
     int have2 = 0;
@@ -366,25 +330,23 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
         int p2 = summary_period(r->dir2);
         double per2 = r->periods;
         if (p2 > 0 && (per2 <= 0.0 || per2 > p2)) per2 = p2 + 0.01;
-        if ((rc = series_load(r->dir2, per2, 0, r->physical, &s2, err, errlen))) {
-            series_free(&s);
-            return rc;
-        }
+        if ((rc = series_load(r->dir2, per2, 0, r->physical, &s2, err, errlen)))
+            return pl_csv_free(&s.ts), rc;
         have2 = 1;
     }
-    eventlist ev, ev2;
+    eventlist ev, ev2 = {.ok = 0};
     events_load(r->dir, &ev, r->physical ? &s.u : NULL);
     if (have2) events_load(r->dir2, &ev2, r->physical ? &s2.u : NULL);
     err[0] = '\0';
 
-    pl_axes a = one_panel(f);
+    pl_axes a = pl_one_panel(f);
     double xlo = INFINITY, xhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
     size_t n = s.ts.nrows - s.first;
-    range_include(&xlo, &xhi, s.x + s.first, n);
-    range_include(&vlo, &vhi, s.v + s.first, n);
+    pl_range_include(&xlo, &xhi, s.x + s.first, n);
+    pl_range_include(&vlo, &vhi, s.v + s.first, n);
     if (have2) {
-        range_include(&xlo, &xhi, s2.x + s2.first, s2.ts.nrows - s2.first);
-        range_include(&vlo, &vhi, s2.v + s2.first, s2.ts.nrows - s2.first);
+        pl_range_include(&xlo, &xhi, s2.x + s2.first, s2.ts.nrows - s2.first);
+        pl_range_include(&vlo, &vhi, s2.v + s2.first, s2.ts.nrows - s2.first);
     }
     /* show +-D when the motion comes near it */
     double span = xhi - xlo;
@@ -435,11 +397,11 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     /* the section points of the recorded window */
     pl_marker_style pm = {.shape = PL_MK_CIRCLE, .size = 6.0, .color = C_RED, .open = 0, .alpha = 0};
     size_t npc = 0;
-    if (r->poincare && file_exists(r->dir, "poincare.csv")) {
+    if (r->poincare && pl_file_exists(r->dir, "poincare.csv")) {
         static const char *const need[] = {"x", "v", NULL};
         pl_csv pc;
         char perr[256];
-        if (!read_table(r->dir, "poincare.csv", 0, &pc, need, perr, sizeof perr)) {
+        if (!pl_read_table(r->dir, "poincare.csv", 0, &pc, need, perr, sizeof perr)) {
             if (r->physical) {
                 pl_csv_scale(&pc, "x", s.u.um);
                 pl_csv_scale(&pc, "v", s.u.m_s);
@@ -471,12 +433,10 @@ int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
                  *lv[2] = {s.v + s.first, have2 ? s2.v + s2.first : NULL};
     size_t ln[2] = {s.ts.nrows - s.first, have2 ? s2.ts.nrows - s2.first : 0};
     if (!r->no_legend) pl_legend(f, &a, e, ne, pl_legend_best_corner(f, &a, e, ne, lx, lv, ln, have2 ? 2 : 1));
-    series_free(&s);
-    events_free(&ev);
-    if (have2) {
-        series_free(&s2);
-        events_free(&ev2);
-    }
+    pl_csv_free(&s.ts);
+    pl_csv_free(&ev.t);
+    pl_csv_free(&s2.ts);
+    pl_csv_free(&ev2.t);
     return 0;
 }
 
@@ -486,33 +446,29 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
 {
     static const char *const need[] = {"x", "v", NULL};
     pl_csv t;
-    int rc = read_table(r->dir, "poincare.csv", 0, &t, need, err, errlen);
+    int rc = pl_read_table(r->dir, "poincare.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
     if (r->physical) {
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&t);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&t), rc;
         pl_csv_scale(&t, "x", u.um);
         pl_csv_scale(&t, "v", u.m_s);
     }
     const double *x = pl_csv_col(&t, "x"), *v = pl_csv_col(&t, "v");
     series s;
-    int have_ts = file_exists(r->dir, "timeseries.csv") &&
+    int have_ts = pl_file_exists(r->dir, "timeseries.csv") &&
                   series_load(r->dir, 0.0, 1, r->physical, &s, err, errlen) == 0;
     err[0] = '\0';
-    double xlo = INFINITY, xhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
-    range_include(&xlo, &xhi, x, t.nrows);
-    range_include(&vlo, &vhi, v, t.nrows);
+    pl_axes a = pl_one_panel(f);
+    a.xmin = a.ymin = INFINITY, a.xmax = a.ymax = -INFINITY;
+    pl_range_include(&a.xmin, &a.xmax, x, t.nrows);
+    pl_range_include(&a.ymin, &a.ymax, v, t.nrows);
     if (have_ts) {
-        range_include(&xlo, &xhi, s.x + s.first, s.ts.nrows - s.first);
-        range_include(&vlo, &vhi, s.v + s.first, s.ts.nrows - s.first);
+        pl_range_include(&a.xmin, &a.xmax, s.x + s.first, s.ts.nrows - s.first);
+        pl_range_include(&a.ymin, &a.ymax, s.v + s.first, s.ts.nrows - s.first);
     }
-    pl_range_pad(&xlo, &xhi, 0.06);
-    pl_range_pad(&vlo, &vhi, 0.08);
-    pl_axes a = one_panel(f);
-    a.xmin = xlo, a.xmax = xhi, a.ymin = vlo, a.ymax = vhi;
+    pl_range_pad(&a.xmin, &a.xmax, 0.06);
+    pl_range_pad(&a.ymin, &a.ymax, 0.08);
     a.xlabel = r->physical ? "x̄ = x D_c at the section (µm)" : "x at the section (dimensionless)";
     a.ylabel = r->physical ? "dx̄/dt at the section (m/s)" : "v at the section (dimensionless)";
     char title[128];
@@ -525,7 +481,7 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
         events_load(r->dir, &ev, r->physical ? &s.u : NULL);
         const pl_rgb light = PL_RGB8(170, 170, 170);
         draw_trajectory(f, &a, &s, &ev, 0, 1.0, &light);
-        events_free(&ev);
+        pl_csv_free(&ev.t);
     }
     pl_marker_style m = {.shape = PL_MK_CIRCLE, .size = t.nrows > 2000 ? 2.5 : 5.0, .color = C_RED};
     for (size_t i = 0; i < t.nrows; ++i) pl_marker(f, &a, x[i], v[i], &m);
@@ -535,7 +491,7 @@ int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
                              .line = {.color = PL_RGB8(170, 170, 170), .width = 1.5}}};
     pl_legend(f, &a, e, have_ts ? 2 : 1, 0);
     pl_csv_free(&t);
-    if (have_ts) series_free(&s);
+    if (have_ts) pl_csv_free(&s.ts);
     return 0;
 }
 
@@ -547,13 +503,12 @@ int pl_plot_force(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     int rc = series_load(r->dir, r->periods, 1, r->physical, &s, err, errlen);
     if (rc) return rc;
     size_t n = s.ts.nrows - s.first;
-    pl_axes a = one_panel(f);
-    double flo = 0.0, fhi = 0.0;
-    range_include(&flo, &fhi, s.F + s.first, n);
-    pl_range_pad(&flo, &fhi, 0.06);
+    pl_axes a = pl_one_panel(f);
+    a.ymin = a.ymax = 0.0; /* the range includes F = 0 */
+    pl_range_include(&a.ymin, &a.ymax, s.F + s.first, n);
+    pl_range_pad(&a.ymin, &a.ymax, 0.06);
     a.xmin = s.tau[s.first], a.xmax = s.tau[s.ts.nrows - 1];
     if (!(a.xmax > a.xmin)) a.xmax = a.xmin + 1.0;
-    a.ymin = flo, a.ymax = fhi;
     a.xlabel = r->physical ? "time t (ms)" : "time τ = ω_n t (dimensionless)";
     a.ylabel = r->physical ? "dynamic mesh force (N)" : "dynamic mesh force F (dimensionless)";
     char title[128];
@@ -579,20 +534,17 @@ int pl_plot_force(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
     pl_unclip(f);
     pl_legend_entry e[2] = {{.label = "F(x, τ)", .has_line = 1, .line = ls},
                             {.label = "switching-impact interval", .has_patch = 1, .patch = C_ORANGE, .patch_alpha = 0.35}};
-    {
-        const double *lx[1] = {s.tau + s.first}, *ly[1] = {s.F + s.first};
-        size_t ln[1] = {n};
-        pl_legend(f, &a, e, nimp ? 2 : 1, pl_legend_best_corner(f, &a, e, nimp ? 2 : 1, lx, ly, ln, 1));
-    }
-    series_free(&s);
+    pl_legend_auto(f, &a, e, nimp ? 2 : 1, s.tau + s.first, s.F + s.first, n);
+    pl_csv_free(&s.ts);
     return 0;
 }
 
 /* ----- bifurcation ------------------------------------------------------------------ */
 
-void pl_provenance_arg(const char *dir, const char *file, const char *flag, char *name, size_t n)
+void pl_provenance_arg(const char *dir, const char *file, const char *flag, const char *dflt, char *name, size_t n)
 {
     char p[4096], line[1024];
+    snprintf(name, n, "%s", dflt);
     FILE *f = fopen(pl_path(p, sizeof p, dir, file), "r");
     if (!f) return;
     if (fgets(line, sizeof line, f)) {
@@ -607,13 +559,6 @@ void pl_provenance_arg(const char *dir, const char *file, const char *flag, char
         }
     }
     fclose(f);
-}
-
-/* "--param NAME" from the first comment line of a sweep CSV. */
-static void sweep_param(const char *dir, char *name, size_t n)
-{
-    snprintf(name, n, "swept value");
-    pl_provenance_arg(dir, "sweep.csv", "--param ", name, n);
 }
 
 /* Axis label for a configuration key: "model.omega (dimensionless)". */
@@ -635,45 +580,27 @@ void pl_key_label(const char *key, char *buf, size_t n)
 }
 
 /* The eta_T top axis of a model.load bifurcation diagram: eta_T is affine
- * in the load (scales.csv). */
-typedef struct {
-    double eta0, per_load, critical, load_critical;
-} eta_axis;
-
-/* *have = 1 with the axis; 0 for a pair without one (not the paper's and no
- * scales.output_torque, MODEL.md 8) or a directory without config.ini (a
- * user family's sweep). Returns 0, or the error of a gear directory without
- * scales.csv. */
-static int eta_axis_init(const char *dir, eta_axis *e, int *have, char *err, size_t errlen)
+ * in the load (scales.csv's eta_T columns in e). *have = 1 with the axis; 0
+ * for a pair without one (not the paper's and no scales.output_torque,
+ * MODEL.md 8) or a directory without config.ini (a user family's sweep).
+ * Returns 0, or the error of a gear directory without scales.csv. */
+static int eta_axis_init(const char *dir, pl_units *e, int *have, char *err, size_t errlen)
 {
-    memset(e, 0, sizeof *e);
     *have = 0;
-    if (!file_exists(dir, "config.ini")) return 0;
-    pl_units u;
-    int rc = pl_units_load(dir, &u, err, errlen);
-    if (rc) return rc;
-    if (!isfinite(u.eta_per_load) || u.eta_per_load == 0.0) return 0;
-    e->eta0 = u.eta0;
-    e->per_load = u.eta_per_load;
-    e->critical = u.eta_critical;
-    e->load_critical = (e->critical - e->eta0) / e->per_load;
-    *have = 1;
-    return 0;
+    if (!pl_file_exists(dir, "config.ini")) return 0;
+    int rc = pl_units_load(dir, e, err, errlen);
+    *have = !rc && isfinite(e->eta_per_load) && e->eta_per_load != 0.0;
+    return rc;
 }
 
-static double eta_of(const eta_axis *e, double load) { return e->eta0 + e->per_load * load; }
-static double load_of(const eta_axis *e, double eta) { return (eta - e->eta0) / e->per_load; }
+static double eta_of(const pl_units *e, double load) { return e->eta0 + e->eta_per_load * load; }
+static double load_of(const pl_units *e, double eta) { return (eta - e->eta0) / e->eta_per_load; }
 
 /* Ticks and labels of eta_T along the top edge of a (whose x is the load),
  * the axis title above them. */
-static void eta_axis_draw(pl_fig *f, const pl_axes *a, eta_axis *e)
+static void eta_axis_draw(pl_fig *f, const pl_axes *a, const pl_units *e)
 {
-    double lo = eta_of(e, a->xmin), hi = eta_of(e, a->xmax);
-    if (lo > hi) {
-        double tmp = lo;
-        lo = hi;
-        hi = tmp;
-    }
+    double e0 = eta_of(e, a->xmin), e1 = eta_of(e, a->xmax), lo = fmin(e0, e1), hi = fmax(e0, e1);
     double ticks[64], step;
     char lab[64];
     int n = pl_ticks(lo, hi, (int)fmax(3.0, a->w / 85.0), ticks, 64, &step);
@@ -699,26 +626,19 @@ static void eta_axis_draw(pl_fig *f, const pl_axes *a, eta_axis *e)
 }
 
 /* [eta_T] as a dotted vertical line in a, labelled when label is set. */
-static void eta_axis_mark(pl_fig *f, const pl_axes *a, const eta_axis *e, int label)
+static void eta_axis_mark(pl_fig *f, const pl_axes *a, const pl_units *e, int label)
 {
-    if (!(e->load_critical >= a->xmin && e->load_critical <= a->xmax)) return;
+    double load = load_of(e, e->eta_critical);
+    if (!(load >= a->xmin && load <= a->xmax)) return;
     pl_line_style ls = {.color = PL_RGB8(60, 60, 60), .width = 1.3, .dash = PL_DOTTED};
     pl_clip(f, a);
-    pl_vline(f, a, e->load_critical, &ls);
+    pl_vline(f, a, load, &ls);
     pl_unclip(f);
     if (label) {
         char lab[64];
-        snprintf(lab, sizeof lab, "[η_T] = %.4g", e->critical);
-        pl_text(f, pl_X(a, e->load_critical) + 3.0, a->y + 4.0, lab, 9.5, 0, 0.0, 0.0, 0.0);
+        snprintf(lab, sizeof lab, "[η_T] = %.4g", e->eta_critical);
+        pl_text(f, pl_X(a, load) + 3.0, a->y + 4.0, lab, 9.5, 0, 0.0, 0.0, 0.0);
     }
-}
-
-/* Column j of t by name, writable (NULL if absent). */
-static double *column_rw(pl_csv *t, const char *name)
-{
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], name)) return t->cols[j];
-    return NULL;
 }
 
 /* The bifurcation data in physical units: the swept values by
@@ -732,13 +652,12 @@ static int bifurcation_physical(const char *dir, const char *param, pl_csv *b, p
     int rc = pl_units_load(dir, &u, err, errlen);
     if (rc) return rc;
     const double *sv = pl_csv_col(s, "value"), *sl = pl_csv_col(s, "length_um");
-    if (!sl) {
-        char p[4096];
-        snprintf(err, errlen, "%s: no column 'length_um' (written since spurdyn records D_c per row; re-run the sweep)",
-                 pl_path(p, sizeof p, dir, "sweep.csv"));
-        return SD_PLOT_ERR_INPUT;
-    }
-    double *bv = column_rw(b, "value"), *bx = column_rw(b, "x");
+    char p[4096];
+    if (!sl)
+        return pl_fail(NULL, err, errlen,
+                       "%s: no column 'length_um' (written since spurdyn records D_c per row; re-run the sweep)",
+                       pl_path(p, sizeof p, dir, "sweep.csv"));
+    double *bv = pl_csv_col_rw(b, "value"), *bx = pl_csv_col_rw(b, "x");
     size_t j = 0;
     for (size_t i = 0; i < b->nrows; ++i) {
         /* the rows of both files come in the same order: look from the last match */
@@ -757,13 +676,11 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
 {
     static const char *const need_b[] = {"value", "direction", "impact", "x", NULL};
     static const char *const need_s[] = {"value", "direction", "impact", "tle", NULL};
+    static const char *const names[2][2] = {{"no impact, up", "no impact, down"}, {"impact, up", "impact, down"}};
     pl_csv b, s;
-    int rc = read_table(r->dir, "bifurcation.csv", 0, &b, need_b, err, errlen);
+    int rc = pl_read_table(r->dir, "bifurcation.csv", 0, &b, need_b, err, errlen);
     if (rc) return rc;
-    if ((rc = read_table(r->dir, "sweep.csv", 0, &s, need_s, err, errlen))) {
-        pl_csv_free(&b);
-        return rc;
-    }
+    if ((rc = pl_read_table(r->dir, "sweep.csv", 0, &s, need_s, err, errlen))) goto done;
     const double *bv = pl_csv_col(&b, "value"), *bd = pl_csv_col(&b, "direction"), *bi = pl_csv_col(&b, "impact"),
                  *bx = pl_csv_col(&b, "x");
     const double *sv = pl_csv_col(&s, "value"), *sd = pl_csv_col(&s, "direction"), *si = pl_csv_col(&s, "impact"),
@@ -773,34 +690,23 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     int have_tle = 0;
     for (size_t i = 0; i < s.nrows && !r->no_tle; ++i)
         if (isfinite(st[i])) have_tle = 1;
-    int has_on = 0, has_off = 0, has_up = 0, has_down = 0;
-    for (size_t i = 0; i < b.nrows; ++i) {
-        if ((int)bi[i] == b_on) has_on = 1;
-        else has_off = 1;
-        if ((int)bd[i] == b_down) has_down = 1;
-        else has_up = 1;
-    }
+    int seen[2][2] = {{0, 0}, {0, 0}}; /* [impact on][down] */
+    for (size_t i = 0; i < b.nrows; ++i) seen[(int)bi[i] == b_on][(int)bd[i] == b_down] = 1;
     char param[128], xlabel[256];
-    sweep_param(r->dir, param, sizeof param);
+    pl_provenance_arg(r->dir, "sweep.csv", "--param ", "swept value", param, sizeof param);
     pl_key_label(param, xlabel, sizeof xlabel);
-    if (r->physical && (rc = bifurcation_physical(r->dir, param, &b, &s, xlabel, sizeof xlabel, err, errlen))) {
-        pl_csv_free(&b);
-        pl_csv_free(&s);
-        return rc;
-    }
+    if (r->physical && (rc = bifurcation_physical(r->dir, param, &b, &s, xlabel, sizeof xlabel, err, errlen)))
+        goto done;
 
-    double W = pl_fig_width(f), H = pl_fig_height(f);
+    double H = pl_fig_height(f);
     /* model.load: the torque ratio eta_T on a top axis (needs room above);
      * with physical units the axis is the torque itself */
-    eta_axis eta;
+    pl_units eta;
     int have_eta = 0;
-    if (!r->physical && !strcmp(param, "model.load") && (rc = eta_axis_init(r->dir, &eta, &have_eta, err, errlen))) {
-        pl_csv_free(&b);
-        pl_csv_free(&s);
-        return rc;
-    }
+    if (!r->physical && !strcmp(param, "model.load") && (rc = eta_axis_init(r->dir, &eta, &have_eta, err, errlen)))
+        goto done;
     double top = have_eta ? 42.0 : 0.0;
-    pl_axes a = one_panel(f), t = a;
+    pl_axes a = pl_one_panel(f), t = a;
     a.y += top;
     a.h -= top;
     if (have_tle) {
@@ -810,55 +716,42 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
         t.h = total - a.h;
         a.no_xticklabels = 1;
     }
-    (void)W;
-    double vlo = INFINITY, vhi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
-    range_include(&vlo, &vhi, sv, s.nrows);
-    range_include(&xlo, &xhi, bx, b.nrows);
-    pl_range_pad(&vlo, &vhi, 0.02);
-    pl_range_pad(&xlo, &xhi, 0.05);
-    a.xmin = t.xmin = vlo, a.xmax = t.xmax = vhi;
-    a.ymin = xlo, a.ymax = xhi;
+    pl_range(sv, s.nrows, 0.02, &a.xmin, &a.xmax);
+    pl_range(bx, b.nrows, 0.05, &a.ymin, &a.ymax);
+    t.xmin = a.xmin, t.xmax = a.xmax;
     a.xlabel = t.xlabel = xlabel;
     a.ylabel = r->physical ? "Poincaré x̄ = x D_c (µm)" : "Poincaré x (dimensionless)";
-    a.title = r->title ? r->title : "Bifurcation diagram";
-    if (have_eta) a.title = NULL;
+    a.title = have_eta ? NULL : r->title ? r->title : "Bifurcation diagram";
     pl_axes_draw(f, &a);
     if (have_eta) {
         eta_axis_draw(f, &a, &eta);
         pl_text(f, a.x, a.y - top - 8.0, r->title ? r->title : "Bifurcation diagram", 13.0, 1, 0.0, 1.0, 0.0);
     }
     pl_clip(f, &a);
-    pl_marker_style mup_on = {.shape = PL_MK_CIRCLE, .size = 2.4, .color = C_RED},
-                    mup_off = {.shape = PL_MK_CIRCLE, .size = 2.4, .color = C_BLUE},
-                    mdn_on = {.shape = PL_MK_CROSS, .size = 4.2, .color = C_RED},
-                    mdn_off = {.shape = PL_MK_CROSS, .size = 4.2, .color = C_BLUE};
+    /* red impact, blue none; dots up, crosses down */
+    pl_marker_style mk[2][2];
+    for (int o = 0; o < 2; ++o)
+        for (int d = 0; d < 2; ++d)
+            mk[o][d] = (pl_marker_style){.shape = d ? PL_MK_CROSS : PL_MK_CIRCLE, .size = d ? 4.2 : 2.4,
+                                         .color = o ? C_RED : C_BLUE};
     /* impact-free points first, so the impacting ones (the model's) stay on top */
-    for (int pass = 0; pass < 2; ++pass) {
-        for (size_t i = 0; i < b.nrows; ++i) {
-            int on = (int)bi[i] == b_on, down = (int)bd[i] == b_down;
-            if (on != pass) continue;
-            pl_marker(f, &a, bv[i], bx[i], on ? (down ? &mdn_on : &mup_on) : (down ? &mdn_off : &mup_off));
-        }
-    }
+    for (int pass = 0; pass < 2; ++pass)
+        for (size_t i = 0; i < b.nrows; ++i)
+            if (((int)bi[i] == b_on) == pass) pl_marker(f, &a, bv[i], bx[i], &mk[pass][(int)bd[i] == b_down]);
     pl_unclip(f);
     if (have_eta) eta_axis_mark(f, &a, &eta, 1);
     pl_legend_entry e[4];
     size_t ne = 0;
-    if (has_on && has_up) e[ne++] = (pl_legend_entry){.label = "impact, up", .has_marker = 1, .marker = mup_on};
-    if (has_on && has_down) e[ne++] = (pl_legend_entry){.label = "impact, down", .has_marker = 1, .marker = mdn_on};
-    if (has_off && has_up) e[ne++] = (pl_legend_entry){.label = "no impact, up", .has_marker = 1, .marker = mup_off};
-    if (has_off && has_down) e[ne++] = (pl_legend_entry){.label = "no impact, down", .has_marker = 1, .marker = mdn_off};
+    for (int o = 1; o >= 0; --o)
+        for (int d = 0; d < 2; ++d)
+            if (seen[o][d])
+                e[ne++] = (pl_legend_entry){.label = names[o][d], .has_marker = 1, .marker = mk[o][d]};
     for (size_t k = 0; k < ne; ++k) e[k].marker.size *= 1.8;
-    {
-        const double *lx[1] = {bv}, *ly[1] = {bx};
-        size_t ln[1] = {b.nrows};
-        pl_legend(f, &a, e, ne, pl_legend_best_corner(f, &a, e, ne, lx, ly, ln, 1));
-    }
+    pl_legend_auto(f, &a, e, ne, bv, bx, b.nrows);
     if (have_tle) {
-        double tlo = 0.0, thi = 0.0;
-        range_include(&tlo, &thi, st, s.nrows);
-        pl_range_pad(&tlo, &thi, 0.08);
-        t.ymin = tlo, t.ymax = thi;
+        t.ymin = t.ymax = 0.0; /* the range includes TLE = 0 */
+        pl_range_include(&t.ymin, &t.ymax, st, s.nrows);
+        pl_range_pad(&t.ymin, &t.ymax, 0.08);
         t.ylabel = "TLE (per unit τ)";
         pl_axes_draw(f, &t);
         if (have_eta) eta_axis_mark(f, &t, &eta, 0);
@@ -876,16 +769,16 @@ int pl_plot_bifurcation(pl_fig *f, const sd_plot_request *r, char *err, size_t e
                 first = 0;
             }
             pl_line_end(f);
-            for (size_t i = 0; i < s.nrows; ++i) {
-                if (((int)si[i] == s_on) != on || ((int)sd[i] == s_down) != down) continue;
-                pl_marker(f, &t, sv[i], st[i], on ? (down ? &mdn_on : &mup_on) : (down ? &mdn_off : &mup_off));
-            }
+            for (size_t i = 0; i < s.nrows; ++i)
+                if (((int)si[i] == s_on) == on && ((int)sd[i] == s_down) == down)
+                    pl_marker(f, &t, sv[i], st[i], &mk[on][down]);
         }
         pl_unclip(f);
     }
+done:
     pl_csv_free(&b);
     pl_csv_free(&s);
-    return 0;
+    return rc;
 }
 
 /* ----- spectrum ------------------------------------------------------------------------ */
@@ -894,15 +787,12 @@ int pl_plot_spectrum(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
 {
     static const char *const need[] = {"order", "amp_x", "amp_F", NULL};
     pl_csv t;
-    int rc = read_table(r->dir, "spectrum.csv", 0, &t, need, err, errlen);
+    int rc = pl_read_table(r->dir, "spectrum.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
     double hz = 1.0;
     if (r->physical) {
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&t);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&t), rc;
         pl_csv_scale(&t, "amp_x", u.um);
         pl_csv_scale(&t, "amp_F", u.newton);
         hz = u.hz_per_order;
@@ -911,7 +801,7 @@ int pl_plot_spectrum(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     const double *amp[2] = {pl_csv_col(&t, "amp_x"), pl_csv_col(&t, "amp_F")};
     double H = pl_fig_height(f);
     pl_axes a[2];
-    a[0] = one_panel(f);
+    a[0] = pl_one_panel(f);
     double total = H - 46.0 - 52.0 - 14.0;
     a[0].h = 0.5 * total;
     a[1] = a[0];
@@ -964,7 +854,7 @@ static int plot_revolution(pl_fig *f, const sd_plot_request *r, const pl_units *
 {
     static const char *const need[] = {"part", "s", "k_faulty_N_per_um", "k_healthy_N_per_um", NULL};
     pl_csv t;
-    int rc = read_table(r->dir, "revolution.csv", 0, &t, need, err, errlen);
+    int rc = pl_read_table(r->dir, "revolution.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
     int N = u->revolution_cycles;
     double kmean = u->revolution_k_mean, eps = u->contact_ratio;
@@ -975,24 +865,22 @@ static int plot_revolution(pl_fig *f, const sd_plot_request *r, const pl_units *
     size_t n = 0;
     while (n < t.nrows && (int)part[n] != closeup) ++n;
     size_t nz = t.nrows - n;
-    if (!n || !nz) {
-        char p[4096];
-        snprintf(err, errlen, "%s: needs the parts revolution and closeup", pl_path(p, sizeof p, r->dir, "revolution.csv"));
-        pl_csv_free(&t);
-        return SD_PLOT_ERR_INPUT;
-    }
+    char p[4096];
+    if (!n || !nz)
+        return pl_fail(&t, err, errlen, "%s: needs the parts revolution and closeup",
+                       pl_path(p, sizeof p, r->dir, "revolution.csv"));
     const double *s = ts, *kf = tf, *kh = th, *sz = ts + n, *kfz = tf + n, *khz = th + n;
     double H = pl_fig_height(f), total = H - 46.0 - 52.0 - 76.0;
     pl_axes a[2];
-    a[0] = one_panel(f);
+    a[0] = pl_one_panel(f);
     a[0].h = 0.5 * total;
     a[1] = a[0];
     a[1].y = a[0].y + a[0].h + 76.0;
     a[0].xmin = 0.0, a[0].xmax = N;
     a[1].xmin = -1.0, a[1].xmax = 3.0;
     double lo = INFINITY, hi = -INFINITY;
-    range_include(&lo, &hi, kf, n);
-    range_include(&lo, &hi, kh, n);
+    pl_range_include(&lo, &hi, kf, n);
+    pl_range_include(&lo, &hi, kh, n);
     pl_range_pad(&lo, &hi, 0.08);
     a[0].ymin = a[1].ymin = lo;
     a[0].ymax = a[1].ymax = hi;
@@ -1026,8 +914,8 @@ int pl_read_mesh_cycle(const char *dir, pl_csv *t, char *err, size_t errlen)
 {
     static const char *const need[] = {"s", "k_N_per_um", "k_loaded_N_per_um", "share1_loaded", "share2_loaded",
                                        "L1_drive", "L2_drive", "L1_back", "L2_back", "h_drive", "h_back", NULL};
-    if (!file_exists(dir, "stiffness.csv")) return missing_pair_file(dir, "stiffness.csv", err, errlen);
-    return read_table(dir, "stiffness.csv", 0, t, need, err, errlen);
+    if (!pl_file_exists(dir, "stiffness.csv")) return missing_pair_file(dir, "stiffness.csv", err, errlen);
+    return pl_read_table(dir, "stiffness.csv", 0, t, need, err, errlen);
 }
 
 int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
@@ -1046,11 +934,10 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
                  *T1 = pl_csv_col(&t, "share1_loaded"), *T2 = pl_csv_col(&t, "share2_loaded"),
                  *L1 = pl_csv_col(&t, "L1_drive"), *L2 = pl_csv_col(&t, "L2_drive"), *hd = pl_csv_col(&t, "h_drive"),
                  *hk = pl_csv_col(&t, "h_back");
-    double kmean = u.k_mean;
     double H = pl_fig_height(f), eps = u.contact_ratio;
     double total = H - 46.0 - 52.0 - 2 * 14.0;
     pl_axes a[3];
-    a[0] = one_panel(f);
+    a[0] = pl_one_panel(f);
     a[0].h = 0.4 * total;
     a[1] = a[0];
     a[1].y = a[0].y + a[0].h + 14.0;
@@ -1059,22 +946,21 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
     a[2].y = a[1].y + a[1].h + 14.0;
     a[0].no_xticklabels = a[1].no_xticklabels = 1;
     for (int j = 0; j < 3; ++j) a[j].xmin = 0.0, a[j].xmax = 1.0;
-    pl_range(kv, N, 1, 0.08, &a[0].ymin, &a[0].ymax);
+    pl_range(kv, N, 0.08, &a[0].ymin, &a[0].ymax);
     if (tca) {
         double lo = a[0].ymin, hi = a[0].ymax;
-        pl_range(kl, N, 1, 0.08, &a[0].ymin, &a[0].ymax);
+        pl_range(kl, N, 0.08, &a[0].ymin, &a[0].ymax);
         a[0].ymin = fmin(a[0].ymin, lo);
         a[0].ymax = fmax(a[0].ymax, hi);
     }
     if (a[0].ymin > 0.0 && a[0].ymin < 0.25 * a[0].ymax) a[0].ymin = 0.0;
     a[1].ymin = 0.0, a[1].ymax = 1.1;
-    double hlo = INFINITY, hhi = -INFINITY;
-    range_include(&hlo, &hhi, hd, N);
-    range_include(&hlo, &hhi, hk, N);
-    pl_range_pad(&hlo, &hhi, 0.12);
-    a[2].ymin = hlo, a[2].ymax = hhi;
+    a[2].ymin = INFINITY, a[2].ymax = -INFINITY;
+    pl_range_include(&a[2].ymin, &a[2].ymax, hd, N);
+    pl_range_include(&a[2].ymin, &a[2].ymax, hk, N);
+    pl_range_pad(&a[2].ymin, &a[2].ymax, 0.12);
     char title[160];
-    snprintf(title, sizeof title, "Mesh cycle: contact ratio %.4g, k_mean = %.4g N/µm", eps, kmean / 1e6);
+    snprintf(title, sizeof title, "Mesh cycle: contact ratio %.4g, k_mean = %.4g N/µm", eps, u.k_mean / 1e6);
     a[0].title = r->title ? r->title : title;
     a[0].ylabel = "mesh stiffness k (N/µm)";
     a[1].ylabel = "load share L";
@@ -1086,39 +972,37 @@ int pl_plot_stiffness(pl_fig *f, const sd_plot_request *r, char *err, size_t err
         pl_vspan(f, &a[j], 0.0, eps - 1.0, C_DOUBLE, 0.16);
         pl_unclip(f);
     }
-    pl_line_style lk = {.color = C_DARK, .width = 1.8};
-    pl_clip(f, &a[0]);
-    pl_polyline(f, &a[0], s, kv, N, &lk);
-    pl_line_style lm = {.color = C_RED, .width = 1.8, .dash = PL_DASHED};
-    if (tca) pl_polyline(f, &a[0], s, kl, N, &lm);
-    pl_unclip(f);
-    pl_line_style l1 = {.color = C_SINGLE, .width = 1.8}, l2 = {.color = C_GREEN, .width = 1.8, .dash = PL_DASHED};
-    pl_clip(f, &a[1]);
-    pl_polyline(f, &a[1], s, L1, N, &l1);
-    pl_polyline(f, &a[1], s, L2, N, &l2);
-    pl_line_style t1 = {.color = C_SINGLE, .width = 1.2, .dash = PL_DOTTED}, t2 = {.color = C_GREEN, .width = 1.2, .dash = PL_DOTTED};
-    if (tca) {
-        pl_polyline(f, &a[1], s, T1, N, &t1);
-        pl_polyline(f, &a[1], s, T2, N, &t2);
+    /* the curves by panel; the loaded ones only with ste.model = loaded */
+    const struct {
+        int panel, loaded;
+        const double *y;
+        pl_line_style ls;
+    } c[] = {{0, 0, kv, {.color = C_DARK, .width = 1.8}},
+             {0, 1, kl, {.color = C_RED, .width = 1.8, .dash = PL_DASHED}},
+             {1, 0, L1, {.color = C_SINGLE, .width = 1.8}},
+             {1, 0, L2, {.color = C_GREEN, .width = 1.8, .dash = PL_DASHED}},
+             {1, 1, T1, {.color = C_SINGLE, .width = 1.2, .dash = PL_DOTTED}},
+             {1, 1, T2, {.color = C_GREEN, .width = 1.2, .dash = PL_DOTTED}},
+             {2, 0, hd, {.color = C_RED, .width = 1.6}},
+             {2, 0, hk, {.color = C_BLUE, .width = 1.6, .dash = PL_DASHED}}};
+    for (int j = 0; j < 3; ++j) {
+        pl_clip(f, &a[j]);
+        for (size_t k = 0; k < sizeof c / sizeof c[0]; ++k)
+            if (c[k].panel == j && (tca || !c[k].loaded)) pl_polyline(f, &a[j], s, c[k].y, N, &c[k].ls);
+        pl_unclip(f);
     }
-    pl_unclip(f);
-    pl_line_style ld = {.color = C_RED, .width = 1.6}, lb = {.color = C_BLUE, .width = 1.6, .dash = PL_DASHED};
-    pl_clip(f, &a[2]);
-    pl_polyline(f, &a[2], s, hd, N, &ld);
-    pl_polyline(f, &a[2], s, hk, N, &lb);
-    pl_unclip(f);
     char lml[96];
     if (tca) snprintf(lml, sizeof lml, "loaded, modified: k_L = W / (delta - e) at W = %.4g N", u.tca_load);
-    pl_legend_entry e0[3] = {{.label = tca ? "unmodified k(s)" : "k(s)", .has_line = 1, .line = lk},
+    pl_legend_entry e0[3] = {{.label = tca ? "unmodified k(s)" : "k(s)", .has_line = 1, .line = c[0].ls},
                              {.label = "double-pair zone", .has_patch = 1, .patch = C_DOUBLE, .patch_alpha = 0.3},
-                             {.label = lml, .has_line = 1, .line = lm}};
+                             {.label = lml, .has_line = 1, .line = c[1].ls}};
     pl_legend(f, &a[0], e0, tca ? 3 : 2, 0);
-    pl_legend_entry e1[3] = {{.label = "entering pair (pair 1)", .has_line = 1, .line = l1},
-                             {.label = "leaving pair (pair 2)", .has_line = 1, .line = l2},
-                             {.label = "loaded contact analysis (dotted)", .has_line = 1, .line = t1}};
+    pl_legend_entry e1[3] = {{.label = "entering pair (pair 1)", .has_line = 1, .line = c[2].ls},
+                             {.label = "leaving pair (pair 2)", .has_line = 1, .line = c[3].ls},
+                             {.label = "loaded contact analysis (dotted)", .has_line = 1, .line = c[4].ls}};
     pl_legend(f, &a[1], e1, tca ? 3 : 2, 3);
-    pl_legend_entry e2[2] = {{.label = "drive flank h_d", .has_line = 1, .line = ld},
-                             {.label = "back flank h_k", .has_line = 1, .line = lb}};
+    pl_legend_entry e2[2] = {{.label = "drive flank h_d", .has_line = 1, .line = c[6].ls},
+                             {.label = "back flank h_k", .has_line = 1, .line = c[7].ls}};
     pl_legend(f, &a[2], e2, 2, 3);
     pl_csv_free(&t);
     return 0;

@@ -10,13 +10,6 @@
 
 #include "plot_internal.h"
 
-#define C_DOUBLE PL_RGB8(0, 204, 255)
-#define C_SINGLE PL_RGB8(255, 0, 255)
-#define C_RED PL_RGB8(214, 39, 40)
-#define C_BLUE PL_RGB8(31, 90, 200)
-#define C_DARK PL_RGB8(30, 50, 110)
-#define C_GREEN PL_RGB8(20, 140, 60)
-
 /* ----- grids of values ----------------------------------------------------- */
 
 static int cmp_double(const void *a, const void *b)
@@ -72,6 +65,29 @@ static size_t grid_index(const double *u, size_t n, double x)
     return lo;
 }
 
+/* The cells of a grid of points (x, y): each axis's distinct values and cell edges. */
+typedef struct {
+    double *ux, *ex, *uy, *ey;
+    size_t nx, ny;
+} grid;
+
+static void grid_free(grid *g)
+{
+    free(g->ux);
+    free(g->ex);
+    free(g->uy);
+    free(g->ey);
+}
+
+/* 0, or 1 (nothing to free) when an axis has no finite value. */
+static int grid_make(grid *g, const double *x, const double *y, size_t n)
+{
+    memset(g, 0, sizeof *g);
+    if (!grid_axis(x, n, &g->ux, &g->ex, &g->nx) && !grid_axis(y, n, &g->uy, &g->ey, &g->ny)) return 0;
+    grid_free(g);
+    return 1;
+}
+
 static void fill_rect(pl_fig *f, double x0, double y0, double x1, double y1, pl_rgb c)
 {
     cairo_t *cr = pl_fig_cairo(f);
@@ -80,6 +96,24 @@ static void fill_rect(pl_fig *f, double x0, double y0, double x1, double y1, pl_
     /* a hair larger, so neighbouring cells leave no seams */
     cairo_rectangle(cr, xa - 0.3, ya - 0.3, fabs(x1 - x0) + 0.6, fabs(y1 - y0) + 0.6);
     cairo_fill(cr);
+}
+
+/* Axes a over the grid's cells, painted the grey of a cell not computed. */
+static void grid_axes(pl_fig *f, pl_axes *a, const grid *g)
+{
+    a->xmin = g->ex[0], a->xmax = g->ex[g->nx];
+    a->ymin = g->ey[0], a->ymax = g->ey[g->ny];
+    pl_axes_draw(f, a);
+    pl_clip(f, a);
+    fill_rect(f, a->x, a->y, a->x + a->w, a->y + a->h, PL_RGB8(225, 225, 225));
+}
+
+/* The cell of the grid point (x, y) in colour c; none for a non-finite point. */
+static void grid_cell(pl_fig *f, const pl_axes *a, const grid *g, double x, double y, pl_rgb c)
+{
+    if (!isfinite(x) || !isfinite(y)) return;
+    size_t ix = grid_index(g->ux, g->nx, x), iy = grid_index(g->uy, g->ny, y);
+    fill_rect(f, pl_X(a, g->ex[ix]), pl_Y(a, g->ey[iy]), pl_X(a, g->ex[ix + 1]), pl_Y(a, g->ey[iy + 1]), c);
 }
 
 static void frame_rect(pl_fig *f, double x, double y, double w, double h)
@@ -116,22 +150,20 @@ static int period_class(double p)
 static pl_rgb tle_colour(double v, double lo, double hi)
 {
     pl_rgb w = {.r = 1.0, .g = 1.0, .b = 1.0}, b = {.r = 0.13, .g = 0.30, .b = 0.75}, r = {.r = 0.80, .g = 0.10, .b = 0.12};
-    double t;
-    pl_rgb e;
-    if (v < 0.0) {
-        t = lo < 0.0 ? fmin(1.0, v / lo) : 1.0;
-        e = b;
-    } else {
-        t = hi > 0.0 ? fmin(1.0, v / hi) : 1.0;
-        e = r;
-    }
+    pl_rgb e = v < 0.0 ? b : r;
+    double t = v < 0.0 ? (lo < 0.0 ? fmin(1.0, v / lo) : 1.0) : (hi > 0.0 ? fmin(1.0, v / hi) : 1.0);
     if (!(t >= 0.0)) t = 0.0;
     return (pl_rgb){.r = w.r + t * (e.r - w.r), .g = w.g + t * (e.g - w.g), .b = w.b + t * (e.b - w.b)};
 }
 
-int pl_plot_map(pl_fig *f, const sd_plot_request *r, int tle, char *err, size_t errlen)
+int pl_plot_map(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 {
-    return pl_plot_map_axes(f, r, tle, NULL, err, errlen);
+    return pl_plot_map_axes(f, r, 0, NULL, err, errlen);
+}
+
+int pl_plot_map_tle(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
+{
+    return pl_plot_map_axes(f, r, 1, NULL, err, errlen);
 }
 
 int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out, char *err, size_t errlen)
@@ -140,18 +172,15 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
     pl_csv t;
     int rc = pl_read_table(r->dir, "map.csv", 0, &t, need, err, errlen);
     if (rc) return rc;
-    char xkey[128] = "x", ykey[128] = "y", xlabel[256], ylabel[256], title[256];
-    pl_provenance_arg(r->dir, "map.csv", "--x ", xkey, sizeof xkey);
-    pl_provenance_arg(r->dir, "map.csv", "--y ", ykey, sizeof ykey);
+    char xkey[128], ykey[128], xlabel[256], ylabel[256], title[256];
+    pl_provenance_arg(r->dir, "map.csv", "--x ", "x", xkey, sizeof xkey);
+    pl_provenance_arg(r->dir, "map.csv", "--y ", "y", ykey, sizeof ykey);
     pl_key_label(xkey, xlabel, sizeof xlabel);
     pl_key_label(ykey, ylabel, sizeof ylabel);
     if (r->physical) {
         /* the axes with the scales of the base configuration */
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&t);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&t), rc;
         pl_csv_scale(&t, "x_value", pl_key_physical(xkey, &u, xlabel, sizeof xlabel));
         pl_csv_scale(&t, "y_value", pl_key_physical(ykey, &u, ylabel, sizeof ylabel));
     }
@@ -161,45 +190,25 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
     size_t ntle = 0;
     for (size_t i = 0; i < t.nrows; ++i)
         if (isfinite(tv[i])) ++ntle;
-    if (tle && !ntle) {
-        snprintf(err, errlen, "%s/map.csv: the tle column is empty (run 'spurdyn map --tle')", r->dir);
-        pl_csv_free(&t);
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (tle && !ntle)
+        return pl_fail(&t, err, errlen, "%s/map.csv: the tle column is empty (run 'spurdyn map --tle')", r->dir);
     pl_range_include(&tlo, &thi, tv, t.nrows);
-    double *ux = NULL, *ex = NULL, *uy = NULL, *ey = NULL;
-    size_t nx = 0, ny = 0;
-    if (grid_axis(xv, t.nrows, &ux, &ex, &nx) || grid_axis(yv, t.nrows, &uy, &ey, &ny)) {
-        free(ux);
-        free(ex);
-        snprintf(err, errlen, "%s/map.csv: no grid values", r->dir);
-        pl_csv_free(&t);
-        return SD_PLOT_ERR_INPUT;
-    }
-    if (tle)
-        snprintf(title, sizeof title, "Top Lyapunov exponent over %zu x %zu points%s", nx, ny,
-                 t.incomplete ? " (incomplete)" : "");
-    else
-        snprintf(title, sizeof title, "Period of the steady state over %zu x %zu points%s", nx, ny,
-                 t.incomplete ? " (incomplete)" : "");
+    grid g;
+    if (grid_make(&g, xv, yv, t.nrows)) return pl_fail(&t, err, errlen, "%s/map.csv: no grid values", r->dir);
+    snprintf(title, sizeof title, "%s over %zu x %zu points%s",
+             tle ? "Top Lyapunov exponent" : "Period of the steady state", g.nx, g.ny,
+             t.incomplete ? " (incomplete)" : "");
     pl_axes a = pl_one_panel(f);
     a.w -= 120.0;
-    a.xmin = ex[0], a.xmax = ex[nx];
-    a.ymin = ey[0], a.ymax = ey[ny];
     a.xlabel = xlabel;
     a.ylabel = ylabel;
     a.title = r->title ? r->title : title;
-    pl_axes_draw(f, &a);
-    pl_clip(f, &a);
-    /* cells not computed (an incomplete map) stay hatched grey */
-    fill_rect(f, a.x, a.y, a.x + a.w, a.y + a.h, PL_RGB8(225, 225, 225));
-    for (size_t i = 0; i < t.nrows; ++i) {
-        if (!isfinite(xv[i]) || !isfinite(yv[i])) continue;
-        size_t ix = grid_index(ux, nx, xv[i]), iy = grid_index(uy, ny, yv[i]);
-        pl_rgb c = tle ? (isfinite(tv[i]) ? tle_colour(tv[i], tlo, thi) : PL_RGB8(225, 225, 225))
-                       : period_colours[period_class(pv[i])];
-        fill_rect(f, pl_X(&a, ex[ix]), pl_Y(&a, ey[iy]), pl_X(&a, ex[ix + 1]), pl_Y(&a, ey[iy + 1]), c);
-    }
+    /* cells not computed (an incomplete map) stay grey */
+    grid_axes(f, &a, &g);
+    for (size_t i = 0; i < t.nrows; ++i)
+        grid_cell(f, &a, &g, xv[i], yv[i],
+                  tle ? (isfinite(tv[i]) ? tle_colour(tv[i], tlo, thi) : PL_RGB8(225, 225, 225))
+                      : period_colours[period_class(pv[i])]);
     pl_unclip(f);
     frame_rect(f, a.x, a.y, a.w, a.h);
     /* colour bar */
@@ -212,9 +221,7 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
         for (int k = 0; k < 7; ++k) {
             double y0 = by + ch * k;
             fill_rect(f, bx, y0, bx + bw, y0 + ch, period_colours[k]);
-            char lab[64];
-            snprintf(lab, sizeof lab, "%s", period_labels[k]);
-            pl_text(f, bx + bw + 5.0, y0 + 0.5 * ch, lab, 10.0, counts[k] > 0, 0.0, 0.5, 0.0);
+            pl_text(f, bx + bw + 5.0, y0 + 0.5 * ch, period_labels[k], 10.0, counts[k] > 0, 0.0, 0.5, 0.0);
         }
         frame_rect(f, bx, by, bw, bh);
     } else {
@@ -245,10 +252,7 @@ int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out,
         *out = a;
         out->xlabel = out->ylabel = out->title = NULL;
     }
-    free(ux);
-    free(ex);
-    free(uy);
-    free(ey);
+    grid_free(&g);
     pl_csv_free(&t);
     return 0;
 }
@@ -263,6 +267,17 @@ static const pl_rgb basin_colours[10] = {
     {.r = 150 / 255.0, .g = 80 / 255.0, .b = 40 / 255.0},   {.r = 110 / 255.0, .g = 60 / 255.0, .b = 170 / 255.0},
 };
 
+/* An attractor's section point: a dot of its colour, ringed white on black. */
+static void attractor_mark(pl_fig *f, double px, double py, pl_rgb c)
+{
+    pl_marker_style ring = {.shape = PL_MK_CIRCLE, .size = 11.0, .color = PL_RGB8(0, 0, 0)};
+    pl_marker_style halo = {.shape = PL_MK_CIRCLE, .size = 8.6, .color = PL_RGB8(255, 255, 255)};
+    pl_marker_style dot = {.shape = PL_MK_CIRCLE, .size = 5.6, .color = c};
+    pl_marker_at(f, px, py, &ring);
+    pl_marker_at(f, px, py, &halo);
+    pl_marker_at(f, px, py, &dot);
+}
+
 int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen)
 {
     static const char *const need_c[] = {"x0", "v0", "attractor", "period", NULL};
@@ -270,17 +285,11 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
     pl_csv c, at;
     int rc = pl_read_table(r->dir, "basins.csv", 0, &c, need_c, err, errlen);
     if (rc) return rc;
-    if ((rc = pl_read_table(r->dir, "attractors.csv", 0, &at, need_a, err, errlen))) {
-        pl_csv_free(&c);
-        return rc;
-    }
+    if ((rc = pl_read_table(r->dir, "attractors.csv", 0, &at, need_a, err, errlen)))
+        return pl_csv_free(&c), rc;
     if (r->physical) {
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&c);
-            pl_csv_free(&at);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&c), pl_csv_free(&at), rc;
         pl_csv_scale(&c, "x0", u.um);
         pl_csv_scale(&c, "v0", u.m_s);
         pl_csv_scale(&at, "x", u.um);
@@ -289,21 +298,17 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
     const double *x0 = pl_csv_col(&c, "x0"), *v0 = pl_csv_col(&c, "v0"), *ca = pl_csv_col(&c, "attractor");
     const double *aa = pl_csv_col(&at, "attractor"), *ap = pl_csv_col(&at, "period"), *ax = pl_csv_col(&at, "x"),
                  *av = pl_csv_col(&at, "v");
-    double *ux = NULL, *ex = NULL, *uy = NULL, *ey = NULL;
-    size_t nx = 0, ny = 0;
-    if (grid_axis(x0, c.nrows, &ux, &ex, &nx) || grid_axis(v0, c.nrows, &uy, &ey, &ny)) {
-        free(ux);
-        free(ex);
-        snprintf(err, errlen, "%s/basins.csv: no grid values", r->dir);
-        pl_csv_free(&c);
+    grid g;
+    if (grid_make(&g, x0, v0, c.nrows)) {
         pl_csv_free(&at);
-        return SD_PLOT_ERR_INPUT;
+        return pl_fail(&c, err, errlen, "%s/basins.csv: no grid values", r->dir);
     }
     /* attractors: number, period, basin size */
     enum { MAXA = 64 };
-    int period[MAXA];
+    int period[MAXA]; /* -1: in no basin's attractor list */
     size_t cells[MAXA] = {0};
     int na = 0;
+    for (int k = 0; k < MAXA; ++k) period[k] = -1;
     for (size_t i = 0; i < at.nrows; ++i) {
         int k = (int)aa[i];
         if (k >= 1 && k <= MAXA) {
@@ -315,43 +320,24 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
         int k = (int)ca[i];
         if (k >= 1 && k <= MAXA) {
             ++cells[k - 1];
-            if (k > na) {
-                for (int j = na; j < k; ++j) period[j] = -1;
-                na = k;
-            }
+            if (k > na) na = k;
         }
     }
     pl_axes a = pl_one_panel(f);
     a.w -= 170.0;
-    a.xmin = ex[0], a.xmax = ex[nx];
-    a.ymin = ey[0], a.ymax = ey[ny];
     a.xlabel = r->physical ? "initial x̄0 = x0 D_c (µm)" : "initial displacement x0 (dimensionless, units of D_c)";
     a.ylabel = r->physical ? "initial velocity dx̄/dt (m/s)" : "initial velocity v0 (dimensionless)";
     char title[160];
     snprintf(title, sizeof title, "Basins of attraction: %d attractor%s over %zu x %zu initial states%s", na,
-             na == 1 ? "" : "s", nx, ny, c.incomplete ? " (incomplete)" : "");
+             na == 1 ? "" : "s", g.nx, g.ny, c.incomplete ? " (incomplete)" : "");
     a.title = r->title ? r->title : title;
-    pl_axes_draw(f, &a);
-    pl_clip(f, &a);
-    fill_rect(f, a.x, a.y, a.x + a.w, a.y + a.h, PL_RGB8(225, 225, 225));
-    for (size_t i = 0; i < c.nrows; ++i) {
-        if (!isfinite(x0[i]) || !isfinite(v0[i])) continue;
-        size_t ix = grid_index(ux, nx, x0[i]), iy = grid_index(uy, ny, v0[i]);
-        int k = (int)ca[i];
-        pl_rgb col = k >= 1 ? basin_colours[(k - 1) % 10] : PL_RGB8(255, 255, 255);
-        fill_rect(f, pl_X(&a, ex[ix]), pl_Y(&a, ey[iy]), pl_X(&a, ex[ix + 1]), pl_Y(&a, ey[iy + 1]), col);
-    }
-    /* the attractors' section points: white-ringed dots of their colour */
-    for (size_t i = 0; i < at.nrows; ++i) {
-        int k = (int)aa[i];
-        if (k < 1) continue;
-        pl_marker_style ring = {.shape = PL_MK_CIRCLE, .size = 11.0, .color = PL_RGB8(0, 0, 0)};
-        pl_marker_style halo = {.shape = PL_MK_CIRCLE, .size = 8.6, .color = PL_RGB8(255, 255, 255)};
-        pl_marker_style dot = {.shape = PL_MK_CIRCLE, .size = 5.6, .color = basin_colours[(k - 1) % 10]};
-        pl_marker(f, &a, ax[i], av[i], &ring);
-        pl_marker(f, &a, ax[i], av[i], &halo);
-        pl_marker(f, &a, ax[i], av[i], &dot);
-    }
+    grid_axes(f, &a, &g);
+    for (size_t i = 0; i < c.nrows; ++i)
+        grid_cell(f, &a, &g, x0[i], v0[i],
+                  ca[i] >= 1 ? basin_colours[((int)ca[i] - 1) % 10] : PL_RGB8(255, 255, 255));
+    for (size_t i = 0; i < at.nrows; ++i)
+        if ((int)aa[i] >= 1 && isfinite(ax[i]) && isfinite(av[i]))
+            attractor_mark(f, pl_X(&a, ax[i]), pl_Y(&a, av[i]), basin_colours[((int)aa[i] - 1) % 10]);
     pl_unclip(f);
     frame_rect(f, a.x, a.y, a.w, a.h);
     /* legend to the right */
@@ -375,19 +361,11 @@ int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen
         pl_text(f, lx, ly + 6.0, lab, 10.0, 0, 0.0, 0.5, 0.0);
         ly += 18.0;
     }
-    pl_marker_style ring = {.shape = PL_MK_CIRCLE, .size = 11.0, .color = PL_RGB8(0, 0, 0)};
-    pl_marker_style halo = {.shape = PL_MK_CIRCLE, .size = 8.6, .color = PL_RGB8(255, 255, 255)};
-    pl_marker_style dot = {.shape = PL_MK_CIRCLE, .size = 5.6, .color = basin_colours[0]};
     ly += 8.0;
-    pl_marker_at(f, lx + 8.0, ly + 6.0, &ring);
-    pl_marker_at(f, lx + 8.0, ly + 6.0, &halo);
-    pl_marker_at(f, lx + 8.0, ly + 6.0, &dot);
+    attractor_mark(f, lx + 8.0, ly + 6.0, basin_colours[0]);
     pl_text(f, lx + 21.0, ly + 6.0, "section points of an", 10.0, 0, 0.0, 0.5, 0.0);
     pl_text(f, lx + 21.0, ly + 20.0, "attractor (its colour)", 10.0, 0, 0.0, 0.5, 0.0);
-    free(ux);
-    free(ex);
-    free(uy);
-    free(ey);
+    grid_free(&g);
     pl_csv_free(&c);
     pl_csv_free(&at);
     return 0;
@@ -414,37 +392,28 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
     const char *const *cols = r->physical ? pcols : dcols, *const *ylab = r->physical ? plab : dlab;
     if (r->physical) {
         for (int p = 0; p < 4; ++p)
-            if (!pl_csv_col(&t, pcols[p])) {
-                snprintf(err, errlen, "%s/response.csv: no column %s (--units physical needs a response.csv of this version)",
-                         r->dir, pcols[p]);
-                pl_csv_free(&t);
-                return SD_PLOT_ERR_INPUT;
-            }
+            if (!pl_csv_col(&t, pcols[p]))
+                return pl_fail(&t, err, errlen,
+                               "%s/response.csv: no column %s (--units physical needs a response.csv of this version)",
+                               r->dir, pcols[p]);
     }
-    char param[128] = "value", xlabel[256];
-    pl_provenance_arg(r->dir, "response.csv", "--param ", param, sizeof param);
+    char param[128], xlabel[256];
+    pl_provenance_arg(r->dir, "response.csv", "--param ", "value", param, sizeof param);
     pl_key_label(param, xlabel, sizeof xlabel);
     if (r->physical && (!strcmp(param, "model.omega") || !strcmp(param, "operating.speed"))) {
         /* a frequency response: over the pinion speed whatever the key */
-        if (!(val = pl_csv_col(&t, "speed_rpm"))) {
-            snprintf(err, errlen, "%s/response.csv: no column speed_rpm", r->dir);
-            pl_csv_free(&t);
-            return SD_PLOT_ERR_INPUT;
-        }
+        if (!(val = pl_csv_col(&t, "speed_rpm")))
+            return pl_fail(&t, err, errlen, "%s/response.csv: no column speed_rpm", r->dir);
         snprintf(xlabel, sizeof xlabel, "pinion speed (rpm)");
     } else if (r->physical) {
         pl_units u;
-        if ((rc = pl_units_load(r->dir, &u, err, errlen))) {
-            pl_csv_free(&t);
-            return rc;
-        }
+        if ((rc = pl_units_load(r->dir, &u, err, errlen))) return pl_csv_free(&t), rc;
         pl_csv_scale(&t, "value", pl_key_physical(param, &u, xlabel, sizeof xlabel));
     }
     /* room for the title and, beneath it, the legend row above the first panel */
     double H = pl_fig_height(f), gap = 10.0, top = 24.0, total = H - 46.0 - top - 52.0 - 3 * gap;
-    double vlo = INFINITY, vhi = -INFINITY;
-    pl_range_include(&vlo, &vhi, val, t.nrows);
-    pl_range_pad(&vlo, &vhi, 0.02);
+    double vlo, vhi;
+    pl_range(val, t.nrows, 0.02, &vlo, &vhi);
     int seen[2][2] = {{0, 0}, {0, 0}};
     for (size_t i = 0; i < t.nrows; ++i) seen[(int)imp[i] == on][(int)dir[i] == down] = 1;
     pl_marker_style mk[2][2];
@@ -462,14 +431,12 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
         a.y += top + p * (a.h + gap);
         a.no_xticklabels = p < 3;
         a.xmin = vlo, a.xmax = vhi;
-        double lo = INFINITY, hi = -INFINITY;
-        pl_range_include(&lo, &hi, y, t.nrows);
-        if (lo > 0.0 && lo < 0.3 * hi) lo = 0.0;
-        pl_range_pad(&lo, &hi, 0.08);
-        a.ymin = lo, a.ymax = hi;
+        a.ymin = INFINITY, a.ymax = -INFINITY;
+        pl_range_include(&a.ymin, &a.ymax, y, t.nrows);
+        if (a.ymin > 0.0 && a.ymin < 0.3 * a.ymax) a.ymin = 0.0;
+        pl_range_pad(&a.ymin, &a.ymax, 0.08);
         a.xlabel = xlabel;
         a.ylabel = ylab[p];
-        a.title = NULL;
         pl_axes_draw(f, &a);
         if (p == 0)
             pl_text(f, a.x, a.y - top - 8.0, r->title ? r->title : "Response curves: amplitude measures of the steady state",
@@ -482,12 +449,8 @@ int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errl
                 int first = 1;
                 for (size_t i = 0; i < t.nrows; ++i) {
                     if (((int)imp[i] == on) != o || ((int)dir[i] == down) != d) continue;
-                    if (!isfinite(y[i])) {
-                        first = 1;
-                        continue;
-                    }
-                    pl_line_to(f, &a, val[i], y[i], first);
-                    first = 0;
+                    pl_line_to(f, &a, val[i], y[i], first); /* a missing value breaks the line */
+                    first = !isfinite(y[i]);
                 }
                 pl_line_end(f);
                 for (size_t i = 0; i < t.nrows; ++i)
@@ -555,19 +518,15 @@ void pl_draw_load_sharing(pl_fig *f, const double *s, const double *L1d, const d
                             {.label = "L1 entering pair, back flank", .has_line = 1, .line = st[2]},
                             {.label = "L2 leaving pair, back flank", .has_line = 1, .line = st[3]},
                             {.label = "double-pair zone", .has_patch = 1, .patch = C_DOUBLE, .patch_alpha = 0.3}};
-    if (L1b && L2b) {
-        pl_legend(f, &a, e, 5, 2);
-    } else {
-        e[2] = e[4];
-        pl_legend(f, &a, e, 3, 2);
-    }
+    if (!(L1b && L2b)) e[2] = e[4]; /* no back flank: the zone's entry third */
+    pl_legend(f, &a, e, L1b && L2b ? 5 : 3, 2);
 }
 
 void pl_draw_stiffness_cycle(pl_fig *f, const double *s, const double *k, size_t n, double eps, const char *title)
 {
     pl_axes a = pl_one_panel(f);
     a.xmin = 0.0, a.xmax = 1.0;
-    pl_range(k, n, 1, 0.08, &a.ymin, &a.ymax);
+    pl_range(k, n, 0.08, &a.ymin, &a.ymax);
     if (a.ymin > 0.0 && a.ymin < 0.25 * a.ymax) a.ymin = 0.0;
     a.xlabel = "mesh phase s (dimensionless; s = 0 at mesh-in point A)";
     a.ylabel = "mesh stiffness k (N/µm)";
@@ -594,9 +553,7 @@ int pl_plot_loadsharing(pl_fig *f, const sd_plot_request *r, char *err, size_t e
     static const char *const cols[4] = {"L1_drive", "L2_drive", "L1_back", "L2_back"};
     double *L[4];
     for (int k = 0; k < 4; ++k) {
-        L[k] = NULL;
-        for (size_t j = 0; j < t.ncols; ++j)
-            if (!strcmp(t.names[j], cols[k])) L[k] = t.cols[j];
+        L[k] = pl_csv_col_rw(&t, cols[k]);
         for (size_t i = 0; i < t.nrows; ++i)
             if (!isfinite(L[k][i])) L[k][i] = 0.0;
     }

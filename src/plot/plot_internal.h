@@ -23,6 +23,17 @@ typedef struct {
 
 #define PL_RGB8(R, G, B) ((pl_rgb){.r = (R) / 255.0, .g = (G) / 255.0, .b = (B) / 255.0})
 
+/* The figures' colours: meshing states, impact on (red) and off (blue), curves. */
+#define C_DOUBLE PL_RGB8(0, 204, 255)
+#define C_SINGLE PL_RGB8(255, 0, 255)
+#define C_FREE PL_RGB8(150, 150, 150)
+#define C_BLACK PL_RGB8(0, 0, 0)
+#define C_RED PL_RGB8(214, 39, 40)
+#define C_BLUE PL_RGB8(31, 90, 200)
+#define C_DARK PL_RGB8(30, 50, 110)
+#define C_ORANGE PL_RGB8(255, 160, 40)
+#define C_GREEN PL_RGB8(20, 140, 60)
+
 enum { PL_SOLID = 0, PL_DASHED = 1, PL_DOTTED = 2 };
 enum { PL_MK_NONE = 0, PL_MK_CIRCLE, PL_MK_TRI_UP, PL_MK_TRI_DOWN, PL_MK_SQUARE, PL_MK_CROSS, PL_MK_PLUS };
 
@@ -66,7 +77,6 @@ void pl_fig_free(pl_fig *f);
 /* Text: size in points; anchor x: 0 left, 0.5 centre, 1 right; y: 0 top,
  * 0.5 middle, 1 baseline-ish bottom; angle in degrees (90: reads upwards). */
 void pl_text(pl_fig *f, double x, double y, const char *s, double size, int bold, double ax, double ay, double angle);
-double pl_text_width(pl_fig *f, const char *s, double size, int bold);
 
 /* ----- axes ----------------------------------------------------------------- */
 
@@ -80,7 +90,7 @@ typedef struct {
 
 /* Range of finite values (NaN-safe) padded by frac of the span; a
  * degenerate range is widened around its value. */
-void pl_range(const double *v, size_t n, size_t stride, double frac, double *lo, double *hi);
+void pl_range(const double *v, size_t n, double frac, double *lo, double *hi);
 void pl_range_pad(double *lo, double *hi, double frac);
 /* Nice tick positions covering [lo, hi]; returns the count (<= max) and the step. */
 int pl_ticks(double lo, double hi, int target, double *ticks, int max, double *step);
@@ -119,13 +129,13 @@ typedef struct {
 
 /* corner: 0 top-right, 1 top-left, 2 bottom-right, 3 bottom-left, 4 above the axes. */
 void pl_legend(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner);
-/* The box of a legend in corner 0..3 (figure points). */
-void pl_legend_box(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, int corner, double *x0,
-                   double *y0, double *bw, double *bh);
 /* The corner 0..3 whose legend box covers the fewest points of the series
  * (x[j][0 .. len[j]), y[j]...); ties go to the earlier of 0, 1, 2, 3. */
 int pl_legend_best_corner(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, const double *const *x,
                           const double *const *y, const size_t *len, size_t nseries);
+/* The legend in the best corner for one series x[0 .. len), y[...]. */
+void pl_legend_auto(pl_fig *f, const pl_axes *a, const pl_legend_entry *e, size_t n, const double *x,
+                    const double *y, size_t len);
 
 /* ----- CSV tables --------------------------------------------------------------- */
 
@@ -145,12 +155,21 @@ typedef struct {
 
 int pl_csv_read(const char *path, size_t max_rows, pl_csv *t, char *err, size_t errlen);
 void pl_csv_free(pl_csv *t);
+/* Bad input: the message in err, t (if not NULL) freed; returns SD_PLOT_ERR_INPUT. */
+int pl_fail(pl_csv *t, char *err, size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
 /* Column by name, NULL if absent. */
 const double *pl_csv_col(const pl_csv *t, const char *name);
+double *pl_csv_col_rw(pl_csv *t, const char *name);
 /* Multiplies the named column by k (no-op if absent): a unit change. */
 void pl_csv_scale(pl_csv *t, const char *name, double k);
 /* Code of label in the named column; -1 if the label never occurs. */
 int pl_csv_code(const pl_csv *t, const char *name, const char *label);
+/* The label of code in the named column; "" if there is none. */
+const char *pl_csv_label(const pl_csv *t, const char *name, double code);
 
 /* "DIR/NAME" in buf. */
 const char *pl_path(char *buf, size_t n, const char *dir, const char *name);
@@ -164,8 +183,9 @@ int pl_map_has_tle(const char *dir);
 /* DIR/NAME with the columns need (NULL-terminated) and at least one row. */
 int pl_read_table(const char *dir, const char *name, size_t max_rows, pl_csv *t, const char *const *need, char *err,
                   size_t errlen);
-/* DIR/config.ini as a configuration (NULL with err). */
-sd_config *pl_dir_config(const char *dir, char *err, size_t errlen);
+/* The same for a table that may be absent (t empty) or have no rows. */
+int pl_read_optional(const char *dir, const char *name, pl_csv *t, const char *const *need, char *err,
+                     size_t errlen);
 /* The run's effective operating point and the factors from its
  * dimensionless quantities to the units the physical plots use, with the
  * pair's mesh-cycle scalars: DIR/scales.csv (spurdyn/pair_output.h). */
@@ -199,8 +219,8 @@ void pl_range_include(double *lo, double *hi, const double *v, size_t n);
 /* "model.omega (dimensionless)", "pinion.face_width (mm)" from the schema. */
 void pl_key_label(const char *key, char *buf, size_t n);
 /* The word after flag (up to a space or ':') in the first line of DIR/FILE
- * (the provenance line, e.g. flag "--param "); name unchanged if absent. */
-void pl_provenance_arg(const char *dir, const char *file, const char *flag, char *name, size_t n);
+ * (the provenance line, e.g. flag "--param "); dflt if absent. */
+void pl_provenance_arg(const char *dir, const char *file, const char *flag, const char *dflt, char *name, size_t n);
 /* The time-series and mesh-cycle figures (figures.c). */
 int pl_plot_phase(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
 int pl_plot_poincare(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
@@ -215,8 +235,9 @@ int pl_read_mesh_cycle(const char *dir, pl_csv *t, char *err, size_t errlen);
 int pl_draw_kind(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
 
 /* maps.c */
-int pl_plot_map(pl_fig *f, const sd_plot_request *r, int tle, char *err, size_t errlen);
-/* The same, with the axes it drew into *out (labels NULL), for overlays. */
+int pl_plot_map(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
+int pl_plot_map_tle(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
+/* Either (tle), with the axes it drew into *out (labels NULL), for overlays. */
 int pl_plot_map_axes(pl_fig *f, const sd_plot_request *r, int tle, pl_axes *out, char *err, size_t errlen);
 int pl_plot_basins(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);
 int pl_plot_response(pl_fig *f, const sd_plot_request *r, char *err, size_t errlen);

@@ -8,8 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <dirent.h>
-#include <sys/stat.h>
 
 #include "spurdyn/output.h"
 #include "spurdyn/plot.h"
@@ -56,20 +54,6 @@ void pl_html(FILE *f, const char *s)
         default: fputc(*s, f); break;
         }
     }
-}
-
-static const char *join(char *buf, size_t n, const char *dir, const char *name)
-{
-    size_t l = strlen(dir);
-    snprintf(buf, n, "%s%s%s", dir, l && dir[l - 1] == '/' ? "" : "/", name);
-    return buf;
-}
-
-static int exists(const char *dir, const char *name)
-{
-    char p[8400];
-    struct stat st;
-    return stat(join(p, sizeof p, dir, name), &st) == 0 && S_ISREG(st.st_mode);
 }
 
 /* The whole file at path in a malloc'd buffer, NUL-terminated (len: its size
@@ -186,18 +170,19 @@ static const char *jget(const jflat *j, const char *key)
 
 /* ----- tables ------------------------------------------------------------------------ */
 
+/* before, s HTML-escaped, after. */
+static void html_in(FILE *f, const char *before, const char *s, const char *after)
+{
+    fputs(before, f);
+    pl_html(f, s);
+    fputs(after, f);
+}
+
 static void row2(FILE *f, const char *a, const char *b, const char *c)
 {
-    fputs("<tr><th>", f);
-    pl_html(f, a);
-    fputs("</th><td>", f);
-    pl_html(f, b ? b : "");
-    fputs("</td>", f);
-    if (c) {
-        fputs("<td>", f);
-        pl_html(f, c);
-        fputs("</td>", f);
-    }
+    html_in(f, "<tr><th>", a, "</th>");
+    html_in(f, "<td>", b, "</td>");
+    if (c) html_in(f, "<td>", c, "</td>");
     fputs("</tr>\n", f);
 }
 
@@ -260,23 +245,16 @@ static void simulate_tables(FILE *f, const jflat *j)
 static int simulate_report_tables(FILE *f, const char *dir, char *err, size_t errlen)
 {
     char p[4096];
-    char *text = pl_slurp(join(p, sizeof p, dir, "summary.json"), NULL);
+    char *text = pl_slurp(pl_path(p, sizeof p, dir, "summary.json"), NULL);
     const char *q = text ? jskip(text) : NULL;
     if (!q || *q != '{') {
-        snprintf(err, errlen, "%s: not a JSON object", p);
         free(text);
-        return SD_PLOT_ERR_INPUT;
+        return pl_fail(NULL, err, errlen, "%s: not a JSON object", p);
     }
-    jflat *j = calloc(1, sizeof *j);
-    if (!j) {
-        free(text);
-        snprintf(err, errlen, "out of memory");
-        return SD_PLOT_ERR_OUTPUT;
-    }
-    jobject(j, q, "", 0);
+    jflat j = {.n = 0};
+    jobject(&j, q, "", 0);
     free(text);
-    simulate_tables(f, j);
-    free(j);
+    simulate_tables(f, &j);
     return 0;
 }
 
@@ -291,31 +269,11 @@ static void cell_num(FILE *f, double v)
 /* "up, impact on" of row i of a sweep.csv or response.csv. */
 static void segment_label(const pl_csv *t, size_t i, char *buf, size_t n)
 {
-    const double *dir = pl_csv_col(t, "direction"), *imp = pl_csv_col(t, "impact");
-    size_t jd = 0, ji = 0;
-    for (size_t j = 0; j < t->ncols; ++j) {
-        if (!strcmp(t->names[j], "direction")) jd = j;
-        if (!strcmp(t->names[j], "impact")) ji = j;
-    }
-    const char *d = isfinite(dir[i]) && (size_t)dir[i] < t->nlabels[jd] ? t->labels[jd][(size_t)dir[i]] : "?";
-    const char *m = isfinite(imp[i]) && (size_t)imp[i] < t->nlabels[ji] ? t->labels[ji][(size_t)imp[i]] : "?";
+    const char *d = pl_csv_label(t, "direction", pl_csv_col(t, "direction")[i]);
+    const char *m = pl_csv_label(t, "impact", pl_csv_col(t, "impact")[i]);
+    if (!*d) d = "?";
+    if (!*m) m = "?";
     snprintf(buf, n, "%.8s, impact %.4s", d, m);
-}
-
-/* The text label of a coded cell (the motion column), "" if none. */
-static const char *label_of(const pl_csv *t, const char *name, double code)
-{
-    for (size_t j = 0; j < t->ncols; ++j)
-        if (!strcmp(t->names[j], name))
-            return isfinite(code) && (size_t)code < t->nlabels[j] ? t->labels[j][(size_t)code] : "";
-    return "";
-}
-
-/* The swept key from the provenance line ("--param KEY"), "value" if absent. */
-static void swept_key(const char *dir, const char *file, const char *flag, char *key, size_t n)
-{
-    snprintf(key, n, "value");
-    pl_provenance_arg(dir, file, flag, key, n);
 }
 
 /* The "# period: UNIT" comment of DIR/FILE ("mesh periods" if none). */
@@ -323,7 +281,7 @@ static void period_unit(const char *dir, const char *file, char *unit, size_t n)
 {
     char p[4200], line[512];
     snprintf(unit, n, "mesh periods");
-    FILE *f = fopen(join(p, sizeof p, dir, file), "r");
+    FILE *f = fopen(pl_path(p, sizeof p, dir, file), "r");
     while (f && fgets(line, sizeof line, f) && line[0] == '#')
         if (!strncmp(line, "# period: ", 10)) {
             line[strcspn(line, "\r\n")] = '\0';
@@ -348,14 +306,12 @@ static int sweep_tables(FILE *f, const char *dir, char *err, size_t errlen)
                  *dis = pl_csv_col(&t, "disengaged_fraction"), *back = pl_csv_col(&t, "back_contact"),
                  *mot = pl_csv_col(&t, "motion");
     char key[128], unit[128];
-    swept_key(dir, "sweep.csv", "--param ", key, sizeof key);
+    pl_provenance_arg(dir, "sweep.csv", "--param ", "value", key, sizeof key);
     period_unit(dir, "sweep.csv", unit, sizeof unit);
     fputs("<h2>Classification</h2>\n<p>Consecutive values of one segment with the same period and motion class "
           "are one row.</p>\n<table id=\"summary\" class=\"classification\">\n<tr><th>direction, impact</th><th>", f);
-    pl_html(f, key);
-    fputs(" from</th><th>to</th><th>values</th><th>period (", f);
-    pl_html(f, unit);
-    fputs("; 0: none found)</th><th>motion</th><th>TLE range</th></tr>\n", f);
+    html_in(f, "", key, " from</th><th>to</th><th>values</th><th>period (");
+    html_in(f, "", unit, "; 0: none found)</th><th>motion</th><th>TLE range</th></tr>\n");
     struct {
         char name[32];
         int values, periodic, disengaged, back;
@@ -372,14 +328,11 @@ static int sweep_tables(FILE *f, const char *dir, char *err, size_t errlen)
             segment_label(&t, e + 1, next, sizeof next);
             if (strcmp(next, name) || per[e + 1] != per[i] || mot[e + 1] != mot[i]) break;
         }
-        fputs("<tr><td>", f);
-        pl_html(f, name);
-        fputs("</td>", f);
+        html_in(f, "<tr><td>", name, "</td>");
         cell_num(f, val[i]);
         cell_num(f, val[e]);
         fprintf(f, "<td>%zu</td><td>%d</td><td>", e - i + 1, (int)per[i]);
-        pl_html(f, label_of(&t, "motion", mot[i]));
-        fputs("</td><td>", f);
+        html_in(f, "", pl_csv_label(&t, "motion", mot[i]), "</td><td>");
         if (isfinite(tmin)) fprintf(f, "%.3g … %.3g", tmin, tmax);
         fputs("</td></tr>\n", f);
         int s = 0;
@@ -409,20 +362,14 @@ static int sweep_tables(FILE *f, const char *dir, char *err, size_t errlen)
 
 /* ----- response: response.csv ---------------------------------------------------------- */
 
-/* Index of the largest finite v[i .. e], or e + 1 when none is finite. */
-static size_t argmax(const double *v, size_t i, size_t e)
+/* The largest finite v[i .. e] and the value it occurs at (empty if none is finite). */
+static void cell_max_at(FILE *f, const double *v, const double *val, size_t i, size_t e)
 {
     size_t best = e + 1;
     for (size_t k = i; k <= e; ++k)
         if (isfinite(v[k]) && (best > e || v[k] > v[best])) best = k;
-    return best;
-}
-
-static void cell_max_at(FILE *f, const double *v, const double *val, size_t i, size_t e)
-{
-    size_t k = argmax(v, i, e);
-    if (k > e) fputs("<td></td>", f);
-    else fprintf(f, "<td>%.6g at %.6g</td>", v[k], val[k]);
+    if (best > e) fputs("<td></td>", f);
+    else fprintf(f, "<td>%.6g at %.6g</td>", v[best], val[best]);
 }
 
 static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
@@ -436,7 +383,7 @@ static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
                  *fm = pl_csv_col(&t, "F_mean"), *df = pl_csv_col(&t, "dynamic_factor"),
                  *dte = pl_csv_col(&t, "dte_rms");
     char key[128];
-    swept_key(dir, "response.csv", "--param ", key, sizeof key);
+    pl_provenance_arg(dir, "response.csv", "--param ", "value", key, sizeof key);
     fputs("<h2>Response</h2>\n<p>One row per segment: the peaks of the curves and where they occur (values of ", f);
     pl_html(f, key);
     fputs("; x in units of D<sub>c</sub>, F dimensionless). The dynamic factor F_peak / F_mean is left empty "
@@ -455,9 +402,7 @@ static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
         while (e + 1 < t.nrows && (segment_label(&t, e + 1, next, sizeof next), !strcmp(next, name))) ++e;
         int blank = 0;
         for (size_t k = i; k <= e; ++k) blank += !isfinite(df[k]) || !(fm[k] > 0);
-        fputs("<tr><td>", f);
-        pl_html(f, name);
-        fputs("</td>", f);
+        html_in(f, "<tr><td>", name, "</td>");
         cell_num(f, val[i]);
         cell_num(f, val[e]);
         fprintf(f, "<td>%zu</td>", e - i + 1);
@@ -484,10 +429,8 @@ static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
             if (strncmp(seg[b].name, "down,", 5) || strcmp(strchr(seg[a].name, ','), strchr(seg[b].name, ',')))
                 continue;
             double lo = INFINITY, hi = -INFINITY, span = fabs(val[seg[a].e] - val[seg[a].i]);
-            for (size_t k = seg[a].i; k <= seg[a].e; ++k)
-                if (isfinite(xr[k])) lo = fmin(lo, xr[k]), hi = fmax(hi, xr[k]);
-            for (size_t k = seg[b].i; k <= seg[b].e; ++k)
-                if (isfinite(xr[k])) lo = fmin(lo, xr[k]), hi = fmax(hi, xr[k]);
+            pl_range_include(&lo, &hi, xr + seg[a].i, seg[a].e - seg[a].i + 1);
+            pl_range_include(&lo, &hi, xr + seg[b].i, seg[b].e - seg[b].i + 1);
             size_t compared = 0, differ = 0;
             double vfrom = NAN, vto = NAN, dmax = 0;
             for (size_t k = seg[a].i; k <= seg[a].e; ++k)
@@ -502,8 +445,7 @@ static int response_tables(FILE *f, const char *dir, char *err, size_t errlen)
                     }
                     dmax = fmax(dmax, d);
                 }
-            fputs("<tr><td>", f);
-            pl_html(f, strchr(seg[a].name, ',') + 2);
+            html_in(f, "<tr><td>", strchr(seg[a].name, ',') + 2, "");
             fprintf(f, "</td><td>%zu</td><td>%zu</td>", compared, differ);
             cell_num(f, vfrom);
             cell_num(f, vto);
@@ -551,8 +493,8 @@ static int map_tables(FILE *f, const char *dir, char *err, size_t errlen)
                  *tle = pl_csv_col(&t, "tle"), *dis = pl_csv_col(&t, "disengaged_fraction"),
                  *back = pl_csv_col(&t, "back_contact"), *mot = pl_csv_col(&t, "motion");
     char kx[128], ky[128];
-    swept_key(dir, "map.csv", "--x ", kx, sizeof kx);
-    swept_key(dir, "map.csv", "--y ", ky, sizeof ky);
+    pl_provenance_arg(dir, "map.csv", "--x ", "value", kx, sizeof kx);
+    pl_provenance_arg(dir, "map.csv", "--y ", "value", ky, sizeof ky);
     double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY, tlo = INFINITY, thi = -INFINITY;
     pl_range_include(&xlo, &xhi, xv, t.nrows);
     pl_range_include(&ylo, &yhi, yv, t.nrows);
@@ -564,8 +506,7 @@ static int map_tables(FILE *f, const char *dir, char *err, size_t errlen)
         classes[period_class(per[i])]++;
     }
     fputs("<h2>Summary</h2>\n<table id=\"summary\">\n<tr><th>quantity</th><th>value</th></tr>\n", f);
-    fputs("<tr><th>x axis</th><td>", f);
-    pl_html(f, kx);
+    html_in(f, "<tr><th>x axis</th><td>", kx, "");
     fprintf(f, ": %zu values from %.6g to %.6g</td></tr>\n<tr><th>y axis</th><td>", distinct(xv, t.nrows), xlo, xhi);
     pl_html(f, ky);
     fprintf(f, ": %zu values from %.6g to %.6g</td></tr>\n", distinct(yv, t.nrows), ylo, yhi);
@@ -586,8 +527,7 @@ static int map_tables(FILE *f, const char *dir, char *err, size_t errlen)
         for (size_t c = 0; c < t.nlabels[j]; ++c) {
             size_t n = 0;
             for (size_t i = 0; i < t.nrows; ++i) n += mot[i] == (double)c;
-            fputs("<tr><td>motion: ", f);
-            pl_html(f, t.labels[j][c]);
+            html_in(f, "<tr><td>motion: ", t.labels[j][c], "");
             fprintf(f, "</td><td>%zu</td><td>%.1f %%</td></tr>\n", n, 100.0 * (double)n / (double)t.nrows);
         }
     }
@@ -605,10 +545,7 @@ static int basins_tables(FILE *f, const char *dir, char *err, size_t errlen)
     pl_csv c, a;
     int rc = pl_read_table(dir, "basins.csv", 0, &c, need_c, err, errlen);
     if (rc) return rc;
-    if ((rc = pl_read_table(dir, "attractors.csv", 0, &a, need_a, err, errlen))) {
-        pl_csv_free(&c);
-        return rc;
-    }
+    if ((rc = pl_read_table(dir, "attractors.csv", 0, &a, need_a, err, errlen))) return pl_csv_free(&c), rc;
     const double *x0 = pl_csv_col(&c, "x0"), *v0 = pl_csv_col(&c, "v0"), *cat = pl_csv_col(&c, "attractor"),
                  *aid = pl_csv_col(&a, "attractor"), *aper = pl_csv_col(&a, "period"), *ax = pl_csv_col(&a, "x"),
                  *av = pl_csv_col(&a, "v");
@@ -639,96 +576,59 @@ static int basins_tables(FILE *f, const char *dir, char *err, size_t errlen)
     pl_csv_free(&a);
     return 0;
 }
-/* "section.key" -> value from a configuration's INI text. */
-static const char *ini_value(const char *text, const char *section, const char *key, char *out, size_t n)
-{
-    char sec[64] = "";
-    out[0] = '\0';
-    for (const char *p = text; p && *p;) {
-        const char *e = strchr(p, '\n');
-        size_t l = e ? (size_t)(e - p) : strlen(p);
-        char line[4200];
-        snprintf(line, sizeof line, "%.*s", (int)(l < sizeof line - 1 ? l : sizeof line - 1), p);
-        if (line[0] == '[') {
-            snprintf(sec, sizeof sec, "%.*s", (int)strcspn(line + 1, "]"), line + 1);
-        } else if (!strcmp(sec, section)) {
-            size_t kl = strlen(key);
-            if (!strncmp(line, key, kl) && !strncmp(line + kl, " =", 2)) {
-                const char *v = line + kl + 2;
-                while (*v == ' ') ++v;
-                snprintf(out, n, "%s", v);
-                return out;
-            }
-        }
-        p = e ? e + 1 : NULL;
-    }
-    return out;
-}
 
-/* A key's value as a configuration text writes it; an optional key that
- * is not given (written empty) shows its schema default, the value in
- * effect, so that giving that same value does not count as a change. */
-static void default_value(const char *defaults_text, const sd_config_key *k, char *out, size_t n)
-{
-    ini_value(defaults_text, k->section, k->key, out, n);
-    if (!out[0] && k->def && k->def[0]) snprintf(out, n, "%s", k->def);
-}
-
-/* The configuration text of path and of the defaults (the caller frees both). */
-static int config_texts(const char *path, char **tc, char **td, char *err, size_t errlen)
+/* The run's configuration at path and the defaults (the caller frees both). */
+static int load_configs(const char *path, sd_config **c, sd_config **d, char *err, size_t errlen)
 {
     size_t ns;
     const sd_config_key *schema = sd_schema(&ns);
-    sd_config *c = sd_config_alloc(schema, ns), *d = sd_config_alloc(schema, ns);
-    *tc = *td = NULL;
-    int rc = 0;
-    if (!c || !d || sd_config_load_file(c, path, err, errlen)) {
-        if (!err[0]) snprintf(err, errlen, "out of memory");
-        rc = SD_PLOT_ERR_INPUT;
-    } else if (!(*tc = sd_config_text(c, 0)) || !(*td = sd_config_text(d, 0))) {
-        snprintf(err, errlen, "out of memory");
-        rc = SD_PLOT_ERR_OUTPUT;
-    }
-    sd_config_free(c);
-    sd_config_free(d);
-    if (rc) {
-        free(*tc);
-        free(*td);
-        *tc = *td = NULL;
-    }
-    return rc;
+    *c = sd_config_alloc(schema, ns);
+    *d = sd_config_alloc(schema, ns);
+    if (*c && *d && !sd_config_load_file(*c, path, err, errlen)) return 0;
+    if (!err[0]) snprintf(err, errlen, "out of memory");
+    sd_config_free(*c);
+    sd_config_free(*d);
+    return SD_PLOT_ERR_INPUT;
+}
+
+/* Key k's value in c as a configuration file writes it (given: empty for
+ * an optional key not given) and in effect (v): such a key shows its
+ * schema default, so that giving that same value does not count as a change. */
+static void key_value(const sd_config *c, const sd_config_key *k, char *given, char *v, size_t n)
+{
+    char name[2 * SD_CONFIG_NAME_MAX + 2];
+    snprintf(name, sizeof name, "%s.%s", k->section, k->key);
+    sd_config_value(c, name, given, n);
+    snprintf(v, n, "%s", !given[0] && k->def && k->def[0] ? k->def : given);
 }
 
 /* "section.key = value" for every key of path that differs from its default. */
 int pl_report_changed_keys(FILE *f, const char *path, char *err, size_t errlen)
 {
-    char *tc, *td;
-    int rc = config_texts(path, &tc, &td, err, errlen);
+    sd_config *c, *d;
+    int rc = load_configs(path, &c, &d, err, errlen);
     if (rc) return rc;
     size_t ns, shown = 0;
     const sd_config_key *schema = sd_schema(&ns);
     for (size_t i = 0; i < ns; ++i) {
-        char v[4200], dv[4200];
-        default_value(tc, &schema[i], v, sizeof v);
-        default_value(td, &schema[i], dv, sizeof dv);
+        char given[4200], v[4200], dv[4200];
+        key_value(d, &schema[i], given, dv, sizeof dv);
+        key_value(c, &schema[i], given, v, sizeof v);
         if (!strcmp(v, dv)) continue;
-        fprintf(f, "%s<code>", shown++ ? ", " : "");
-        pl_html(f, schema[i].section);
-        fputc('.', f);
-        pl_html(f, schema[i].key);
-        fputs(" = ", f);
-        pl_html(f, v);
-        fputs("</code>", f);
+        html_in(f, shown++ ? ", <code>" : "<code>", schema[i].section, ".");
+        html_in(f, "", schema[i].key, " = ");
+        html_in(f, "", v, "</code>");
     }
-    free(tc);
-    free(td);
+    sd_config_free(c);
+    sd_config_free(d);
     return 0;
 }
 
 static int parameter_table(FILE *f, const char *dir, char *err, size_t errlen)
 {
-    char p[4096], *tc, *td;
-    int rc = config_texts(join(p, sizeof p, dir, "config.ini"), &tc, &td, err, errlen);
+    char p[4096];
+    sd_config *c, *d;
+    int rc = load_configs(pl_path(p, sizeof p, dir, "config.ini"), &c, &d, err, errlen);
     if (rc) return rc;
     size_t ns;
     const sd_config_key *schema = sd_schema(&ns);
@@ -736,33 +636,24 @@ static int parameter_table(FILE *f, const char *dir, char *err, size_t errlen)
           "the defaults are marked <span class=\"changed\">like this</span>.</p>\n<table id=\"parameters\">\n"
           "<tr><th>section</th><th>key</th><th>value</th><th>unit</th><th>default</th><th>meaning</th></tr>\n", f);
     for (size_t i = 0; i < ns; ++i) {
-        char v[4200], dv[4200];
-        char given[4200];
-        ini_value(tc, schema[i].section, schema[i].key, given, sizeof given);
-        default_value(tc, &schema[i], v, sizeof v);
-        default_value(td, &schema[i], dv, sizeof dv);
+        char given[4200], v[4200], dv[4200];
+        key_value(d, &schema[i], given, dv, sizeof dv);
+        key_value(c, &schema[i], given, v, sizeof v);
         int changed = strcmp(v, dv) != 0;
         /* Shown as written: an optional key left out is "not given" (its
          * value may come from another key, e.g. model.omega from
          * operating.speed). */
         if (!given[0] && v[0]) snprintf(v, sizeof v, "(not given)");
-        fprintf(f, "<tr%s><td>", changed ? " class=\"changed\"" : "");
-        pl_html(f, schema[i].section);
-        fputs("</td><td>", f);
-        pl_html(f, schema[i].key);
-        fputs("</td><td>", f);
-        pl_html(f, v);
-        fputs("</td><td>", f);
-        pl_html(f, schema[i].unit ? schema[i].unit : "");
-        fputs("</td><td>", f);
-        pl_html(f, dv);
-        fputs("</td><td>", f);
-        pl_html(f, schema[i].doc ? schema[i].doc : "");
-        fputs("</td></tr>\n", f);
+        const char *cells[6] = {schema[i].section, schema[i].key, v, schema[i].unit, dv, schema[i].doc};
+        fprintf(f, "<tr%s>", changed ? " class=\"changed\"" : "");
+        for (int k = 0; k < 6; ++k) {
+            html_in(f, "<td>", cells[k], "</td>");
+        }
+        fputs("</tr>\n", f);
     }
     fputs("</table>\n", f);
-    free(tc);
-    free(td);
+    sd_config_free(c);
+    sd_config_free(d);
     return 0;
 }
 
@@ -801,13 +692,10 @@ int pl_report_embed_png(FILE *f, const char *id, const unsigned char *png, size_
         snprintf(err, errlen, "out of memory");
         return SD_PLOT_ERR_OUTPUT;
     }
-    fputs("<figure id=\"fig-", f);
-    pl_html(f, id);
-    fputs("\"><img alt=\"", f);
-    pl_html(f, id);
-    fprintf(f, "\" src=\"data:image/png;base64,%s\">\n<figcaption>", b64);
-    pl_html(f, caption);
-    fputs("</figcaption></figure>\n", f);
+    html_in(f, "<figure id=\"fig-", id, "\"><img alt=\"");
+    html_in(f, "", id, "\" src=\"data:image/png;base64,");
+    fprintf(f, "%s\">\n", b64);
+    html_in(f, "<figcaption>", caption, "</figcaption></figure>\n");
     free(b64);
     return 0;
 }
@@ -860,9 +748,9 @@ int sd_report_write_with(const char *dir, const sd_report_kind *extra, size_t ne
     report_kind app = {NULL, NULL, NULL, {-1}, NULL};
     const report_kind *k = NULL;
     for (size_t i = 0; i < NKINDS && !k; ++i)
-        if (exists(dir, kinds[i].marker)) k = &kinds[i];
+        if (pl_file_exists(dir, kinds[i].marker)) k = &kinds[i];
     for (size_t i = 0; i < nextra && !k; ++i)
-        if (exists(dir, extra[i].marker)) {
+        if (pl_file_exists(dir, extra[i].marker)) {
             app = (report_kind){extra[i].name, extra[i].marker, extra[i].tables, {-1}, &extra[i]};
             k = &app;
         }
@@ -879,15 +767,13 @@ int sd_report_write_with(const char *dir, const sd_report_kind *extra, size_t ne
         if (at >= 0 && (size_t)at < errlen) snprintf(err + at, errlen - (size_t)at, ")");
         return SD_PLOT_ERR_INPUT;
     }
-    if (!k->app && !exists(dir, "config.ini")) {
-        snprintf(err, errlen, "%s: cannot read", join(p, sizeof p, dir, "config.ini"));
-        return SD_PLOT_ERR_INPUT;
-    }
+    if (!k->app && !pl_file_exists(dir, "config.ini"))
+        return pl_fail(NULL, err, errlen, "%s: cannot read", pl_path(p, sizeof p, dir, "config.ini"));
     sd_outfile *out = sd_outfile_open(dir, "report.html", err, errlen);
     if (!out) return SD_PLOT_ERR_OUTPUT;
     FILE *f = sd_outfile_stream(out);
-    fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>spurdyn report: ", f);
-    pl_html(f, dir);
+    html_in(f, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>spurdyn report: ",
+            dir, "");
     fputs("</title>\n<style>\n"
           "body{font-family:'DejaVu Sans',Verdana,sans-serif;max-width:1100px;margin:1.5em auto;padding:0 1em;"
           "color:#1a1a1a;line-height:1.4}\n"
@@ -900,9 +786,8 @@ int sd_report_write_with(const char *dir, const sd_report_kind *extra, size_t ne
           "figcaption{font-size:.9em;color:#444;margin-top:.3em}.meta{color:#555}\n"
           "</style>\n</head>\n<body>\n<h1>spurdyn report</h1>\n<p class=\"meta\">", f);
     fprintf(f, "spurdyn %s, %s results in <code>", SPURDYN_VERSION, k->name);
-    pl_html(f, dir);
-    fputs("</code>. The model's variables are dimensionless (README.md, &ldquo;Output files&rdquo;; docs/MODEL.md).</p>\n",
-          f);
+    html_in(f, "", dir, "</code>. The model's variables are dimensionless (README.md, &ldquo;Output files&rdquo;; "
+                        "docs/MODEL.md).</p>\n");
     int rc = k->tables(f, dir, err, errlen);
     if (!rc) {
         fputs("<h2>Figures</h2>\n", f);
