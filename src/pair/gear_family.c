@@ -4,6 +4,7 @@
 #include "spurdyn/gear_family.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,19 +18,10 @@
 
 #define MAX_KEYS SD_FAMILY_MAX_PARAMS
 
-/* Where a model-parameter key lives in sd_gear_params. */
-typedef enum {
-    FAST_NONE = 0,
-    FAST_OMEGA,
-    FAST_LOAD,
-    FAST_DAMPING,
-    FAST_STE,
-    FAST_PHASE,
-    FAST_MESH_PHASE,
-    FAST_BACKLASH,
-    FAST_RESTITUTION,
-    FAST_STICK
-} fast_key;
+/* Where a model-parameter key lives in sd_gear_params: its offset, or
+ * FAST_NONE for a key that needs the pair rebuilt. */
+typedef size_t fast_key;
+#define FAST_NONE ((size_t)-1)
 
 struct sd_gear_family {
     sd_family fam;
@@ -57,38 +49,32 @@ typedef struct {
  * loaded contact analysis depends on the load). */
 static fast_key classify(const char *name, int ehl, int harmonic)
 {
+    enum { ANY, HARMONIC, HARMONIC_NO_EHL };
     static const struct {
         const char *name;
         fast_key k;
-    } table[] = {{"model.omega", FAST_OMEGA},         {"model.load", FAST_LOAD},
-                 {"model.damping", FAST_DAMPING},     {"model.ste", FAST_STE},
-                 {"model.phase", FAST_PHASE},         {"model.mesh_phase", FAST_MESH_PHASE},
-                 {"model.backlash", FAST_BACKLASH},   {"impact.restitution", FAST_RESTITUTION},
-                 {"impact.stick_velocity", FAST_STICK}};
+        int needs;
+    } table[] = {{"model.omega", offsetof(sd_gear_params, omega), ANY},
+                 {"model.load", offsetof(sd_gear_params, load), HARMONIC_NO_EHL},
+                 {"model.damping", offsetof(sd_gear_params, damping), ANY},
+                 {"model.ste", offsetof(sd_gear_params, ste), HARMONIC},
+                 {"model.phase", offsetof(sd_gear_params, ste_phase), HARMONIC},
+                 {"model.mesh_phase", offsetof(sd_gear_params, mesh_phase), ANY},
+                 {"model.backlash", offsetof(sd_gear_params, backlash), ANY},
+                 {"impact.restitution", offsetof(sd_gear_params, restitution), ANY},
+                 {"impact.stick_velocity", offsetof(sd_gear_params, stick_velocity), ANY}};
     for (size_t i = 0; i < sizeof table / sizeof table[0]; ++i)
         if (!strcmp(name, table[i].name)) {
-            fast_key k = table[i].k;
-            if (k == FAST_LOAD && (ehl || !harmonic)) return FAST_NONE;
-            if ((k == FAST_STE || k == FAST_PHASE) && !harmonic) return FAST_NONE;
-            return k;
+            if (table[i].needs != ANY && !harmonic) return FAST_NONE;
+            if (table[i].needs == HARMONIC_NO_EHL && ehl) return FAST_NONE;
+            return table[i].k;
         }
     return FAST_NONE;
 }
 
 static void set_fast(sd_gear_params *p, fast_key k, double v)
 {
-    switch (k) {
-    case FAST_OMEGA: p->omega = v; break;
-    case FAST_LOAD: p->load = v; break;
-    case FAST_DAMPING: p->damping = v; break;
-    case FAST_STE: p->ste = v; break;
-    case FAST_PHASE: p->ste_phase = v; break;
-    case FAST_MESH_PHASE: p->mesh_phase = v; break;
-    case FAST_BACKLASH: p->backlash = v; break;
-    case FAST_RESTITUTION: p->restitution = v; break;
-    case FAST_STICK: p->stick_velocity = v; break;
-    case FAST_NONE: break;
-    }
+    if (k != FAST_NONE) memcpy((char *)p + k, &v, sizeof v);
 }
 
 static void release(void *ctx, void *storage)
@@ -305,14 +291,12 @@ sd_gear_family *sd_gear_family_alloc(const sd_config *base, const char *const *k
         if (!k || k->type != SD_CFG_DOUBLE) {
             snprintf(err, errlen, "%s: %s (allowed: a real-valued configuration key, e.g. model.omega)", keys[i],
                      k ? "not a real-valued key" : "unknown key");
-            sd_gear_family_free(g);
-            return NULL;
+            goto fail;
         }
         for (size_t j = 0; j < i; ++j)
             if (!strcmp(keys[j], keys[i])) {
                 snprintf(err, errlen, "%s: given twice (allowed: each key once)", keys[i]);
-                sd_gear_family_free(g);
-                return NULL;
+                goto fail;
             }
         /* A [model] key whose [operating] counterpart the base gives (or the
          * reverse) would be one of two values for one quantity. */
@@ -322,18 +306,14 @@ sd_gear_family *sd_gear_family_alloc(const sd_config *base, const char *const *k
                     snprintf(err, errlen, "%s: the configuration gives %s, which determines the same quantity "
                              "(allowed: vary %s, or leave it out)", keys[i], sd_operating_keys[j][1 - w],
                              sd_operating_keys[j][1 - w]);
-                    sd_gear_family_free(g);
-                    return NULL;
+                    goto fail;
                 }
         snprintf(g->names[i], sizeof g->names[i], "%s", keys[i]);
         g->name_ptr[i] = g->names[i];
         g->fast[i] = classify(keys[i], ehl, harmonic);
         g->all_fast &= g->fast[i] != FAST_NONE;
     }
-    if (!(g->pair = sd_pair_from_config(base, err, errlen))) {
-        sd_gear_family_free(g);
-        return NULL;
-    }
+    if (!(g->pair = sd_pair_from_config(base, err, errlen))) goto fail;
     g->fam = (sd_family){.dim = 2,
                          .nparams = nkeys,
                          .storage_size = sizeof(gear_storage),
@@ -347,6 +327,9 @@ sd_gear_family *sd_gear_family_alloc(const sd_config *base, const char *const *k
     g->simulated.nextra = SD_GEAR_NCOLS;
     g->simulated.extra_names = gear_columns;
     return g;
+fail:
+    sd_gear_family_free(g);
+    return NULL;
 }
 
 void sd_gear_family_free(sd_gear_family *g)
@@ -380,7 +363,6 @@ const sd_family *sd_gear_family_simulated(const sd_gear_family *g) { return &g->
 void sd_gear_family_rebuild_always(sd_gear_family *g) { g->all_fast = 0; }
 
 /* ----- what the gear's analyses share ------------------------------------------ */
-
 
 sd_family_run_options sd_gear_run_options(const sd_config *c)
 {
