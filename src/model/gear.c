@@ -152,30 +152,29 @@ static double crossley_phi(double chi, double e)
     return log1p(chi) - log1p(-chi * e) - chi * (1.0 + e);
 }
 
-double sd_hertz_crossley_restitution(double chi)
+/* Bisection on (0, hi) for the sign change of Phi in e (of_chi 0, chi
+ * fixed at p) or in chi (of_chi 1, e fixed at p), to width tol (relative to
+ * hi with rel). */
+static double crossley_root(double p, int of_chi, double hi, double tol, int rel)
 {
-    if (!(chi > 0.0)) return 1.0;
-    double lo = 0.0, hi = chi > 1.0 ? 1.0 / chi : 1.0;
-    for (int i = 0; i < 200 && hi - lo > 1e-17; ++i) {
+    double lo = 0.0;
+    for (int i = 0; i < 200 && hi - lo > (rel ? tol * hi : tol); ++i) {
         double mid = 0.5 * (lo + hi);
-        if (crossley_phi(chi, mid) > 0.0) hi = mid;
+        if ((of_chi ? crossley_phi(mid, p) : crossley_phi(p, mid)) > 0.0) hi = mid;
         else lo = mid;
     }
     return 0.5 * (lo + hi);
 }
 
+double sd_hertz_crossley_restitution(double chi)
+{
+    if (!(chi > 0.0)) return 1.0;
+    return crossley_root(chi, 0, chi > 1.0 ? 1.0 / chi : 1.0, 1e-17, 0);
+}
+
 /* The chi whose free impact rebounds with e: the root of Phi(., e) in
  * (0, 1/e); Phi < 0 below it (Phi ~ chi^2 (e^2 - 1) / 2 near 0). */
-static double crossley_matched(double e)
-{
-    double lo = 0.0, hi = 1.0 / e;
-    for (int i = 0; i < 200 && hi - lo > 1e-17 * hi; ++i) {
-        double mid = 0.5 * (lo + hi);
-        if (crossley_phi(mid, e) > 0.0) hi = mid;
-        else lo = mid;
-    }
-    return 0.5 * (lo + hi);
-}
+static double crossley_matched(double e) { return crossley_root(e, 1, 1.0 / e, 1e-17, 1); }
 
 double sd_hertz_dissipation(sd_dissipation_law law, double restitution)
 {
@@ -211,6 +210,16 @@ void sd_gear_model_free(sd_gear_model *m)
     free(m->seg_const);
     free(m->seg_val);
     free(m);
+}
+
+/* The per-segment tables for nb segments; 0 when out of memory. */
+static int alloc_tables(sd_gear_model *m, size_t nb)
+{
+    m->breaks = malloc(nb * sizeof *m->breaks);
+    m->switching = malloc(nb * sizeof *m->switching);
+    m->seg_const = malloc(nb * sizeof *m->seg_const);
+    m->seg_val = malloc(3 * nb * sizeof *m->seg_val);
+    return m->breaks && m->switching && m->seg_const && m->seg_val;
 }
 
 #define FAIL(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); sd_gear_model_free(m); return NULL; } while (0)
@@ -283,11 +292,7 @@ sd_gear_model *sd_gear_model_alloc(const sd_gear_params *p, const sd_mesh_cycle 
     }
     m->nb_cycle = n1;
     m->nbreaks = n1 * m->ncycles;
-    m->breaks = malloc(m->nbreaks * sizeof *m->breaks);
-    m->switching = malloc(m->nbreaks * sizeof *m->switching);
-    m->seg_const = malloc(m->nbreaks * sizeof *m->seg_const);
-    m->seg_val = malloc(3 * m->nbreaks * sizeof *m->seg_val);
-    if (!m->breaks || !m->switching || !m->seg_const || !m->seg_val) FAIL("out of memory");
+    if (!alloc_tables(m, m->nbreaks)) FAIL("out of memory");
     /* Every mesh cycle has the same switching points (A, B) and pitch
      * crossings; only the stiffness between them differs from cycle to
      * cycle (a faulty tooth). c + b is exact for c = 0. */
@@ -346,11 +351,7 @@ sd_gear_model *sd_gear_model_with_params(const sd_gear_model *base, const sd_gea
     *m = *base;
     /* Own copies of the breakpoint arrays: the two models are freed apart. */
     size_t nb = base->nbreaks;
-    m->breaks = malloc(nb * sizeof *m->breaks);
-    m->switching = malloc(nb * sizeof *m->switching);
-    m->seg_const = malloc(nb * sizeof *m->seg_const);
-    m->seg_val = malloc(3 * nb * sizeof *m->seg_val);
-    if (!m->breaks || !m->switching || !m->seg_const || !m->seg_val) FAIL("out of memory");
+    if (!alloc_tables(m, nb)) FAIL("out of memory");
     memcpy(m->breaks, base->breaks, nb * sizeof *m->breaks);
     memcpy(m->switching, base->switching, nb * sizeof *m->switching);
     memcpy(m->seg_const, base->seg_const, nb * sizeof *m->seg_const);
@@ -467,6 +468,13 @@ static inline size_t segment_at(const sd_gear_sim *g, double t, double *s)
     return locate_segment(g->m, frac);
 }
 
+/* The contact side the position x alone says: in mesh past +-D. */
+static sd_contact contact_at(const sd_gear_model *m, double x)
+{
+    double D = m->p.backlash;
+    return x >= D ? SD_CONTACT_DRIVE : (x <= -D ? SD_CONTACT_BACK : SD_CONTACT_NONE);
+}
+
 static double backlash_fn(const sd_gear_model *m, sd_contact c, double x)
 {
     return c == SD_CONTACT_DRIVE ? x - m->p.backlash : x + m->p.backlash;
@@ -477,6 +485,15 @@ static double backlash_fn(const sd_gear_model *m, sd_contact c, double x)
 static int in_compression(const sd_gear_sim *g, double t)
 {
     return g->paper ? t - g->imp.t0 <= g->imp.ts : g->imp.stage == STAGE_COMPRESSION;
+}
+
+/* c = F_me / F_pk (unclamped) of the recovery stage: the meshing force the
+ * current state would have at the interval's end over the peak. */
+static double recovery_ratio(const sd_gear_sim *g, const double *y)
+{
+    const impact_interval *im = &g->imp;
+    double f_end = im->sign * (im->k_end * backlash_fn(g->m, g->contact, y[0]) + g->m->p.damping * y[1]);
+    return f_end / im->f_peak;
 }
 
 /* Magnitude of the impact-interval force at t (Eq 21-23). */
@@ -492,8 +509,7 @@ static double impact_force(const sd_gear_sim *g, double t, const double *y)
     }
     /* Recovery towards the meshing force the current state would have at the
      * interval's end, so F is continuous when the interval closes. */
-    double f_end = im->sign * (im->k_end * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
-    double c = f_end / im->f_peak;
+    double c = recovery_ratio(g, y);
     c = c > 1.0 ? 1.0 : (c < -1.0 ? -1.0 : c);
     return im->f_peak * cos(acos(c) * (u - im->ts) / im->tr);
 }
@@ -616,6 +632,23 @@ static void set_segment(sd_gear_sim *g, size_t seg, double cycle)
     g->seg = seg;
     g->seg_cycle = cycle;
     g->t_seg_end = time_of(g->m, cycle + seg_hi(g->m, seg));
+}
+
+/* Into the segment after the current one (after the last, the first of the
+ * next model period). */
+static void next_segment(sd_gear_sim *g)
+{
+    if (g->seg + 1 == g->m->nbreaks) set_segment(g, 0, g->seg_cycle + g->m->span);
+    else set_segment(g, g->seg + 1, g->seg_cycle);
+}
+
+/* The stiffness at the current segment's end (left limit), then
+ * next_segment: what a switching impact at that breakpoint needs. */
+static double pass_breakpoint(sd_gear_sim *g)
+{
+    double k_before = eval_seg(g->m, g->m->cycle.stiffness, g->seg, seg_hi(g->m, g->seg));
+    next_segment(g);
+    return k_before;
 }
 
 /* The next switching breakpoint strictly after segment `seg` of `cycle`:
@@ -818,9 +851,9 @@ static int tangent_mark(sd_gear_sim *g, int kind)
     return kind;
 }
 
-static int gear_event_apply(sd_gear_sim *g, double t, double *y, int which);
-
-static int gear_event(double t, double *y, int which, void *params)
+/* What an event records, cleared before it is handled: an identity reset,
+ * no interval started, no force carried. */
+static sd_gear_sim *event_begin(void *params)
 {
     sd_gear_sim *g = params;
     g->reset_jac[0] = 1.0;
@@ -829,6 +862,14 @@ static int gear_event(double t, double *y, int which, void *params)
     g->ev_started = 0;
     g->ev_dtau[0] = g->ev_dtau[1] = 0.0;
     g->ev_peak = g->ev_impulse = 0.0;
+    return g;
+}
+
+static int gear_event_apply(sd_gear_sim *g, double t, double *y, int which);
+
+static int gear_event(double t, double *y, int which, void *params)
+{
+    sd_gear_sim *g = event_begin(params);
     return tangent_mark(g, gear_event_apply(g, t, y, which));
 }
 
@@ -863,16 +904,8 @@ static int gear_event_apply(sd_gear_sim *g, double t, double *y, int which)
         }
     }
     if (t >= g->t_seg_end) {
-        double s_end = seg_hi(m, g->seg);
-        double k_before = eval_seg(m, m->cycle.stiffness, g->seg, s_end);
-        size_t next = g->seg + 1;
-        double cycle = g->seg_cycle;
-        if (next == m->nbreaks) {
-            next = 0;
-            cycle += m->span;
-        }
-        set_segment(g, next, cycle);
-        int sw = m->switching[next];
+        double k_before = pass_breakpoint(g);
+        int sw = m->switching[g->seg];
         if (sw) {
             /* During a boundary impact the pair is not meshing: no
              * switching impact, as when disengaged. */
@@ -896,12 +929,7 @@ static int gear_sync_apply(sd_gear_sim *g, double t, double *y);
  * discrete map (its times are step ends: they do not move with the state). */
 static int gear_sync(double t, double *y, void *params)
 {
-    sd_gear_sim *g = params;
-    g->reset_jac[0] = 1.0;
-    g->reset_jac[1] = g->reset_jac[2] = 0.0;
-    g->reset_jac[3] = 1.0;
-    g->ev_started = 0;
-    g->ev_dtau[0] = g->ev_dtau[1] = 0.0;
+    sd_gear_sim *g = event_begin(params);
     return tangent_mark(g, gear_sync_apply(g, t, y));
 }
 
@@ -909,19 +937,10 @@ static int gear_sync_apply(sd_gear_sim *g, double t, double *y)
 {
     const sd_gear_model *m = g->m;
     int kind = SD_EV_NONE;
-    g->ev_peak = g->ev_impulse = 0.0;
     /* Breakpoints passed during the step, in order. */
     while (t >= g->t_seg_end) {
-        double t_break = g->t_seg_end;
-        double k_before = eval_seg(m, m->cycle.stiffness, g->seg, seg_hi(m, g->seg));
-        size_t next = g->seg + 1;
-        double cycle = g->seg_cycle;
-        if (next == m->nbreaks) {
-            next = 0;
-            cycle += m->span;
-        }
-        set_segment(g, next, cycle);
-        int sw = m->switching[next];
+        double t_break = g->t_seg_end, k_before = pass_breakpoint(g);
+        int sw = m->switching[g->seg];
         if (sw && g->contact != SD_CONTACT_NONE) {
             kind = count(g, sw > 0 ? SD_EV_SWITCH_SINGLE_TO_DOUBLE : SD_EV_SWITCH_DOUBLE_TO_SINGLE);
             start_switching_impact(g, t_break, y, k_before);
@@ -930,31 +949,24 @@ static int gear_sync_apply(sd_gear_sim *g, double t, double *y)
         }
     }
     if (g->imp.active && t > g->imp.t_end) g->imp.active = 0;
-    double D = m->p.backlash, x = y[0];
-    sd_contact now = x >= D ? SD_CONTACT_DRIVE : (x <= -D ? SD_CONTACT_BACK : SD_CONTACT_NONE);
+    sd_contact now = contact_at(m, y[0]);
     if (now == g->contact) return kind;
-    if (g->contact == SD_CONTACT_NONE) {
-        /* Arriving at a boundary: apply the impact rule to the velocity at
-         * the step end (no location, no projection). A state past the
-         * boundary but moving away is a rebound still on its way out. */
-        int side = now == SD_CONTACT_DRIVE ? 1 : -1;
-        if (side * y[1] <= 0.0) return kind;
-        double xsave = y[0];
-        kind = count(g, boundary_impact(g, t, y, side));
-        y[0] = xsave;
-        return kind;
+    if (g->contact != SD_CONTACT_NONE) {
+        int was_drive = g->contact == SD_CONTACT_DRIVE;
+        g->contact = SD_CONTACT_NONE;
+        g->imp.active = 0;
+        kind = count(g, was_drive ? SD_EV_DRIVE_CONTACT_LOSS : SD_EV_BACK_CONTACT_LOSS);
+        if (now == SD_CONTACT_NONE) return kind;
+        /* Else jumped across the whole gap in one step. */
     }
-    int was_drive = g->contact == SD_CONTACT_DRIVE;
-    g->contact = SD_CONTACT_NONE;
-    g->imp.active = 0;
-    kind = count(g, was_drive ? SD_EV_DRIVE_CONTACT_LOSS : SD_EV_BACK_CONTACT_LOSS);
-    if (now != SD_CONTACT_NONE) {
-        /* Jumped across the whole gap in one step. */
-        int side = now == SD_CONTACT_DRIVE ? 1 : -1;
-        double xsave = y[0];
-        if (side * y[1] > 0.0) kind = count(g, boundary_impact(g, t, y, side));
-        y[0] = xsave;
-    }
+    /* Arriving at a boundary: apply the impact rule to the velocity at the
+     * step end (no location, no projection). A state past the boundary but
+     * moving away is a rebound still on its way out. */
+    int side = now == SD_CONTACT_DRIVE ? 1 : -1;
+    if (side * y[1] <= 0.0) return kind;
+    double xsave = y[0];
+    kind = count(g, boundary_impact(g, t, y, side));
+    y[0] = xsave;
     return kind;
 }
 
@@ -984,7 +996,7 @@ void sd_gear_sim_start(sd_gear_sim *g, double tau, const double *y)
 {
     const sd_gear_model *m = g->m;
     double D = m->p.backlash;
-    g->contact = y[0] >= D ? SD_CONTACT_DRIVE : (y[0] <= -D ? SD_CONTACT_BACK : SD_CONTACT_NONE);
+    g->contact = contact_at(m, y[0]);
     /* Exactly on a boundary and moving into the gap: disengaged. */
     if (y[0] == D && y[1] < 0.0) g->contact = SD_CONTACT_NONE;
     if (y[0] == -D && y[1] > 0.0) g->contact = SD_CONTACT_NONE;
@@ -992,19 +1004,11 @@ void sd_gear_sim_start(sd_gear_sim *g, double tau, const double *y)
     double cycle = period_start(m, ph);
     set_segment(g, locate_segment(m, ph - cycle), cycle);
     /* Guard against a segment end at (rounding-close to) tau itself. */
-    while (g->t_seg_end <= tau) {
-        size_t next = g->seg + 1;
-        if (next == m->nbreaks) {
-            next = 0;
-            cycle += m->span;
-        }
-        set_segment(g, next, cycle);
-    }
+    while (g->t_seg_end <= tau) next_segment(g);
     memset(&g->imp, 0, sizeof g->imp);
     memset(&g->bc, 0, sizeof g->bc);
     g->ev_peak = g->ev_impulse = 0.0;
-    memset(g->counts, 0, sizeof g->counts);
-    g->impacts_started = g->impacts_truncated = 0;
+    sd_gear_sim_clear_counts(g);
 }
 
 const sd_system *sd_gear_sim_system(const sd_gear_sim *g) { return &g->sys; }
@@ -1111,8 +1115,7 @@ static int gear_jacobian(double t, const double *y, double *J, void *params)
     if (in_compression(g, t)) return 0; /* the profile depends on time only */
     /* Recovery: F = F_pk cos(w acos c), c = F_me / F_pk with F_me linear in
      * (x, v); dF/dc = F_pk w sin(w theta) / sin(theta). */
-    double f_end = im->sign * (im->k_end * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
-    double c = f_end / im->f_peak;
+    double c = recovery_ratio(g, y);
     if (c >= 1.0 || c <= -1.0) return 0;
     double w = (t - im->t0 - im->ts) / im->tr, theta = acos(c);
     double ratio = sin(theta) > 1e-12 ? sin(w * theta) / sin(theta) : w;
@@ -1147,8 +1150,7 @@ static void impact_force_params(const sd_gear_sim *g, double t, const double *y,
         return;
     }
     /* F = F_max cos(A w), A = acos(c), c = F_me/F_max (clamped), w = (u - tau_s)/tau_r. */
-    double f_end = im->sign * (im->k_end * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
-    double c = f_end / im->f_peak;
+    double c = recovery_ratio(g, y);
     int clamped = c >= 1.0 || c <= -1.0;
     c = c > 1.0 ? 1.0 : (c < -1.0 ? -1.0 : c);
     double w = (u - im->ts) / im->tr, A = acos(c), sw = sin(A * w);
