@@ -38,7 +38,7 @@ struct sd_solver {
     int dense_status;    /* a failed rhs while sd_solver_dense built dop853's dense output */
     sd_linear_fn linear; /* the system's linear-field declaration (may be NULL) */
     sd_stepper st;       /* stage storage and dense output of the last step */
-    double *ynew, *ytry, *yev, *ybefore;
+    double *ynew, *ytry, *yev, *ybefore; /* y, these, f0 and g0, g1, gq share y's allocation */
     double *g0, *g1, *gq;
     int *dir;
     double *ring;        /* times of the last max_events events */
@@ -73,14 +73,6 @@ void sd_solver_free(sd_solver *s)
     if (!s) return;
     sd_stepper_free(&s->st);
     free(s->y);
-    free(s->f0);
-    free(s->ynew);
-    free(s->ytry);
-    free(s->yev);
-    free(s->ybefore);
-    free(s->g0);
-    free(s->g1);
-    free(s->gq);
     free(s->dir);
     free(s->ring);
     free(s);
@@ -89,9 +81,7 @@ void sd_solver_free(sd_solver *s)
 sd_solver *sd_solver_alloc(const sd_system *sys, const sd_solver_options *opt)
 {
     if (!sys || !sys->rhs || sys->dim == 0 || !opt) return NULL;
-    if (opt->method != SD_METHOD_DOPRI5 && opt->method != SD_METHOD_DOP853 && opt->method != SD_METHOD_RK4 &&
-        opt->method != SD_METHOD_RK4_PAPER && opt->method != SD_METHOD_AUTO)
-        return NULL;
+    if (opt->method < SD_METHOD_DOPRI5 || opt->method > SD_METHOD_AUTO) return NULL;
     int adaptive = sd_method_is_adaptive(opt->method);
     if (!adaptive && !(opt->h_fixed > 0.0)) return NULL;
     if (adaptive && !(opt->rtol > 0.0 && opt->atol > 0.0)) return NULL;
@@ -101,22 +91,21 @@ sd_solver *sd_solver_alloc(const sd_system *sys, const sd_solver_options *opt)
     s->opt = *opt;
     s->opt.method = sd_method_resolve(opt->method, opt->rtol);
     size_t n = s->n = sys->dim, ng = sys->nguards ? sys->nguards : 1;
-    s->y = calloc(n, sizeof(double));
-    s->f0 = calloc(n, sizeof(double));
-    s->ynew = calloc(n, sizeof(double));
-    s->ytry = calloc(n, sizeof(double));
-    s->yev = calloc(n, sizeof(double));
-    s->ybefore = calloc(n, sizeof(double));
-    s->g0 = calloc(ng, sizeof(double));
-    s->g1 = calloc(ng, sizeof(double));
-    s->gq = calloc(ng, sizeof(double));
+    s->y = calloc(6 * n + 3 * ng, sizeof(double));
     s->dir = calloc(ng, sizeof(int));
     s->ring = opt->max_events ? calloc(opt->max_events, sizeof(double)) : NULL;
-    if (!s->y || !s->f0 || !s->ynew || !s->ytry || !s->yev || !s->ybefore || !s->g0 || !s->g1 ||
-        !s->gq || !s->dir || (opt->max_events && !s->ring) || sd_stepper_init(&s->st, n) != 0) {
+    if (!s->y || !s->dir || (opt->max_events && !s->ring) || sd_stepper_init(&s->st, n) != 0) {
         sd_solver_free(s);
         return NULL;
     }
+    s->f0 = s->y + n;
+    s->ynew = s->f0 + n;
+    s->ytry = s->ynew + n;
+    s->yev = s->ytry + n;
+    s->ybefore = s->yev + n;
+    s->g0 = s->ybefore + n;
+    s->g1 = s->g0 + ng;
+    s->gq = s->g1 + ng;
     if (opt->error_dim > 0 && opt->error_dim < n) s->st.nerr = opt->error_dim;
     return s;
 }
@@ -216,6 +205,13 @@ static int initial_step(sd_solver *s, double span, double *h_out)
     return SD_OK;
 }
 
+/* The step's end state ynew at t1 becomes the current state. */
+static void accept(sd_solver *s, double t1)
+{
+    s->t = t1;
+    memcpy(s->y, s->ynew, s->n * sizeof(double));
+}
+
 static int finite_state(const double *y, size_t n)
 {
     for (size_t i = 0; i < n; ++i)
@@ -231,11 +227,11 @@ static int crosses(int dir, double ga, double gb)
     return 0;
 }
 
-static double guard_at(sd_solver *s, double t, size_t i)
+/* The guards at t on the dense output, into gq (the state into yev). */
+static inline __attribute__((always_inline)) void guards_at(sd_solver *s, double t)
 {
     sd_stepper_dense(&s->st, t, s->yev);
     s->sys.guards(t, s->yev, s->gq, s->dir, s->sys.params);
-    return s->gq[i];
 }
 
 /* Root of guard i on [ta, tb] (crossing bracketed) by the Illinois method
@@ -248,7 +244,8 @@ static double locate(sd_solver *s, size_t i, double ta, double ga, double tb, do
         if (tb - ta <= tol) break;
         double tm = (ga * tb - gb * ta) / (ga - gb);
         if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
-        double gm = guard_at(s, tm, i);
+        guards_at(s, tm);
+        double gm = s->gq[i];
         if (gm == 0.0) return tm;
         if ((gm < 0.0) == (ga < 0.0)) {
             ta = tm;
@@ -288,8 +285,7 @@ static int find_crossing(sd_solver *s, double t0, double t1, double *t_cross, in
         double tz = t0;
         for (double frac = 1e-9; frac < 2e-3; frac *= 100.0) {
             tz = t0 + frac * (t1 - t0);
-            sd_stepper_dense(&s->st, tz, s->yev);
-            s->sys.guards(tz, s->yev, s->gq, s->dir, s->sys.params);
+            guards_at(s, tz);
             int still = 0;
             for (size_t i = 0; i < ng; ++i) still |= s->g1[i] == 0.0 && s->gq[i] == 0.0;
             if (!still) break;
@@ -300,9 +296,7 @@ static int find_crossing(sd_solver *s, double t0, double t1, double *t_cross, in
     }
     for (int j = 1; j <= m + 1; ++j) {
         double tb = j == m + 1 ? t1 : t0 + (t1 - t0) * (double)j / (double)(m + 1);
-        /* Values at tb (dense output; at t1 it equals the step's end). */
-        sd_stepper_dense(&s->st, tb, s->yev);
-        s->sys.guards(tb, s->yev, s->gq, s->dir, s->sys.params);
+        guards_at(s, tb); /* at t1 the dense output equals the step's end */
         if (detect_only) {
             /* No location: swap the buffers instead of copying. */
             for (size_t i = 0; i < ng; ++i)
@@ -322,9 +316,7 @@ static int find_crossing(sd_solver *s, double t0, double t1, double *t_cross, in
                 best = (int)i;
                 best_t = tc;
             }
-            /* locate() overwrote gq; restore the values at tb. */
-            sd_stepper_dense(&s->st, tb, s->yev);
-            s->sys.guards(tb, s->yev, s->gq, s->dir, s->sys.params);
+            guards_at(s, tb); /* locate() overwrote gq */
         }
         if (best >= 0) {
             *t_cross = best_t;
@@ -411,13 +403,9 @@ static int advance_paper(sd_solver *s, double t_end, const sd_observer *obs)
         if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;
         double t1 = (h == t_end - s->t) ? t_end : s->t + h;
         ++s->stats.steps;
-        if (obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, t1)) {
-            s->t = t1;
-            memcpy(s->y, s->ynew, s->n * sizeof(double));
-            return SD_OK;
-        }
-        s->t = t1;
-        memcpy(s->y, s->ynew, s->n * sizeof(double));
+        int stop = obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, t1);
+        accept(s, t1);
+        if (stop) return SD_OK;
         s->f0_valid = 0;
         if (s->sys.sync) {
             memcpy(s->ybefore, s->y, s->n * sizeof(double));
@@ -434,11 +422,6 @@ static int advance_paper(sd_solver *s, double t_end, const sd_observer *obs)
     return SD_OK;
 }
 
-/* One step of the closed-form propagator set up in s->st.lin: towards
- * target, at most 1.5 / rate long (rate: the fastest time scale of the
- * field) so that the interior guard checks sample each oscillation finely;
- * a crossing is located on the exact solution and needs no redone step.
- * Returns SD_OK, a negative status, or 1 when the observer stopped. */
 /* Guard values and slopes at one time of the closed form (affine guards). */
 typedef struct {
     double t, g[SD_LINEAR_MAX_GUARDS], dg[SD_LINEAR_MAX_GUARDS];
@@ -590,6 +573,11 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
     return -1;
 }
 
+/* One step of the closed-form propagator set up in s->st.lin: towards
+ * target, at most 1.5 / rate long (rate: the fastest time scale of the
+ * field) so that the interior guard checks sample each oscillation finely;
+ * a crossing is located on the exact solution and needs no redone step.
+ * Returns SD_OK, a negative status, or 1 when the observer stopped. */
 static int exact_step(sd_solver *s, const sd_linear_field *L, double target, double span, int is_time_event,
                       const sd_observer *obs)
 {
@@ -614,10 +602,7 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
         sd_stepper_set_end(st, tc);
     }
     int stop = t1 > s->t && obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, t1);
-    if (t1 > s->t) {
-        s->t = t1;
-        memcpy(s->y, s->ynew, s->n * sizeof(double));
-    }
+    if (t1 > s->t) accept(s, t1);
     s->f0_valid = 0;
     if (stop) return 1;
     if (which >= 0 || (lands && is_time_event)) {
@@ -626,6 +611,10 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
     }
     return SD_OK;
 }
+
+/* What the advance returns for a nonzero status of a step or an event: a
+ * negative status as it is, 1 (the observer stopped it) as SD_OK. */
+static int ended(int rc) { return rc < 0 ? rc : SD_OK; }
 
 int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
 {
@@ -638,7 +627,6 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
     int d8 = s->opt.method == SD_METHOD_DOP853;
     double expo = d8 ? 1.0 / 8.0 : 0.2, fac_min = d8 ? 0.333 : 0.2, fac_max = d8 ? 6.0 : 5.0;
     size_t ng = s->sys.nguards;
-    int rc_tiny;
 
     while (s->t < t_end) {
         double t_time = s->sys.next_time_event ? s->sys.next_time_event(s->t, s->sys.params) : INFINITY;
@@ -651,9 +639,8 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         if (span <= 16.0 * DBL_EPSILON * fmax(1.0, fabs(s->t))) {
             s->t = target;
             if (is_time_event) {
-                rc_tiny = fire_event(s, s->t, SD_EVENT_TIME, obs);
-                if (rc_tiny < 0) return rc_tiny;
-                if (rc_tiny > 0) return SD_OK;
+                int rc = fire_event(s, s->t, SD_EVENT_TIME, obs);
+                if (rc) return ended(rc);
             }
             continue;
         }
@@ -670,8 +657,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
                 if ((s->dir[i] > 0 && s->g0[i] > 0.0) || (s->dir[i] < 0 && s->g0[i] < 0.0)) late = (int)i;
             if (late >= 0) {
                 rc = fire_event(s, s->t, late, obs);
-                if (rc < 0) return rc;
-                if (rc > 0) return SD_OK;
+                if (rc) return ended(rc);
                 continue;
             }
         }
@@ -681,8 +667,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
             memset(&L, 0, sizeof L);
             if (s->linear(s->t, &L, s->sys.params) && sd_linprop_init_cached(&s->st.lin_cache, &s->st.lin, &L, s->t, s->y)) {
                 rc = exact_step(s, &L, target, span, is_time_event, obs);
-                if (rc < 0) return rc;
-                if (rc > 0) return SD_OK;
+                if (rc) return ended(rc);
                 continue;
             }
         }
@@ -773,21 +758,18 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
                 if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;
                 int stop = obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, tc);
                 if (s->dense_status != SD_OK) return s->dense_status;
-                s->t = tc;
-                memcpy(s->y, s->ynew, s->n * sizeof(double));
+                accept(s, tc);
                 s->f0_valid = 0;
                 if (stop) return SD_OK;
             }
             rc = fire_event(s, s->t, which, obs);
-            if (rc < 0) return rc;
-            if (rc > 0) return SD_OK;
+            if (rc) return ended(rc);
             continue;
         }
 
         int stop = obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, t1);
         if (s->dense_status != SD_OK) return s->dense_status;
-        s->t = t1;
-        memcpy(s->y, s->ynew, s->n * sizeof(double));
+        accept(s, t1);
         /* FSAL: the last stage is f(t1, y1) for dopri5; rk4 computed it for
          * its dense output. */
         memcpy(s->f0, s->st.f_end, s->n * sizeof(double));
@@ -795,8 +777,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         if (stop) return SD_OK;
         if (lands && is_time_event) {
             rc = fire_event(s, s->t, SD_EVENT_TIME, obs);
-            if (rc < 0) return rc;
-            if (rc > 0) return SD_OK;
+            if (rc) return ended(rc);
         }
     }
     return SD_OK;
