@@ -107,23 +107,22 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     P->d[0] = F->d[0];
     P->d[1] = F->d[1];
     double b[2] = {F->b[0], F->b[1]};
-    if (F->omega == 0.0) P->sn0 = sin(F->phase);
+    double A2[4] = {A[0] * A[0] + A[1] * A[2], A[0] * A[1] + A[1] * A[3], A[2] * A[0] + A[3] * A[2],
+                    A[2] * A[1] + A[3] * A[3]};
     if (F->omega == 0.0) {
         /* Constant forcing: fold d sin(phase) into b. */
-        b[0] += F->d[0] * sin(F->phase);
-        b[1] += F->d[1] * sin(F->phase);
+        P->sn0 = sin(F->phase);
+        b[0] += F->d[0] * P->sn0;
+        b[1] += F->d[1] * P->sn0;
     } else {
-        double A2[4] = {A[0] * A[0] + A[1] * A[2] + F->omega * F->omega, A[0] * A[1] + A[1] * A[3],
-                        A[2] * A[0] + A[3] * A[2], A[2] * A[1] + A[3] * A[3] + F->omega * F->omega};
+        double w2 = F->omega * F->omega, M[4] = {A2[0] + w2, A2[1], A2[2], A2[3] + w2};
         double r[2] = {-F->omega * F->d[0], -F->omega * F->d[1]};
-        if (!mat2_solve(A2, r, P->pc)) return 0; /* undamped resonance */
+        if (!mat2_solve(M, r, P->pc)) return 0; /* undamped resonance */
         mat2_vec(A, P->pc, P->ps);
         P->ps[0] /= F->omega;
         P->ps[1] /= F->omega;
     }
-    double A2n[4] = {A[0] * A[0] + A[1] * A[2], A[0] * A[1] + A[1] * A[3], A[2] * A[0] + A[3] * A[2],
-                     A[2] * A[1] + A[3] * A[3]};
-    if (A2n[0] == 0.0 && A2n[1] == 0.0 && A2n[2] == 0.0 && A2n[3] == 0.0) {
+    if (A2[0] == 0.0 && A2[1] == 0.0 && A2[2] == 0.0 && A2[3] == 0.0) {
         P->nilpotent = 1;
         P->b[0] = b[0];
         P->b[1] = b[1];
@@ -202,21 +201,9 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
         /* |e^{mu tau} C| and |e^{mu tau} S| on [0, T]: for q < 0 |C| <= 1,
          * |S| <= min(tau, 1/r); for q > 0 cosh(r tau) <= e^{r tau} and
          * sinh(r tau)/r <= tau e^{r tau}; for q = 0 C = 1, S = tau. */
-        double ec, es;
-        if (P->q < 0.0) {
-            double em = P->mu > 0.0 ? exp(P->mu * T) : 1.0;
-            ec = em;
-            es = em * min2(T, 1.0 / sqrt(-P->q));
-        } else if (P->q > 0.0) {
-            double g = P->mu + sqrt(P->q), em = g > 0.0 ? exp(g * T) : 1.0;
-            ec = em;
-            es = em * T;
-        } else {
-            double em = P->mu > 0.0 ? exp(P->mu * T) : 1.0;
-            ec = em;
-            es = em * T;
-        }
-        double R = ec * fabs(cz) + es * fabs(caz);
+        double g = P->q > 0.0 ? P->mu + sqrt(P->q) : P->mu, em = g > 0.0 ? exp(g * T) : 1.0;
+        double es = em * (P->q < 0.0 ? min2(T, 1.0 / sqrt(-P->q)) : T);
+        double R = em * fabs(cz) + es * fabs(caz);
         plo = -R;
         phi = R;
     }
