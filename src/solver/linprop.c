@@ -201,8 +201,15 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
         /* |e^{mu tau} C| and |e^{mu tau} S| on [0, T]: for q < 0 |C| <= 1,
          * |S| <= min(tau, 1/r); for q > 0 cosh(r tau) <= e^{r tau} and
          * sinh(r tau)/r <= tau e^{r tau}; for q = 0 C = 1, S = tau. */
-        double g = P->q > 0.0 ? P->mu + sqrt(P->q) : P->mu, em = g > 0.0 ? exp(g * T) : 1.0;
-        double es = em * (P->q < 0.0 ? min2(T, 1.0 / sqrt(-P->q)) : T);
+        double em, es;
+        if (P->q < 0.0) {
+            em = P->mu > 0.0 ? exp(P->mu * T) : 1.0;
+            es = em * min2(T, 1.0 / sqrt(-P->q));
+        } else {
+            double g = P->q > 0.0 ? P->mu + sqrt(P->q) : P->mu;
+            em = g > 0.0 ? exp(g * T) : 1.0;
+            es = em * T;
+        }
         double R = em * fabs(cz) + es * fabs(caz);
         plo = -R;
         phi = R;
