@@ -167,17 +167,7 @@ static inline __attribute__((always_inline)) int dop853_step(sd_stepper *st, con
     if (deno <= 0.0) deno = 1.0;
     *err_norm = fabs(h) * e5 * sqrt(1.0 / ((double)st->nerr * deno));
     st->f_end = k[12];
-    for (size_t i = 0; i < n; ++i) {
-        double dy = ynew[i] - y[i], bspl = h * k[0][i] - dy;
-        st->r[0][i] = y[i];
-        st->r[1][i] = dy;
-        st->r[2][i] = bspl;
-        st->r[3][i] = dy - h * k[12][i] - bspl;
-    }
-    st->t0 = t;
-    st->t1 = t + h;
-    st->h = h;
-    st->kind = SD_DENSE_DOP853;
+    sd_stepper_taken(st, t, h, y, ynew, k[12], SD_DENSE_DOP853, n);
     return 0;
 #undef STAGE
 }

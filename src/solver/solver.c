@@ -599,7 +599,7 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
     if (which >= 0) {
         t1 = tc;
         sd_linprop_eval(&st->lin, tc, s->ynew);
-        sd_stepper_set_end(st, tc);
+        st->t1 = tc;
     }
     int stop = t1 > s->t && obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, t1);
     if (t1 > s->t) accept(s, t1);
@@ -719,7 +719,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
             t1 = target;
             lands = 1;
         }
-        sd_stepper_set_end(&s->st, t1);
+        s->st.t1 = t1; /* exactly: t0 + h may round */
         ++s->stats.steps;
         if (adaptive) {
             double fac = err > 0.0 ? fmin(fac_max, fmax(fac_min, 0.9 * pow(err, -expo))) : fac_max;
@@ -752,7 +752,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
                     rc = take_step(s, tc - s->t, &err);
                     s->stats.evals_redo += s->st.last_evals;
                     if (rc) return rc;
-                    sd_stepper_set_end(&s->st, tc);
+                    s->st.t1 = tc;
                     ++s->stats.steps;
                 }
                 if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;

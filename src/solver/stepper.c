@@ -79,19 +79,10 @@ int sd_stepper_dopri5(sd_stepper *st, const sd_system *sys, double t, const doub
         err += (e / sc) * (e / sc);
     }
     *err_norm = sqrt(err / (double)st->nerr);
-    for (size_t i = 0; i < n; ++i) {
-        double dy = ynew[i] - y[i], bspl = h * k1[i] - dy;
-        st->r[0][i] = y[i];
-        st->r[1][i] = dy;
-        st->r[2][i] = bspl;
-        st->r[3][i] = dy - h * k7[i] - bspl;
+    sd_stepper_taken(st, t, h, y, ynew, k7, SD_DENSE_DOPRI5, n);
+    for (size_t i = 0; i < n; ++i)
         st->r[4][i] = h * (d1 * k1[i] + d3 * k3[i] + d4 * k4[i] + d5 * k5[i] + d6 * k6[i] + d7 * k7[i]);
-    }
-    st->t0 = t;
-    st->t1 = t + h;
-    st->h = h;
     st->f_end = k7;
-    st->kind = SD_DENSE_DOPRI5;
     return 0;
 }
 
@@ -128,5 +119,3 @@ int sd_stepper_rk4(sd_stepper *st, const sd_system *sys, double t, const double 
     st->kind = SD_DENSE_HERMITE;
     return 0;
 }
-
-void sd_stepper_set_end(sd_stepper *st, double t1) { st->t1 = t1; }

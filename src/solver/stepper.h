@@ -94,8 +94,24 @@ int sd_stepper_dop853_dense_prepare(sd_stepper *st, const sd_system *sys);
 int sd_stepper_rk4(sd_stepper *st, const sd_system *sys, double t, const double *y,
                    const double *f0, double h, double *ynew);
 
-/* Make the dense output's end exactly t1 (guards against t0 + h rounding). */
-void sd_stepper_set_end(sd_stepper *st, double t1);
+/* The step's span and dense-output kind, and the cubic Hermite part of
+ * the Dormand–Prince dense outputs (r[0..3]) from y, y1 and k[0] = f(t, y),
+ * f1 = f(t + h, y1); n = st->n, a constant where the caller's loops unroll. */
+static inline void sd_stepper_taken(sd_stepper *st, double t, double h, const double *y, const double *ynew,
+                                    const double *f1, sd_dense_kind kind, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        double dy = ynew[i] - y[i], bspl = h * st->k[0][i] - dy;
+        st->r[0][i] = y[i];
+        st->r[1][i] = dy;
+        st->r[2][i] = bspl;
+        st->r[3][i] = dy - h * f1[i] - bspl;
+    }
+    st->t0 = t;
+    st->t1 = t + h;
+    st->h = h;
+    st->kind = kind;
+}
 
 /* Inline: the driver's guard checks read it several times a step. */
 static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_stepper *st, double t, double *y)
