@@ -532,16 +532,6 @@ static int impact_on(const sd_gear_sim *g, double t)
     return g->paper ? t <= g->imp.t_end : 1;
 }
 
-static double force_at(const sd_gear_sim *g, double t, const double *y, size_t seg, double s)
-{
-    const sd_gear_model *m = g->m;
-    if (g->contact == SD_CONTACT_NONE) return 0.0;
-    if (g->bc.active) return g->bc.sign * boundary_force(g, y);
-    if (impact_on(g, t)) return g->imp.sign * impact_force(g, t, y);
-    double k = eval_seg(m, m->cycle.stiffness, seg, s);
-    return k * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
-}
-
 /* h F in mesh in general: the cycle functions at the phase, impacts. */
 static __attribute__((noinline)) double contact_term(sd_gear_sim *g, double t, const double *y)
 {
@@ -642,14 +632,6 @@ static void next_segment(sd_gear_sim *g)
     else set_segment(g, g->seg + 1, g->seg_cycle);
 }
 
-/* The stiffness at the current segment's end (left limit), then
- * next_segment: what a switching impact at that breakpoint needs. */
-static double pass_breakpoint(sd_gear_sim *g)
-{
-    double k_before = eval_seg(g->m, g->m->cycle.stiffness, g->seg, seg_hi(g->m, g->seg));
-    next_segment(g);
-    return k_before;
-}
 
 /* The next switching breakpoint strictly after segment `seg` of `cycle`:
  * its time. Used to bound an impact interval. */
@@ -759,6 +741,21 @@ static void start_switching_impact(sd_gear_sim *g, double t, const double *y, do
     g->ev_started = 1;
     g->impacts_started++;
     if (truncated) g->impacts_truncated++;
+}
+
+/* Into the next segment across the breakpoint reached at t: at a switching
+ * point the switch's kind, and the switching impact it may start (none
+ * while not meshing: disengaged or in a boundary impact); SD_EV_NONE at
+ * another breakpoint. */
+static int pass_breakpoint(sd_gear_sim *g, double t, const double *y)
+{
+    double k_before = eval_seg(g->m, g->m->cycle.stiffness, g->seg, seg_hi(g->m, g->seg));
+    next_segment(g);
+    int sw = g->m->switching[g->seg];
+    if (!sw) return SD_EV_NONE;
+    if (g->contact == SD_CONTACT_NONE || g->bc.active) return SD_EV_SWITCH_FREE;
+    start_switching_impact(g, t, y, k_before);
+    return sw > 0 ? SD_EV_SWITCH_SINGLE_TO_DOUBLE : SD_EV_SWITCH_DOUBLE_TO_SINGLE;
 }
 
 /* Put x exactly on the boundary it was located at (a located event lies
@@ -904,20 +901,9 @@ static int gear_event_apply(sd_gear_sim *g, double t, double *y, int which)
         }
     }
     if (t >= g->t_seg_end) {
-        double k_before = pass_breakpoint(g);
-        int sw = m->switching[g->seg];
-        if (sw) {
-            /* During a boundary impact the pair is not meshing: no
-             * switching impact, as when disengaged. */
-            if (g->contact == SD_CONTACT_NONE || g->bc.active) {
-                kind = SD_EV_SWITCH_FREE;
-            } else {
-                kind = sw > 0 ? SD_EV_SWITCH_SINGLE_TO_DOUBLE : SD_EV_SWITCH_DOUBLE_TO_SINGLE;
-                start_switching_impact(g, t, y, k_before);
-            }
-        } else if (kind == SD_EV_NONE) {
-            kind = SD_EV_SEGMENT;
-        }
+        int sw = pass_breakpoint(g, t, y);
+        if (sw != SD_EV_NONE) kind = sw;
+        else if (kind == SD_EV_NONE) kind = SD_EV_SEGMENT;
     }
     return count(g, kind);
 }
@@ -939,14 +925,8 @@ static int gear_sync_apply(sd_gear_sim *g, double t, double *y)
     int kind = SD_EV_NONE;
     /* Breakpoints passed during the step, in order. */
     while (t >= g->t_seg_end) {
-        double t_break = g->t_seg_end, k_before = pass_breakpoint(g);
-        int sw = m->switching[g->seg];
-        if (sw && g->contact != SD_CONTACT_NONE) {
-            kind = count(g, sw > 0 ? SD_EV_SWITCH_SINGLE_TO_DOUBLE : SD_EV_SWITCH_DOUBLE_TO_SINGLE);
-            start_switching_impact(g, t_break, y, k_before);
-        } else if (sw) {
-            kind = count(g, SD_EV_SWITCH_FREE);
-        }
+        int sw = pass_breakpoint(g, g->t_seg_end, y);
+        if (sw != SD_EV_NONE) kind = count(g, sw);
     }
     if (g->imp.active && t > g->imp.t_end) g->imp.active = 0;
     sd_contact now = contact_at(m, y[0]);
@@ -1019,25 +999,19 @@ int sd_gear_sim_linear(double tau, sd_linear_field *L, void *sim)
     const sd_gear_model *m = g->m;
     (void)tau;
     if (g->paper || g->imp.active) return 0;
-    /* The guards of gear_guards, all affine: x - D, x + D and, with
-     * compliant boundaries, v. */
+    /* Free flight; the guards of gear_guards, all affine: x - D, x + D
+     * and, with compliant boundaries, v. L comes zeroed (solver.h): only
+     * the nonzero entries. */
     L->naffine = (int)g->sys.nguards;
-    L->gc[0][0] = L->gc[1][0] = 1.0;
+    L->gc[0][0] = L->gc[1][0] = L->gc[2][1] = 1.0;
     L->ge[0] = -m->p.backlash;
     L->ge[1] = m->p.backlash;
-    L->gc[2][1] = 1.0;
     L->omega = m->p.omega;
     L->phase = m->p.ste_phase;
-    L->d[0] = 0.0;
     L->d[1] = m->ste_amp;
-    L->A[0] = 0.0;
     L->A[1] = 1.0;
-    L->b[0] = 0.0;
-    if (g->contact == SD_CONTACT_NONE) {
-        L->A[2] = L->A[3] = 0.0;
-        L->b[1] = m->p.load;
-        return 1;
-    }
+    L->b[1] = m->p.load;
+    if (g->contact == SD_CONTACT_NONE) return 1;
     if (!m->seg_const[g->seg]) return 0;
     double mid = 0.5 * (m->breaks[g->seg] + seg_hi(m, g->seg));
     double k = eval_seg(m, m->cycle.stiffness, g->seg, mid);
@@ -1074,9 +1048,13 @@ sd_mesh_state sd_gear_sim_state(const sd_gear_sim *g, double tau)
 
 double sd_gear_sim_force(const sd_gear_sim *g, double tau, const double *y)
 {
+    if (g->contact == SD_CONTACT_NONE) return 0.0;
+    if (g->bc.active) return g->bc.sign * boundary_force(g, y);
+    if (impact_on(g, tau)) return g->imp.sign * impact_force(g, tau, y);
     double s;
     size_t seg = segment_at(g, tau, &s);
-    return force_at(g, tau, y, seg, s);
+    const sd_gear_model *m = g->m;
+    return eval_seg(m, m->cycle.stiffness, seg, s) * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
 }
 
 void sd_gear_sim_counts(const sd_gear_sim *g, unsigned long *counts, unsigned long *impacts,
