@@ -714,27 +714,18 @@ static void start_switching_impact(sd_gear_sim *g, double t, const double *y, do
     double k_end = stiffness_left(m, t + ts + tr);
     double f_end = sign * (k_end * fx + p->damping * y[1]);
     if (!(f_peak > f_start && f_peak > f_end) || !(ts > 0.0 && tr > 0.0)) return;
+    g->imp = (impact_interval){.active = 1, .stage = STAGE_COMPRESSION, .sign = sign, .t0 = t, .ts = ts,
+                               .tr = tr, .t_peak = t + ts, .t_end = t + ts + tr,
+                               .f_start = f_start > 0.0 ? f_start : 0.0, .f_peak = f_peak, .k_end = k_end};
     impact_interval *im = &g->imp;
-    im->active = 1;
-    im->stage = STAGE_COMPRESSION;
-    im->sign = sign;
-    im->t0 = t;
-    im->ts = ts;
-    im->tr = tr;
-    im->t_peak = t + ts;
-    im->t_end = t + ts + tr;
-    im->f_start = f_start > 0.0 ? f_start : 0.0;
-    im->f_peak = f_peak;
-    im->k_end = k_end;
-    /* Sensitivities to (x, v) at the start. A shortened interval ends at
-     * the next switching point whatever v0: its tau_s and tau_r keep the
-     * ratio 1 : e_r^(-1/5), so they and k_end are then fixed. */
+    /* Sensitivities to (x, v) at the start (those to x of F_max and the
+     * times are 0). A shortened interval ends at the next switching point
+     * whatever v0: its tau_s and tau_r keep the ratio 1 : e_r^(-1/5), so
+     * they and k_end are then fixed. */
     double sv = y[1] > 0.0 ? 1.0 : -1.0; /* dv0/dv */
     im->d_fs[0] = f_start > 0.0 ? sign * k_before : 0.0;
     im->d_fs[1] = f_start > 0.0 ? sign * p->damping : 0.0;
-    im->d_fp[0] = 0.0;
     im->d_fp[1] = 1.2 * f_peak / v0 * sv;
-    im->d_ts[0] = im->d_tr[0] = im->d_ke[0] = 0.0;
     im->d_ts[1] = truncated ? 0.0 : -0.2 * ts / v0 * sv;
     im->d_tr[1] = truncated ? 0.0 : -0.2 * tr / v0 * sv;
     im->d_ke[1] = truncated ? 0.0 : stiffness_rate_left(m, t + ts + tr) * (im->d_ts[1] + im->d_tr[1]);
@@ -978,8 +969,7 @@ void sd_gear_sim_start(sd_gear_sim *g, double tau, const double *y)
     double D = m->p.backlash;
     g->contact = contact_at(m, y[0]);
     /* Exactly on a boundary and moving into the gap: disengaged. */
-    if (y[0] == D && y[1] < 0.0) g->contact = SD_CONTACT_NONE;
-    if (y[0] == -D && y[1] > 0.0) g->contact = SD_CONTACT_NONE;
+    if ((y[0] == D && y[1] < 0.0) || (y[0] == -D && y[1] > 0.0)) g->contact = SD_CONTACT_NONE;
     double ph = phase_of(m, tau);
     double cycle = period_start(m, ph);
     set_segment(g, locate_segment(m, ph - cycle), cycle);
@@ -1033,12 +1023,8 @@ void sd_gear_sim_event_impact(const sd_gear_sim *g, double *peak, double *impuls
 
 sd_mesh_state sd_gear_sim_state(const sd_gear_sim *g, double tau)
 {
-    int dbl;
-    if (g->paper) {
-        dbl = sd_gear_model_double_zone(g->m, tau);
-    } else {
-        dbl = g->m->breaks[g->seg % g->m->nb_cycle] < g->m->eps - 1.0;
-    }
+    const sd_gear_model *m = g->m;
+    int dbl = g->paper ? sd_gear_model_double_zone(m, tau) : m->breaks[g->seg % m->nb_cycle] < m->eps - 1.0;
     switch (g->contact) {
     case SD_CONTACT_DRIVE: return dbl ? SD_STATE_DRIVE_DOUBLE : SD_STATE_DRIVE_SINGLE;
     case SD_CONTACT_BACK: return dbl ? SD_STATE_BACK_DOUBLE : SD_STATE_BACK_SINGLE;
