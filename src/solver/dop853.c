@@ -110,6 +110,14 @@ static const double dd[4][16] = {
      -0.43533456590011143754432175058e+02, 0.96324553959188282948394950600e+02,
      -0.39177261675615439165231486172e+02, -0.14972683625798562581422125276e+03}};
 
+/* One stage, counted in st->count: k[dst] = f(t + c h, y + h expr). */
+#define STAGE(count, dst, c, expr)                                                                           \
+    do {                                                                                                     \
+        for (size_t i = 0; i < n; ++i) ys[i] = y[i] + h * (expr);                                            \
+        if ((rc = sys->rhs(t + (c) * h, ys, k[dst], p)) != 0) return rc;                                     \
+        ++st->count;                                                                                         \
+    } while (0)
+
 /* The step for n components, inlined twice: with n = 2 (the gear) the
  * stage loops unroll. */
 static inline __attribute__((always_inline)) int dop853_step(sd_stepper *st, const sd_system *sys, double t,
@@ -123,27 +131,22 @@ static inline __attribute__((always_inline)) int dop853_step(sd_stepper *st, con
     memcpy(k[0], f0, n * sizeof(double));
     st->last_evals = 0;
     st->dense_ready = 0;
-#define STAGE(dst, c, expr)                                                                                  \
-    do {                                                                                                     \
-        for (size_t i = 0; i < n; ++i) ys[i] = y[i] + h * (expr);                                            \
-        if ((rc = sys->rhs(t + (c) * h, ys, k[dst], p)) != 0) return rc;                                     \
-        ++st->last_evals;                                                                                    \
-    } while (0)
-    STAGE(1, c2, a21 * k[0][i]);
-    STAGE(2, c3, a31 * k[0][i] + a32 * k[1][i]);
-    STAGE(3, c4, a41 * k[0][i] + a43 * k[2][i]);
-    STAGE(4, c5, a51 * k[0][i] + a53 * k[2][i] + a54 * k[3][i]);
-    STAGE(5, c6, a61 * k[0][i] + a64 * k[3][i] + a65 * k[4][i]);
-    STAGE(6, c7, a71 * k[0][i] + a74 * k[3][i] + a75 * k[4][i] + a76 * k[5][i]);
-    STAGE(7, c8, a81 * k[0][i] + a84 * k[3][i] + a85 * k[4][i] + a86 * k[5][i] + a87 * k[6][i]);
-    STAGE(8, c9, a91 * k[0][i] + a94 * k[3][i] + a95 * k[4][i] + a96 * k[5][i] + a97 * k[6][i] + a98 * k[7][i]);
-    STAGE(9, c10,
+    STAGE(last_evals, 1, c2, a21 * k[0][i]);
+    STAGE(last_evals, 2, c3, a31 * k[0][i] + a32 * k[1][i]);
+    STAGE(last_evals, 3, c4, a41 * k[0][i] + a43 * k[2][i]);
+    STAGE(last_evals, 4, c5, a51 * k[0][i] + a53 * k[2][i] + a54 * k[3][i]);
+    STAGE(last_evals, 5, c6, a61 * k[0][i] + a64 * k[3][i] + a65 * k[4][i]);
+    STAGE(last_evals, 6, c7, a71 * k[0][i] + a74 * k[3][i] + a75 * k[4][i] + a76 * k[5][i]);
+    STAGE(last_evals, 7, c8, a81 * k[0][i] + a84 * k[3][i] + a85 * k[4][i] + a86 * k[5][i] + a87 * k[6][i]);
+    STAGE(last_evals, 8, c9,
+          a91 * k[0][i] + a94 * k[3][i] + a95 * k[4][i] + a96 * k[5][i] + a97 * k[6][i] + a98 * k[7][i]);
+    STAGE(last_evals, 9, c10,
           a101 * k[0][i] + a104 * k[3][i] + a105 * k[4][i] + a106 * k[5][i] + a107 * k[6][i] + a108 * k[7][i] +
               a109 * k[8][i]);
-    STAGE(10, c11,
+    STAGE(last_evals, 10, c11,
           a111 * k[0][i] + a114 * k[3][i] + a115 * k[4][i] + a116 * k[5][i] + a117 * k[6][i] + a118 * k[7][i] +
               a119 * k[8][i] + a1110 * k[9][i]);
-    STAGE(11, 1.0,
+    STAGE(last_evals, 11, 1.0,
           a121 * k[0][i] + a124 * k[3][i] + a125 * k[4][i] + a126 * k[5][i] + a127 * k[6][i] + a128 * k[7][i] +
               a129 * k[8][i] + a1210 * k[9][i] + a1211 * k[10][i]);
     double e5 = 0.0, e3 = 0.0;
@@ -169,7 +172,6 @@ static inline __attribute__((always_inline)) int dop853_step(sd_stepper *st, con
     st->f_end = k[12];
     sd_stepper_taken(st, t, h, y, ynew, k[12], SD_DENSE_DOP853, n);
     return 0;
-#undef STAGE
 }
 
 int sd_stepper_dop853(sd_stepper *st, const sd_system *sys, double t, const double *y, const double *f0,
@@ -187,21 +189,15 @@ int sd_stepper_dop853_dense_prepare(sd_stepper *st, const sd_system *sys)
     const double *y = st->r[0];
     void *p = sys->params;
     int rc;
-    for (size_t i = 0; i < n; ++i)
-        ys[i] = y[i] + h * (a141 * k[0][i] + a147 * k[6][i] + a148 * k[7][i] + a149 * k[8][i] + a1410 * k[9][i] +
-                            a1411 * k[10][i] + a1412 * k[11][i] + a1413 * k[12][i]);
-    if ((rc = sys->rhs(t + c14 * h, ys, k[13], p)) != 0) return rc;
-    ++st->dense_evals;
-    for (size_t i = 0; i < n; ++i)
-        ys[i] = y[i] + h * (a151 * k[0][i] + a156 * k[5][i] + a157 * k[6][i] + a158 * k[7][i] + a1511 * k[10][i] +
-                            a1512 * k[11][i] + a1513 * k[12][i] + a1514 * k[13][i]);
-    if ((rc = sys->rhs(t + c15 * h, ys, k[14], p)) != 0) return rc;
-    ++st->dense_evals;
-    for (size_t i = 0; i < n; ++i)
-        ys[i] = y[i] + h * (a161 * k[0][i] + a166 * k[5][i] + a167 * k[6][i] + a168 * k[7][i] + a169 * k[8][i] +
-                            a1613 * k[12][i] + a1614 * k[13][i] + a1615 * k[14][i]);
-    if ((rc = sys->rhs(t + c16 * h, ys, k[15], p)) != 0) return rc;
-    ++st->dense_evals;
+    STAGE(dense_evals, 13, c14,
+          a141 * k[0][i] + a147 * k[6][i] + a148 * k[7][i] + a149 * k[8][i] + a1410 * k[9][i] + a1411 * k[10][i] +
+              a1412 * k[11][i] + a1413 * k[12][i]);
+    STAGE(dense_evals, 14, c15,
+          a151 * k[0][i] + a156 * k[5][i] + a157 * k[6][i] + a158 * k[7][i] + a1511 * k[10][i] + a1512 * k[11][i] +
+              a1513 * k[12][i] + a1514 * k[13][i]);
+    STAGE(dense_evals, 15, c16,
+          a161 * k[0][i] + a166 * k[5][i] + a167 * k[6][i] + a168 * k[7][i] + a169 * k[8][i] + a1613 * k[12][i] +
+              a1614 * k[13][i] + a1615 * k[14][i]);
     for (int r = 0; r < 4; ++r)
         for (size_t i = 0; i < n; ++i) {
             double s = 0.0;
@@ -212,3 +208,4 @@ int sd_stepper_dop853_dense_prepare(sd_stepper *st, const sd_system *sys)
     st->dense_ready = 1;
     return 0;
 }
+#undef STAGE

@@ -48,13 +48,7 @@ struct sd_solver {
 
 sd_solver_options sd_solver_options_default(void)
 {
-    sd_solver_options o;
-    memset(&o, 0, sizeof o);
-    o.method = SD_METHOD_DOPRI5;
-    o.rtol = 1e-10;
-    o.atol = 1e-10;
-    o.crossing_checks = 4;
-    return o;
+    return (sd_solver_options){.method = SD_METHOD_DOPRI5, .rtol = 1e-10, .atol = 1e-10, .crossing_checks = 4};
 }
 
 int sd_method_is_adaptive(sd_method m)
@@ -676,24 +670,15 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         if (rc) return rc;
 
         double h;
+        int lands;
         if (adaptive) {
-            if (s->h <= 0.0) {
-                rc = initial_step(s, span, &s->h);
-                if (rc) return rc;
-            }
+            if (s->h <= 0.0 && (rc = initial_step(s, span, &s->h)) != SD_OK) return rc;
             h = s->h;
-        } else {
-            h = s->opt.h_fixed;
-        }
-        int lands = 0;
-        if (adaptive) {
             /* Take the event exactly; stretch slightly rather than leave a sliver. */
-            if (h >= span * (1.0 - 1e-9) || span - h < 1e-3 * h) {
-                h = span;
-                lands = 1;
-            }
+            lands = h >= span * (1.0 - 1e-9) || span - h < 1e-3 * h;
+            if (lands) h = span;
         } else {
-            h = aligned_step(h, span);
+            h = aligned_step(s->opt.h_fixed, span);
             lands = h == span;
         }
 
