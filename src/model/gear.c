@@ -270,10 +270,8 @@ sd_gear_model *sd_gear_model_alloc(const sd_gear_params *p, const sd_mesh_cycle 
     size_t nb = 0;
     b[nb++] = 0.0;
     b[nb++] = m->eps - 1.0;
-    for (size_t i = 0; i < cycle->nextra && nb < MAX_BREAKS; ++i) {
-        double s = cycle->extra_breaks[i] - floor(cycle->extra_breaks[i]);
-        b[nb++] = s;
-    }
+    for (size_t i = 0; i < cycle->nextra && nb < MAX_BREAKS; ++i)
+        b[nb++] = cycle->extra_breaks[i] - floor(cycle->extra_breaks[i]);
     qsort(b, nb, sizeof(double), cmp_double);
     if (cycle->cycles < 0 || cycle->cycles > SD_MESH_MAX_CYCLES)
         FAIL("%d mesh cycles per period outside 1 .. %d", cycle->cycles, SD_MESH_MAX_CYCLES);

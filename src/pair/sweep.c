@@ -18,13 +18,7 @@
 #include "spurdyn/schema.h"
 #include "spurdyn/simulate.h"
 
-sd_sweep_options sd_sweep_options_default(void)
-{
-    sd_sweep_options o;
-    memset(&o, 0, sizeof o);
-    o.directions = SD_SWEEP_UP;
-    return o;
-}
+sd_sweep_options sd_sweep_options_default(void) { return (sd_sweep_options){.directions = SD_SWEEP_UP}; }
 
 /* ----- configuration copies ---------------------------------------------- */
 

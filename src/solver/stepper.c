@@ -8,24 +8,23 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The 16 stages, 8 dense-output rows and the stage state in one block. */
 int sd_stepper_init(sd_stepper *st, size_t n)
 {
     memset(st, 0, sizeof *st);
     st->n = st->nerr = n;
-    for (int i = 0; i < 16; ++i)
-        if (!(st->k[i] = calloc(n, sizeof(double)))) return -1;
-    for (int i = 0; i < 8; ++i)
-        if (!(st->r[i] = calloc(n, sizeof(double)))) return -1;
-    if (!(st->ystage = calloc(n, sizeof(double)))) return -1;
+    double *block = calloc(25 * n, sizeof(double));
+    if (!block) return -1;
+    for (int i = 0; i < 16; ++i) st->k[i] = block + (size_t)i * n;
+    for (int i = 0; i < 8; ++i) st->r[i] = block + (size_t)(16 + i) * n;
+    st->ystage = block + 24 * n;
     st->f_end = st->k[6];
     return 0;
 }
 
 void sd_stepper_free(sd_stepper *st)
 {
-    for (int i = 0; i < 16; ++i) free(st->k[i]);
-    for (int i = 0; i < 8; ++i) free(st->r[i]);
-    free(st->ystage);
+    free(st->k[0]);
     memset(st, 0, sizeof *st);
 }
 
