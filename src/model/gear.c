@@ -191,8 +191,7 @@ double sd_hertz_dissipation(sd_dissipation_law law, double restitution)
 
 static double unit_fn(double s, void *ctx)
 {
-    (void)s;
-    (void)ctx;
+    (void)s, (void)ctx;
     return 1.0;
 }
 
@@ -1155,8 +1154,7 @@ static int gear_param_jacobian(double t, const double *y, double *Jp, void *para
 static void gear_event_jacobian(double t, const double *y, double *Rz, double *dtau, void *params)
 {
     const sd_gear_sim *g = params;
-    (void)t;
-    (void)y;
+    (void)t, (void)y;
     for (int i = 0; i < 16; ++i) Rz[i] = 0.0;
     for (int i = 0; i < 2; ++i)
         for (int j = 0; j < 2; ++j) {
@@ -1176,10 +1174,7 @@ static void gear_reset_jacobian(double *R, void *params)
 
 static void gear_guard_gradient(double t, const double *y, size_t i, double *grad, double *dgdt, void *params)
 {
-    (void)t;
-    (void)y;
-    (void)i;
-    (void)params;
+    (void)t, (void)y, (void)i, (void)params;
     grad[0] = 1.0; /* both guards are x -+ D */
     grad[1] = 0.0;
     *dgdt = 0.0;

@@ -389,10 +389,9 @@ static int advance_paper(sd_solver *s, double t_end, const sd_observer *obs)
     while (s->t < t_end) {
         double h = s->opt.h_fixed;
         if (s->t + h > t_end || t_end - (s->t + h) < 1e-9 * h) h = t_end - s->t;
-        int rc = ensure_f0(s);
-        if (rc) return rc;
         double dummy;
-        rc = take_step(s, h, &dummy);
+        int rc = ensure_f0(s);
+        if (!rc) rc = take_step(s, h, &dummy);
         if (rc) return rc;
         if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;
         double t1 = (h == t_end - s->t) ? t_end : s->t + h;
