@@ -279,9 +279,8 @@ sd_gear_family *sd_gear_family_alloc(const sd_config *base, const char *const *k
     }
     sd_gear_family *g = calloc(1, sizeof *g);
     if (!g || !(g->base = sd_config_copy(base))) {
-        free(g);
         snprintf(err, errlen, "out of memory");
-        return NULL;
+        goto fail;
     }
     int ehl = sd_config_get_enum(base, "friction.model") == SD_FRICTION_EHL;
     int harmonic = sd_config_get_enum(base, "ste.model") == SD_STE_HARMONIC;

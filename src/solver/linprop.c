@@ -102,10 +102,8 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     P->Am[3] = A[3] - P->mu;
     P->omega = F->omega;
     P->phase = F->phase;
-    P->bf[0] = F->b[0];
-    P->bf[1] = F->b[1];
-    P->d[0] = F->d[0];
-    P->d[1] = F->d[1];
+    memcpy(P->bf, F->b, sizeof P->bf);
+    memcpy(P->d, F->d, sizeof P->d);
     double b[2] = {F->b[0], F->b[1]};
     double A2[4] = {A[0] * A[0] + A[1] * A[2], A[0] * A[1] + A[1] * A[3], A[2] * A[0] + A[3] * A[2],
                     A[2] * A[1] + A[3] * A[3]};
