@@ -172,6 +172,16 @@ static int log_event(void *ctx, double t, int which, int kind, const double *yb,
     return 0;
 }
 
+/* An observer that asks the driver to stop after every step. */
+static int stop_each_step(void *ctx, const sd_solver *s, double t0, double t1)
+{
+    (void)s;
+    (void)t0;
+    (void)t1;
+    ++*(int *)ctx;
+    return 1;
+}
+
 int main(void)
 {
     /* 1. Smooth accuracy of dopri5 on the harmonic oscillator. */
@@ -276,6 +286,34 @@ int main(void)
         /* Accumulation point: t_inf = sqrt(2)(1 + 2e/(1-e)) = 3 sqrt(2). */
         CHECK(sd_solver_time(s) < 3.0 * sqrt(2.0) + 1e-6, "stopped before the accumulation point");
         CHECK(strlen(sd_status_string(rc)) > 10, "status has a message");
+        sd_solver_free(s);
+    }
+    /* 6. A run stopped by its observer after every step and resumed gives
+     *    the uninterrupted run's state (the derivative kept for the next
+     *    step must be the one at the state the step starts from). */
+    for (int m = 0; m < 2; ++m) {
+        sd_method meth = m ? SD_METHOD_RK4 : SD_METHOD_RK4_PAPER;
+        impact_osc o = {10.0, 1.0, 0, 0.0}; /* barrier never reached */
+        sd_system sys = {2, osc_rhs, 1, osc_guards, NULL, osc_event, NULL, &o};
+        sd_solver_options opt = sd_solver_options_default();
+        opt.method = meth;
+        opt.h_fixed = 0.01;
+        double y0[2] = {1.0, 0.0}, whole[2], pieces[2];
+        sd_solver *s = sd_solver_alloc(&sys, &opt);
+        sd_solver_reset(s, 0.0, y0);
+        CHECK(sd_solver_advance(s, 5.0, NULL) == SD_OK, "uninterrupted run");
+        memcpy(whole, sd_solver_state(s), sizeof whole);
+        sd_solver_reset(s, 0.0, y0);
+        int stops = 0, rc = SD_OK;
+        sd_observer obs = {stop_each_step, NULL, &stops};
+        while (rc == SD_OK && sd_solver_time(s) < 5.0 && stops < 1000) rc = sd_solver_advance(s, 5.0, &obs);
+        memcpy(pieces, sd_solver_state(s), sizeof pieces);
+        CHECK(rc == SD_OK && stops == 500, "stopped after each of the 500 steps");
+        CHECK_CLOSE(pieces[0], whole[0], 1e-14, m ? "rk4: resumed x(5) = uninterrupted x(5)"
+                                                  : "rk4-paper: resumed x(5) = uninterrupted x(5)");
+        CHECK_CLOSE(pieces[1], whole[1], 1e-14, m ? "rk4: resumed v(5) = uninterrupted v(5)"
+                                                  : "rk4-paper: resumed v(5) = uninterrupted v(5)");
+        CHECK_CLOSE(whole[0], cos(5.0), 1e-8, "the uninterrupted run is x = cos t");
         sd_solver_free(s);
     }
     return check_report("test_solver");

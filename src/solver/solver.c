@@ -398,8 +398,8 @@ static int advance_paper(sd_solver *s, double t_end, const sd_observer *obs)
         ++s->stats.steps;
         int stop = obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, t1);
         accept(s, t1);
-        if (stop) return SD_OK;
         s->f0_valid = 0;
+        if (stop) return SD_OK;
         if (s->sys.sync) {
             memcpy(s->ybefore, s->y, s->n * sizeof(double));
             int kind = s->sys.sync(s->t, s->y, s->sys.params);
