@@ -1329,7 +1329,7 @@ int sd_config_error(const sd_config *c, const char *name, char *err, size_t errl
     if (s->origin == ORIGIN_SET)
         sb_printf(&b, "--set %s.%s=%s: ", k->section, k->key, s->set_text);
     else
-        prefix_key(&b, &(source){ s->origin, s->origin == ORIGIN_FILE ? c->files[s->file] : NULL, s->line, NULL },
+        prefix_key(&b, &(source){ s->origin, s->origin == ORIGIN_FILE ? c->files[s->file] : NULL, s->line, "" },
                    k->section, k->key);
     va_list ap;
     va_start(ap, fmt);
