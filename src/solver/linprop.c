@@ -21,10 +21,6 @@
 
 #include "stepper.h"
 
-/* fmin/fmax for finite values (libm's calls keep NaN rules not needed here) */
-static double min2(double a, double b) { return a < b ? a : b; }
-static double max2(double a, double b) { return a > b ? a : b; }
-
 static void mat2_vec(const double *M, const double *v, double *out)
 {
     double a = M[0] * v[0] + M[1] * v[1], b = M[2] * v[0] + M[3] * v[1];
@@ -169,14 +165,14 @@ double sd_linprop_eval(const sd_linprop *P, double t, double *y)
 static void quad_range(double a, double b, double c, double T, double *lo, double *hi)
 {
     double v0 = a, v1 = a + T * (b + c * T);
-    *lo = min2(v0, v1);
-    *hi = max2(v0, v1);
+    *lo = sd_min2(v0, v1);
+    *hi = sd_max2(v0, v1);
     if (c != 0.0) {
         double tv = -b / (2.0 * c);
         if (tv > 0.0 && tv < T) {
             double vv = a + tv * (b + c * tv);
-            *lo = min2(*lo, vv);
-            *hi = max2(*hi, vv);
+            *lo = sd_min2(*lo, vv);
+            *hi = sd_max2(*hi, vv);
         }
     }
 }
@@ -202,7 +198,7 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
         double em, es;
         if (P->q < 0.0) {
             em = P->mu > 0.0 ? exp(P->mu * T) : 1.0;
-            es = em * min2(T, 1.0 / sqrt(-P->q));
+            es = em * sd_min2(T, 1.0 / sqrt(-P->q));
         } else {
             double g = P->q > 0.0 ? P->mu + sqrt(P->q) : P->mu;
             em = g > 0.0 ? exp(g * T) : 1.0;
@@ -212,7 +208,7 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
         plo = -R;
         phi = R;
     }
-    double slack = 1e-12 * (fabs(center) + H + max2(fabs(plo), fabs(phi)));
+    double slack = 1e-12 * (fabs(center) + H + sd_max2(fabs(plo), fabs(phi)));
     *lo = center + plo - H - slack;
     *hi = center + phi + H + slack;
 }
@@ -240,7 +236,7 @@ double sd_linprop_curvature(const sd_linprop *P, const double *c, double tau_max
         if (w2[j] == 0.0) continue;
         double e[2] = {j == 0, j == 1}, lo, hi;
         sd_linprop_bound(P, e, tau_max, &lo, &hi);
-        M += fabs(w2[j]) * max2(fabs(lo), fabs(hi));
+        M += fabs(w2[j]) * sd_max2(fabs(lo), fabs(hi));
     }
     double wb = w[0] * P->bf[0] + w[1] * P->bf[1], wd = w[0] * P->d[0] + w[1] * P->d[1];
     double cd = P->omega * (c[0] * P->d[0] + c[1] * P->d[1]);

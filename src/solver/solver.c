@@ -430,11 +430,6 @@ static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, 
     }
 }
 
-/* fmin/fmax for the finite values of the guard tests: libm's calls (kept
- * for their NaN rules) cost more than the tests themselves. */
-static double min2(double a, double b) { return a < b ? a : b; }
-static double max2(double a, double b) { return a > b ? a : b; }
-
 /* Whether guard i provably stays off its crossing side on [a, b], given
  * |g''| <= M there: the chord plus M d^2 / 8, and the Taylor bounds from
  * either end with its slope (the one that proves a guard just left). */
@@ -446,15 +441,15 @@ static int stays_clear(int dir, double M, const guard_pt *a, const guard_pt *b, 
      * the bound at b. */
     if (dir < 0) { /* must stay > 0 */
         double ta = ga + a->dg[i] * d - q;
-        double lo = min2(ga, gb) - 0.25 * q;
-        lo = max2(lo, ga == 0.0 && a->dg[i] > 0.0 ? min2(ta, gb) : min2(ga, ta));
-        lo = max2(lo, min2(gb, gb - b->dg[i] * d - q));
+        double lo = sd_min2(ga, gb) - 0.25 * q;
+        lo = sd_max2(lo, ga == 0.0 && a->dg[i] > 0.0 ? sd_min2(ta, gb) : sd_min2(ga, ta));
+        lo = sd_max2(lo, sd_min2(gb, gb - b->dg[i] * d - q));
         return lo > 0.0;
     }
     double ta = ga + a->dg[i] * d + q;
-    double hi = max2(ga, gb) + 0.25 * q;
-    hi = min2(hi, ga == 0.0 && a->dg[i] < 0.0 ? max2(ta, gb) : max2(ga, ta));
-    hi = min2(hi, max2(gb, gb - b->dg[i] * d + q));
+    double hi = sd_max2(ga, gb) + 0.25 * q;
+    hi = sd_min2(hi, ga == 0.0 && a->dg[i] < 0.0 ? sd_max2(ta, gb) : sd_max2(ga, ta));
+    hi = sd_min2(hi, sd_max2(gb, gb - b->dg[i] * d + q));
     return hi < 0.0;
 }
 
@@ -490,7 +485,7 @@ static double locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, co
     double t = fabs(ga) < fabs(gb) ? ta : tb, g = fabs(ga) < fabs(gb) ? ga : gb;
     double dg = fabs(ga) < fabs(gb) ? a->dg[i] : b->dg[i];
     for (int it = 0; it < 200; ++it) {
-        double tol = 4.0 * DBL_EPSILON * max2(fabs(ta), fabs(tb));
+        double tol = 4.0 * DBL_EPSILON * sd_max2(fabs(ta), fabs(tb));
         if (tb - ta <= tol) break;
         double tm = dg != 0.0 ? t - g / dg : NAN;
         if (!(tm > ta && tm < tb)) tm = (ga * tb - gb * ta) / (ga - gb);

@@ -94,6 +94,11 @@ int sd_stepper_dop853_dense_prepare(sd_stepper *st, const sd_system *sys);
 int sd_stepper_rk4(sd_stepper *st, const sd_system *sys, double t, const double *y,
                    const double *f0, double h, double *ynew);
 
+/* fmin/fmax for the finite values of the guard tests and bounds: libm's
+ * calls (kept for their NaN rules) cost more than the tests themselves. */
+static inline double sd_min2(double a, double b) { return a < b ? a : b; }
+static inline double sd_max2(double a, double b) { return a > b ? a : b; }
+
 /* The step's span and dense-output kind, and the cubic Hermite part of
  * the Dormand–Prince dense outputs (r[0..3]) from y, y1 and k[0] = f(t, y),
  * f1 = f(t + h, y1); n = st->n, a constant where the caller's loops unroll. */
