@@ -240,6 +240,19 @@ int main(void)
         CHECK(u.hits == 1, "the grazing crossing is found");
         CHECK_CLOSE(u.t_hit, asin(1.0 - 1e-9), 1e-9, "its time");
         sd_solver_free(s);
+        /* x = sin t against a wall at 0.5 over one span to t = 7: below it
+         * at t = 0 and above at t = 7, with three crossings between (pi/6 up, 5 pi/6 down, 13 pi/6 up): the first
+         * upward one, pi/6, is the event, not whichever root the bracket
+         * over the whole span converges to. */
+        forced w = {0.0, 1.0, 0.0, 0.0, 3.0, 0.5, 0, 0, 1};
+        sys.params = &w;
+        s = sd_solver_alloc(&sys, &opt);
+        sd_solver_set_linear(s, f_linear);
+        sd_solver_reset(s, 0.0, u0);
+        CHECK(sd_solver_advance(s, 7.0, NULL) == SD_OK, "oscillator against a wall it crosses three times");
+        CHECK(w.hits == 1, "one event (the wall is removed at the first)");
+        CHECK_CLOSE(w.t_hit, M_PI / 6.0, 1e-12, "the first crossing, pi/6, not a later root of the span");
+        sd_solver_free(s);
     }
     /* 3. Gear model, rectangular stiffness, no impact: Poincaré points of the
      *    closed form and of dop853 at tol 1e-12 agree to 1e-10. */

@@ -531,26 +531,39 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
     int top = 1;
     while (top > 0) {
         guard_pt *b = &stack[top - 1];
-        int best = -1, clear = 1;
-        double best_t = b->t;
+        /* A crossing is located only where it is the first: its guard
+         * provably monotone on [a, b] (one root; |g'' | <= M gives
+         * g' >= min(g'(a), g'(b)) - M d / 2) and every other armed guard
+         * provably clear; otherwise the interval is split. */
+        int crossing = 0, clear = 1;
+        double d = b->t - a.t;
         for (size_t i = 0; i < ng; ++i) {
             if (!s->dir[i]) continue;
             if (crosses(s->dir[i], a.g[i], b->g[i])) {
-                double tc = locate_affine(s, L, i, &a, b);
-                if (best < 0 || tc < best_t) {
-                    best = (int)i;
-                    best_t = tc;
-                }
+                crossing = 1;
+                double slack = 0.5 * M[i] * d;
+                if (s->dir[i] > 0 ? sd_min2(a.dg[i], b->dg[i]) - slack <= 0.0
+                                  : sd_max2(a.dg[i], b->dg[i]) + slack >= 0.0)
+                    clear = 0;
             } else if (clear && !stays_clear(s->dir[i], M[i], &a, b, (int)i)) {
                 clear = 0;
             }
         }
-        if (best >= 0) {
-            *t_cross = best_t;
+        double tm = 0.5 * (a.t + b->t), ym[2];
+        int resolved = clear || d <= 1e-12 * span || top == DEPTH || !(tm > a.t && tm < b->t);
+        if (crossing && resolved) {
+            int best = -1;
+            for (size_t i = 0; i < ng; ++i) {
+                if (!s->dir[i] || !crosses(s->dir[i], a.g[i], b->g[i])) continue;
+                double tc = locate_affine(s, L, i, &a, b);
+                if (best < 0 || tc < *t_cross) {
+                    best = (int)i;
+                    *t_cross = tc;
+                }
+            }
             return best;
         }
-        double tm = 0.5 * (a.t + b->t), ym[2];
-        if (clear || b->t - a.t <= 1e-12 * span || top == DEPTH || !(tm > a.t && tm < b->t)) {
+        if (resolved) {
             a = *b; /* [a, b] is clear: move on to the next interval */
             --top;
             continue;
