@@ -153,7 +153,7 @@ typedef void (*sd_family_summary_fn)(void *ctx, const void *storage, const struc
 
 typedef struct {
     size_t dim;                       /* state dimension, 1 .. SD_FAMILY_MAX_DIM */
-    size_t nparams;                   /* parameter vector length, 1 .. SD_FAMILY_MAX_PARAMS */
+    size_t nparams;                   /* parameter vector length, 0 .. SD_FAMILY_MAX_PARAMS */
     size_t storage_size;              /* zeroed bytes per trajectory for the system's params */
     sd_family_make_fn make;
     void (*release)(void *ctx, void *storage); /* optional */

@@ -301,7 +301,8 @@ typedef struct {
  * `skipped`) found by sd_orbit_continue in parameter o->param with the
  * other parameters at base[] (base[param2] is the start's second
  * parameter). A start lying on a curve of its type and period already
- * followed (within 1e-6 of one of its segments in the parameter plane) is
+ * followed (p within 1e-4 (1 + |p|) and u within 1e-3 (1 + |u|) of one of
+ * its segments, interpolated at the start's second parameter) is
  * skipped. Returns SD_FAMILY_OK, SD_FAMILY_ERR_ARG (bad options; err says
  * which) or SD_FAMILY_ERR_NOMEM. A start at which the extended system has
  * no solution, and a curve that ends on a failure, set status and fault

@@ -208,7 +208,8 @@ static int graze_resid(c2 *c, const double *z, double *H, cpt *pt)
         if (!rc) gl = armed_guard(m, (size_t)c->guard, tg - d, sd_solver_state(s), g, dir, &armed);
     }
     if (!rc && tg > sd_solver_time(s)) rc = sd_solver_advance(s, tg, NULL);
-    if (!rc) rc = guard_and_rate(c, m, tg, sd_solver_state(s), T, &a, &rate);
+    int told = 0; /* guard_and_rate wrote its own reason */
+    if (!rc) told = (rc = guard_and_rate(c, m, tg, sd_solver_state(s), T, &a, &rate)) != 0;
     double g2 = NAN;
     for (int k = 1; !rc && pt && k <= (central ? 1 : 2); ++k) {
         rc = sd_solver_advance(s, tg + k * d, NULL);
@@ -221,7 +222,7 @@ static int graze_resid(c2 *c, const double *z, double *H, cpt *pt)
         const double *y = sd_solver_state(s);
         for (size_t i = 0; i < n; ++i) H[i] = y[i] - z[i];
         H[n] = a, H[n + 1] = rate;
-    } else if (rc < 0) {
+    } else if (rc < 0 && !told) {
         snprintf(c->why, sizeof c->why, "%s integrating the disarmed orbit", sd_status_string(rc));
     }
     sd_solver_free(s);
@@ -280,7 +281,7 @@ static int jacobian(c2 *c, const double *z, double *J)
 }
 
 /* Chord Newton on {H = 0, crow . (z - zp) = 0} from zp with the matrix J0
- * (refreshed once when slow). z, with J1 = DH(z) when J1 != NULL, and the
+ * (refreshed once, half-way through the iteration budget). z, with J1 = DH(z) when J1 != NULL, and the
  * point data. */
 static int correct(c2 *c, const double *zp, const double *crow, const double *J0, double *z, double *J1, cpt *pt,
                    int *iters)
@@ -366,7 +367,7 @@ enum { TF_COUNT_MAX = 4 };
 
 /* The smooth test functions of the curve type at a point (tan, tref: its
  * tangent and the step's start tangent, for the cusp); types[] their
- * codim-2 kinds; *ends set for those at which the curve ends. */
+ * codim-2 kinds. */
 static int tests_of(const c2 *c, const cpt *pt, const double *tan, const double *tref, double *v, int *types)
 {
     const sd_orbit *o = &pt->p.orbit;
@@ -410,13 +411,16 @@ static int locate_smooth(c2 *c, const double *z, const double *t, const double *
 {
     double a = 0.0, b = ds, zs[ZMAX], tan[ZMAX], v[TF_COUNT_MAX];
     int types[TF_COUNT_MAX], side = 0;
+    /* Only the cusp test (test 0 of a fold curve) reads the tangent, which
+     * costs a Jacobian: the others take the step's tangent in its place. */
+    int cusp = c->type == SD_BIF_FOLD && w == 0;
     cpt ps;
     for (int it = 0; it < 100 && b - a > c->o->locate_tol; ++it) {
         double s = (a * fb - b * fa) / (fb - fa);
         if (!(s > a && s < b)) s = 0.5 * (a + b);
-        int rc = at_sigma(c, z, t, J, s, zs, &ps, tan);
+        int rc = at_sigma(c, z, t, J, s, zs, &ps, cusp ? tan : NULL);
         if (rc) return rc;
-        tests_of(c, &ps, tan, t, v, types);
+        tests_of(c, &ps, cusp ? tan : t, t, v, types);
         double fs = v[w];
         *out = ps;
         if (!isfinite(fs)) return SD_ERR_BADARG;

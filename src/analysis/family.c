@@ -250,13 +250,13 @@ int sd_family_run_(const sd_family *f, const double *param, const double *y0, co
     memset(out, 0, sizeof *out);
     out->tle = out->tle_error = out->guard_min = NAN;
     out->coord_min = out->coord_max = NAN;
-    double yend[SD_FAMILY_MAX_DIM];
-    if (!t->y_end) t->y_end = yend;
     t->npoincare = 0;
     t->period_tol = 0.0;
     sd_family_held it;
     int rc = sd_family_instance_make_(f, param, y0, o, &it, err, errlen);
     if (rc) return out->status = rc;
+    double yend[SD_FAMILY_MAX_DIM]; /* the caller's trace points here only until the end */
+    if (!t->y_end) t->y_end = yend;
     rc = f->run ? f->run(f->ctx, it.storage, &it.in, y0, o, t, err, errlen) : integrate(f, &it, y0, o, t, err, errlen);
     out->npoincare = t->npoincare;
     if (rc == SD_OK) {

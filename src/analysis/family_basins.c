@@ -79,6 +79,7 @@ static int run_cell(void *ctx, sd_map_pool *pool, size_t i, int worker, char *er
     cell_data local = {0};
     cell_data *d = c->cells ? &c->cells[i] : &local;
     if (o->resume_done && o->resume_done[i]) {
+        if (!c->cells) return 0; /* a work source's done cell: nothing here reads it */
         const sd_family_cell_state *q = &o->resume_cells[i];
         if (sd_attr_restore(q->period, q->box, q->pts, q->npts, dim, &d->a)) {
             snprintf(err, errlen, "%s: out of memory", where);
