@@ -203,7 +203,7 @@ static void test_fig8_claims(void)
         }
     }
     CHECK(seen == 4, "the four claims of 8e");
-    /* A back-side contact-in adds case 8 (and back contacting case 4). */
+    /* A back-side contact-in adds case 8 (and not case 4). */
     s[e][0].events[SD_EV_BACK_CONTACT_IN] = 1;
     CHECK(sd_paper_motion_cases(&s[e][0], 1) == (1u | 16u | 128u), "cases 1, 5 and 8");
     CHECK(sd_paper_motion_cases(&s[e][0], 0) == (1u | 128u), "without impact, case 5 needs a switching event");

@@ -223,7 +223,7 @@ static void write_report(FILE *f, const score_variant *vs, size_t nv, const scor
         char names[512];
         size_t k = 0;
         names[0] = '\0';
-        for (size_t j = 0; j < npick[s]; ++j)
+        for (size_t j = 0; j < npick[s] && k < sizeof names; ++j)
             k += (size_t)snprintf(names + k, sizeof names - k, "%s%s", j ? " + " : "", vs[pick[s][j]].name);
         if (!npick[s]) snprintf(names, sizeof names, "base (no option beats it)");
         const score_variant *cv = npick[s] ? c : &vs[0];
@@ -296,9 +296,10 @@ static int select_variants(const char *list, score_variant *vs, size_t *nv)
         char name[64];
         snprintf(name, sizeof name, "%.*s", (int)(l < 63 ? l : 63), p);
         if (sd_paper_variant_index(name) < 0) {
-            char names[1024];
+            char names[1024] = "";
             size_t k = 0;
-            for (size_t i = 0; i < n; ++i) k += (size_t)snprintf(names + k, sizeof names - k, "%s%s", i ? ", " : "", all[i].name);
+            for (size_t i = 0; i < n && k < sizeof names; ++i)
+                k += (size_t)snprintf(names + k, sizeof names - k, "%s%s", i ? ", " : "", all[i].name);
             cli_error("paper: --variants: unknown variant '%s' (allowed: %s)", name, names);
             return EXIT_USAGE;
         }

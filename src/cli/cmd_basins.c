@@ -11,6 +11,8 @@
 #include "spurdyn/basins.h"
 #include "spurdyn/h5out.h"
 #include "spurdyn/output.h"
+#include "spurdyn/pair_output.h"
+#include "spurdyn/plot.h"
 #include "spurdyn/sweep.h"
 #include "spurdyn/version.h"
 
@@ -165,14 +167,15 @@ int cmd_basins(int argc, char **argv, cli_dist *d)
     if ((rc = cli_job_run(&job, &basins_job_ops, &bj)) != CLI_GO_ON) goto done;
     const sd_basins_result *r = bj.r;
     int fault = bj.rc == SD_BASINS_ERR_FAULT;
-    rc = fault ? EXIT_NUMERICAL : EXIT_OK;
-    if (fault) cli_error("basins: numerical fault at %s", r->fault);
+    rc = fault ? cli_fault("basins", r->status, r->fault) : EXIT_OK;
     const cli_table tables[2] = {{"basins.csv", "basins cells", c, NULL, write_cells, &bj},
                                  {"attractors.csv", "basins attractors", c, NULL, write_attractors, &bj}};
     int werr = cli_write_files(dir, "basins", args, c, cfg, tables, 2, fault ? r->fault : NULL, err, sizeof err);
     if (!werr && sd_h5_write_basins(dir, r, args, cfg, err, sizeof err)) werr = 1;
+    /* the tables plot reads before the checkpoint goes (as the sweep) */
+    if (!werr && sd_pair_output_write(dir, c, NULL, "basins", err, sizeof err)) werr = 1;
     int frc = cli_job_finish(&job, !werr);
-    if (!werr) werr = cli_write_pair_and_plots(dir, c, "basins", plot, err, sizeof err);
+    if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
     if (cli_files_done(&o, "basins", werr, err, frc, &rc)) {
         char tail[400];
         cli_job_describe(&job, tail, sizeof tail);

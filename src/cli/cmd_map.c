@@ -13,6 +13,8 @@
 #include "spurdyn/map.h"
 #include "spurdyn/output.h"
 #include "spurdyn/pair.h"
+#include "spurdyn/pair_output.h"
+#include "spurdyn/plot.h"
 #include "spurdyn/schema.h"
 #include "spurdyn/sweep.h"
 #include "spurdyn/version.h"
@@ -200,8 +202,10 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     const cli_table table = {"map.csv", "map", c, head, write_rows, &mj};
     int werr = cli_write_files(dir, "map", args, c, cfg, &table, 1, fault ? r->fault : NULL, err, sizeof err);
     if (!werr && sd_h5_write_map(dir, r, mo.x.key, mo.y.key, args, cfg, mo.tle, err, sizeof err)) werr = 1;
+    /* the tables plot reads before the checkpoint goes (as the sweep) */
+    if (!werr && sd_pair_output_write(dir, c, NULL, "map", err, sizeof err)) werr = 1;
     int frc = cli_job_finish(&job, !werr);
-    if (!werr) werr = cli_write_pair_and_plots(dir, c, "map", plot, err, sizeof err);
+    if (!werr && plot && sd_plot_all(dir, SD_PLOT_PNG, NULL, 0, err, sizeof err)) werr = 1;
     if (cli_files_done(&o, "map", werr, err, frc, &rc)) {
         char tail[400];
         cli_job_describe(&job, tail, sizeof tail);

@@ -106,17 +106,10 @@ int cli_ready(const cli_options *o, const char *cmd, const sd_config *c, const c
     return CLI_GO_ON;
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 void cli_progress_init(cli_progress *p, const char *label, int quiet)
 {
     p->enabled = !quiet && isatty(STDERR_FILENO);
-    p->start = now();
+    p->start = sd_monotonic_seconds();
     p->last_percent = -1;
     p->label = label;
 }
@@ -128,7 +121,7 @@ void cli_progress_update(void *progress, double fraction)
     int pct = (int)(fraction * 100.0);
     if (pct == p->last_percent) return;
     p->last_percent = pct;
-    double el = now() - p->start;
+    double el = sd_monotonic_seconds() - p->start;
     double eta = fraction > 0.0 ? el * (1.0 - fraction) / fraction : 0.0;
     char bar[31];
     int filled = (int)(fraction * 30.0);
