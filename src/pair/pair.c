@@ -483,17 +483,19 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
         FAIL_KEY("impact.boundary", "compliant boundary impacts need an event-locating solver.method (allowed: "
                                     "instantaneous with rk4-paper, or compliant with dopri5 or rk4)");
 
-    /* Each source writes at most its cap and returns its full count. */
+    /* Each source writes at most its cap and returns its full count.
+     * friction none: h = 1 exactly, the model's own unit factor (no table
+     * look-ups), and the friction reversals (pitch crossings) are no
+     * breakpoints: nothing changes there, and a breakpoint costs a step. */
+    int unit = fs.model == SD_FRICTION_NONE;
     double breaks[2 * 3 + 8 + 32];
     size_t nb = 0;
-    for (int flank = 0; flank < 2; ++flank)
+    for (int flank = 0; flank < 2 && !unit; ++flank)
         nb += at_most(sd_mesh_friction_breaks(p->fric, flank, breaks + nb, 3), 3);
     size_t nk = sd_stiffness_breaks(p->stiff, breaks + nb, 8);
     if (nk > 8) FAIL_KEY("stiffness.table", "more than 8 jumps in the stiffness table (allowed: at most 8)");
     nb += nk;
     if (p->tca) nb += at_most(sd_tca_cycle_breaks(p->tca, breaks + nb, 32), 32);
-    /* friction none: h = 1 exactly, the model's own unit factor (no table look-ups) */
-    int unit = fs.model == SD_FRICTION_NONE;
     sd_mesh_cycle cyc = {p->geom.contact_ratio, p->tca ? loaded_stiffness_fn : stiffness_fn,
                          unit ? NULL : friction_drive_fn, unit ? NULL : friction_back_fn, p, breaks, nb, 1,
                          p->ste ? table_curvature_fn : p->tca ? loaded_curvature_fn : NULL};
