@@ -14,6 +14,8 @@ $cc -O2 -std=c17 -D_XOPEN_SOURCE=700 -Iinclude -Ibuild/include bench/workprec.c 
 $cc -O2 -std=c17 -D_XOPEN_SOURCE=700 -Iinclude -Ibuild/include bench/scipy_case.c build/libspurdyn.a \
   $(pkg-config --libs gsl inih) -lm -lpthread -o "$TMP/scipy_case"
 $cc -O2 -std=c17 -D_XOPEN_SOURCE=700 bench/peers/rk4_rect.c -lm -o "$TMP/rk4_rect"
+$cc -O2 -std=c17 -D_XOPEN_SOURCE=700 -Iinclude -Ibuild/include bench/rk4_case.c build/libspurdyn.a \
+  $(pkg-config --libs gsl inih) -lm -lpthread -o "$TMP/rk4_case"
 $cc -O2 -std=c17 -D_XOPEN_SOURCE=700 -Iinclude -Ibuild/include $(pkg-config --cflags cairo) bench/workprec_plot.c \
   build/libspurdyn.a $(pkg-config --libs gsl inih cairo hdf5) -lm -lpthread -o "$TMP/workprec_plot"
 
@@ -52,10 +54,10 @@ if /usr/bin/python3 -c 'import scipy' 2>/dev/null; then /usr/bin/python3 bench/s
 echo
 echo "## 2b. The specialised RK4 program at equal accuracy (bench/rk4_compare.py, bench/peers/rk4_rect.c)"
 echo
-echo "Command: \`/usr/bin/python3 bench/rk4_compare.py build/spurdyn RK4_RECT\` (RK4_RECT: bench/peers/rk4_rect.c built by bench/run.sh)."
+echo "Command: \`/usr/bin/python3 bench/rk4_compare.py build/spurdyn RK4_RECT RK4_CASE\` (RK4_RECT, RK4_CASE: bench/peers/rk4_rect.c, bench/rk4_case.c built by bench/run.sh)."
 echo "21-value omega sweep 0.8..1.4 with continuation, rectangular stiffness, no impact, no friction, 100 + 20 periods a value."
 echo
-/usr/bin/python3 bench/rk4_compare.py "$BIN" "$TMP/rk4_rect"
+/usr/bin/python3 bench/rk4_compare.py "$BIN" "$TMP/rk4_rect" "$TMP/rk4_case"
 echo
 echo "## 3. Sweep throughput"
 echo

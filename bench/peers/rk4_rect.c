@@ -104,19 +104,13 @@ static void zone(field *f, double *t, double *y, double t_end, int n)
     }
 }
 
-int main(int argc, char **argv)
+/* The sweep itself (what the CPU timing covers); not inlined, so that
+ * callgrind can count it alone (--toggle-collect=sweep). */
+__attribute__((noinline)) static int sweep(int n, double w0, double w1, int points, int transient, int record,
+                                           double (*out)[3], int max_out)
 {
-    if (argc != 7) {
-        fprintf(stderr, "usage: rk4_rect N OMEGA_FROM OMEGA_TO POINTS TRANSIENT RECORD\n");
-        return 2;
-    }
-    int n = atoi(argv[1]), points = atoi(argv[4]), transient = atoi(argv[5]), record = atoi(argv[6]);
-    double w0 = atof(argv[2]), w1 = atof(argv[3]);
     double ks = 1.0 / ((EPS_C - 1.0) * RATIO + 2.0 - EPS_C);
-    struct timespec c0, c1;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
     double y[2] = {0.0, 0.0};
-    static double out[4096][3];
     int nout = 0;
     for (int p = 0; p < points; ++p) {
         double w = w0 + (w1 - w0) * p / (points - 1), T = 2.0 * M_PI / w, t = 0.0;
@@ -130,7 +124,7 @@ int main(int argc, char **argv)
             f.k = ks;
             zone(&f, &t, y, (k + 1.0) * T, n);
             t = (k + 1.0) * T;
-            if (k + 1 >= transient && nout < 4096) { /* t = transient T .. (transient + record) T, as spurdyn */
+            if (k + 1 >= transient && nout < max_out) { /* t = transient T .. (transient + record) T, as spurdyn */
                 out[nout][0] = w;
                 out[nout][1] = y[0];
                 out[nout][2] = y[1];
@@ -138,6 +132,21 @@ int main(int argc, char **argv)
             }
         }
     }
+    return nout;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 7) {
+        fprintf(stderr, "usage: rk4_rect N OMEGA_FROM OMEGA_TO POINTS TRANSIENT RECORD\n");
+        return 2;
+    }
+    int n = atoi(argv[1]), points = atoi(argv[4]), transient = atoi(argv[5]), record = atoi(argv[6]);
+    double w0 = atof(argv[2]), w1 = atof(argv[3]);
+    static double out[4096][3];
+    struct timespec c0, c1;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+    int nout = sweep(n, w0, w1, points, transient, record, out, 4096);
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
     fprintf(stderr, "%.6f\n", (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec));
     for (int i = 0; i < nout; ++i) printf("%.17g %.17g %.17g\n", out[i][0], out[i][1], out[i][2]);
