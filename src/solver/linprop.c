@@ -39,17 +39,20 @@ static int mat2_solve(const double *M, const double *r, double *x)
     return 1;
 }
 
-/* y_h(t) into out; returns the forcing's sine at t, which the guards'
- * slopes at the same point reuse (a sine costs more than the rest). */
-static double harmonic(const sd_linprop *L, double t, double *out)
+/* y_h(t) into out; returns the forcing's sine at t and its cosine in *cs,
+ * which the guards' slopes and curvatures at the same point reuse (a sine
+ * costs more than the rest). */
+static double harmonic(const sd_linprop *L, double t, double *out, double *cs)
 {
     if (L->omega == 0.0) {
         out[0] = out[1] = 0.0;
+        *cs = L->cs0;
         return L->sn0;
     }
-    double th = L->omega * t + L->phase, sn = sin(th), cs = cos(th);
-    out[0] = L->ps[0] * sn + L->pc[0] * cs;
-    out[1] = L->ps[1] * sn + L->pc[1] * cs;
+    double th = L->omega * t + L->phase, sn = sin(th), c = cos(th);
+    out[0] = L->ps[0] * sn + L->pc[0] * c;
+    out[1] = L->ps[1] * sn + L->pc[1] * c;
+    *cs = c;
     return sn;
 }
 
@@ -58,7 +61,7 @@ static void start_at(sd_linprop *P, double t0, const double *y0)
 {
     P->t0 = t0;
     double yh[2];
-    P->sn0 = harmonic(P, t0, yh);
+    P->sn0 = harmonic(P, t0, yh, &P->cs0);
     P->z0[0] = y0[0] - P->p0[0] - yh[0];
     P->z0[1] = y0[1] - P->p0[1] - yh[1];
 }
@@ -106,6 +109,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     if (F->omega == 0.0) {
         /* Constant forcing: fold d sin(phase) into b. */
         P->sn0 = sin(F->phase);
+        P->cs0 = cos(F->phase);
         b[0] += F->d[0] * P->sn0;
         b[1] += F->d[1] * P->sn0;
     } else {
@@ -131,7 +135,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     return 1;
 }
 
-double sd_linprop_eval(const sd_linprop *P, double t, double *y)
+double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs)
 {
     double tau = t - P->t0, C, S;
     if (P->q > 0.0) {
@@ -151,7 +155,8 @@ double sd_linprop_eval(const sd_linprop *P, double t, double *y)
     mat2_vec(P->Am, P->z0, Ez);
     Ez[0] = e * (C * P->z0[0] + S * Ez[0]);
     Ez[1] = e * (C * P->z0[1] + S * Ez[1]);
-    double yh[2], sn = harmonic(P, t, yh);
+    double yh[2], c, sn = harmonic(P, t, yh, &c);
+    if (cs) *cs = c;
     y[0] = P->p0[0] + yh[0] + Ez[0];
     y[1] = P->p0[1] + yh[1] + Ez[1];
     if (P->nilpotent) {
@@ -225,22 +230,40 @@ double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const d
     return c[0] * f0 + c[1] * f1;
 }
 
-double sd_linprop_curvature(const sd_linprop *P, const double *c, double tau_max)
+void sd_linprop_abs_bounds(const sd_linprop *P, double tau_max, double *yb)
 {
-    const double *A = P->A;
-    /* w = c A, w2 = c A^2 (row vectors). */
-    double w[2] = {c[0] * A[0] + c[1] * A[2], c[0] * A[1] + c[1] * A[3]};
-    double w2[2] = {w[0] * A[0] + w[1] * A[2], w[0] * A[1] + w[1] * A[3]};
-    double M = 0.0;
     for (int j = 0; j < 2; ++j) {
-        if (w2[j] == 0.0) continue;
         double e[2] = {j == 0, j == 1}, lo, hi;
         sd_linprop_bound(P, e, tau_max, &lo, &hi);
-        M += fabs(w2[j]) * sd_max2(fabs(lo), fabs(hi));
+        yb[j] = sd_max2(fabs(lo), fabs(hi));
     }
-    double wb = w[0] * P->bf[0] + w[1] * P->bf[1], wd = w[0] * P->d[0] + w[1] * P->d[1];
-    double cd = P->omega * (c[0] * P->d[0] + c[1] * P->d[1]);
-    if (P->omega == 0.0) M += fabs(wb + wd * sin(P->phase));
-    else M += fabs(wb) + sqrt(wd * wd + cd * cd);
+}
+
+double sd_linprop_deriv_bound(const sd_linprop *P, const double *c, int k, const double *yb)
+{
+    const double *A = P->A;
+    /* Row vectors r_i = c A^i, i = 0 .. k; with them the forcing's part of
+     * c . y^(k) is sum_i w^i (r_{k-1-i} . d) sin(theta + i pi / 2). */
+    double r[SD_LINPROP_MAX_ORDER + 1][2];
+    r[0][0] = c[0];
+    r[0][1] = c[1];
+    for (int i = 1; i <= k; ++i) {
+        r[i][0] = r[i - 1][0] * A[0] + r[i - 1][1] * A[2];
+        r[i][1] = r[i - 1][0] * A[1] + r[i - 1][1] * A[3];
+    }
+    double M = fabs(r[k][0]) * yb[0] + fabs(r[k][1]) * yb[1];
+    double rb = r[k - 1][0] * P->bf[0] + r[k - 1][1] * P->bf[1];
+    if (P->omega == 0.0) {
+        M += fabs(rb + (r[k - 1][0] * P->d[0] + r[k - 1][1] * P->d[1]) * P->sn0);
+    } else {
+        double S = 0.0, C = 0.0, wi = 1.0;
+        for (int i = 0; i < k; ++i, wi *= P->omega) {
+            double rd = wi * (r[k - 1 - i][0] * P->d[0] + r[k - 1 - i][1] * P->d[1]);
+            double sign = (i % 4) < 2 ? 1.0 : -1.0;
+            if (i % 2) C += sign * rd;
+            else S += sign * rd;
+        }
+        M += fabs(rb) + sqrt(S * S + C * C);
+    }
     return M * (1.0 + 1e-12);
 }

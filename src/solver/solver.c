@@ -415,19 +415,42 @@ static int advance_paper(sd_solver *s, double t_end, const sd_observer *obs)
     return SD_OK;
 }
 
-/* Guard values and slopes at one time of the closed form (affine guards). */
+/* Guard values, slopes and curvatures at one time of the closed form
+ * (affine guards). */
 typedef struct {
-    double t, g[SD_LINEAR_MAX_GUARDS], dg[SD_LINEAR_MAX_GUARDS];
+    double t, y[2], g[SD_LINEAR_MAX_GUARDS], dg[SD_LINEAR_MAX_GUARDS], ddg[SD_LINEAR_MAX_GUARDS];
 } guard_pt;
 
+/* sn, cs: the forcing's sine and cosine at t (sd_linprop_eval). */
 static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, const double *y, double sn,
-                        guard_pt *p)
+                        double cs, guard_pt *p)
 {
+    const sd_linprop *P = &s->st.lin;
+    /* y' = A y + b + d sn, y'' = A y' + w d cs */
+    double f[2] = {P->A[0] * y[0] + P->A[1] * y[1] + P->bf[0] + P->d[0] * sn,
+                   P->A[2] * y[0] + P->A[3] * y[1] + P->bf[1] + P->d[1] * sn};
+    double f2[2] = {P->A[0] * f[0] + P->A[1] * f[1] + P->omega * P->d[0] * cs,
+                    P->A[2] * f[0] + P->A[3] * f[1] + P->omega * P->d[1] * cs};
     p->t = t;
+    p->y[0] = y[0];
+    p->y[1] = y[1];
     for (int i = 0; i < L->naffine; ++i) {
-        p->g[i] = L->gc[i][0] * y[0] + L->gc[i][1] * y[1] + L->ge[i];
-        p->dg[i] = sd_linprop_slope(&s->st.lin, L->gc[i], sn, y);
+        const double *c = L->gc[i];
+        p->g[i] = c[0] * y[0] + c[1] * y[1] + L->ge[i];
+        p->dg[i] = c[0] * f[0] + c[1] * f[1];
+        p->ddg[i] = c[0] * f2[0] + c[1] * f2[1];
     }
+}
+
+/* A bound on |g_i''| over [a, b] from the curvatures at its ends and the
+ * bound M3 on the third derivative over the span: |g''(t)| is at most
+ * |g''(a)| + M3 (t - a) and |g''(b)| + M3 (b - t), whose smaller never
+ * exceeds their mean at the point where they meet; never above the span's
+ * own bound M2 (slack for the rounding of g'' at the ends). */
+static double local_curvature(double M2, double M3, const guard_pt *a, const guard_pt *b, int i)
+{
+    double m = 0.5 * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * (b->t - a->t));
+    return sd_min2(M2, m * (1.0 + 1e-12) + 1e-12 * M2);
 }
 
 /* Whether guard i provably stays off its crossing side on [a, b], given
@@ -471,46 +494,42 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
     return 1;
 }
 
-/* Root of affine guard i on [a, b] (crossing bracketed) on the closed
- * form: Newton steps with the exact slope, kept inside the bracket (a step
- * outside it takes the regula falsi point instead); once a step is below
- * the resolution of t the next probe goes just past the estimate, to close
- * the bracket. Ends like locate(): bracket within 4 ulp, the crossing side
- * returned. About half of locate()'s evaluations (quadratic convergence). */
-static double locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, const guard_pt *a,
-                            const guard_pt *b)
+/* Root of affine guard i on [a, b] (crossing bracketed, b on the crossed
+ * side) on the closed form, into *out: Halley steps with the exact slope
+ * and curvature (cubic convergence: about three evaluations from the
+ * guard points' start; Newton where the curvature term would dominate),
+ * kept inside the bracket (a step outside it takes the regula falsi point
+ * instead); once a step is below the resolution of t the next probe goes
+ * just past the estimate, to close the bracket. Ends like locate():
+ * bracket within 4 ulp, the crossing side returned. */
+static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, const guard_pt *a,
+                          const guard_pt *b, guard_pt *out)
 {
-    double ta = a->t, ga = a->g[i], tb = b->t, gb = b->g[i];
-    /* Newton from the end nearer the surface. */
-    double t = fabs(ga) < fabs(gb) ? ta : tb, g = fabs(ga) < fabs(gb) ? ga : gb;
-    double dg = fabs(ga) < fabs(gb) ? a->dg[i] : b->dg[i];
+    guard_pt lo = *a, hi = *b, cur = fabs(a->g[i]) < fabs(b->g[i]) ? *a : *b;
+    int side = lo.g[i] < 0.0;
     for (int it = 0; it < 200; ++it) {
-        double tol = 4.0 * DBL_EPSILON * sd_max2(fabs(ta), fabs(tb));
-        if (tb - ta <= tol) break;
-        double tm = dg != 0.0 ? t - g / dg : NAN;
-        if (!(tm > ta && tm < tb)) tm = (ga * tb - gb * ta) / (ga - gb);
+        double tol = 4.0 * DBL_EPSILON * sd_max2(fabs(lo.t), fabs(hi.t));
+        if (hi.t - lo.t <= tol) break;
+        double tm = NAN, ta = sd_min2(lo.t, hi.t), tb = sd_max2(lo.t, hi.t);
+        if (cur.dg[i] != 0.0) {
+            double newton = -cur.g[i] / cur.dg[i], c = 0.5 * newton * cur.ddg[i] / cur.dg[i];
+            tm = cur.t + (fabs(c) < 0.5 ? newton / (1.0 + c) : newton);
+        }
+        if (!(tm > ta && tm < tb)) tm = (lo.g[i] * hi.t - hi.g[i] * lo.t) / (lo.g[i] - hi.g[i]);
         if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
-        if (fabs(tm - t) < 0.5 * tol) {
+        if (fabs(tm - cur.t) < 0.5 * tol) {
             /* Converged to rounding: probe just across, towards the root. */
-            double dir = tm >= t ? 1.0 : -1.0;
-            tm = t + dir * 0.5 * tol;
+            double dir = tm >= cur.t ? 1.0 : -1.0;
+            tm = cur.t + dir * 0.5 * tol;
             if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
         }
-        double y[2], sn = sd_linprop_eval(&s->st.lin, tm, y);
-        double gm = L->gc[i][0] * y[0] + L->gc[i][1] * y[1] + L->ge[i];
-        if (gm == 0.0) return tm;
-        t = tm;
-        g = gm;
-        dg = sd_linprop_slope(&s->st.lin, L->gc[i], sn, y);
-        if ((gm < 0.0) == (ga < 0.0)) {
-            ta = tm;
-            ga = gm;
-        } else {
-            tb = tm;
-            gb = gm;
-        }
+        double y[2], cs, sn = sd_linprop_eval(&s->st.lin, tm, y, &cs);
+        guard_point(s, L, tm, y, sn, cs, &cur);
+        if (cur.g[i] == 0.0) break;
+        if ((cur.g[i] < 0.0) == side) lo = cur;
+        else hi = cur;
     }
-    return tb;
+    *out = cur.g[i] == 0.0 ? cur : hi;
 }
 
 /* Earliest crossing of an armed affine guard on the closed form over
@@ -519,33 +538,41 @@ static double locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, co
  * surface costs one evaluation, and no crossing, however brief, is missed
  * (down to an interval of 1e-12 of the span: a tangency within rounding). */
 static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, const double *y1, double sn1,
-                            double *t_cross)
+                            double cs1, guard_pt *cross)
 {
     size_t ng = s->sys.nguards;
-    double span = t1 - s->t, M[SD_LINEAR_MAX_GUARDS];
-    for (size_t i = 0; i < ng; ++i) M[i] = s->dir[i] ? sd_linprop_curvature(&s->st.lin, L->gc[i], span) : 0.0;
+    const sd_linprop *P = &s->st.lin;
+    /* The span's bounds on |g''| and |g'''| per guard; each interval uses
+     * the tighter local bound on |g''| they give (local_curvature). */
+    double span = t1 - s->t, M2[SD_LINEAR_MAX_GUARDS], M3[SD_LINEAR_MAX_GUARDS], yb[2];
+    sd_linprop_abs_bounds(P, span, yb);
+    for (size_t i = 0; i < ng; ++i) {
+        M2[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 2, yb) : 0.0;
+        M3[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 3, yb) : 0.0;
+    }
     enum { DEPTH = 64 };
     guard_pt stack[DEPTH + 1], a;
-    guard_point(s, L, s->t, s->y, sd_linprop_forcing(&s->st.lin, s->t), &a);
-    guard_point(s, L, t1, y1, sn1, &stack[0]);
+    guard_point(s, L, s->t, s->y, P->sn0, P->cs0, &a); /* s->t is the t0 of P */
+    guard_point(s, L, t1, y1, sn1, cs1, &stack[0]);
     int top = 1;
     while (top > 0) {
         guard_pt *b = &stack[top - 1];
         /* A crossing is located only where it is the first: its guard
-         * provably monotone on [a, b] (one root; |g'' | <= M gives
+         * provably monotone on [a, b] (one root; |g''| <= M gives
          * g' >= min(g'(a), g'(b)) - M d / 2) and every other armed guard
          * provably clear; otherwise the interval is split. */
         int crossing = 0, clear = 1;
         double d = b->t - a.t;
         for (size_t i = 0; i < ng; ++i) {
             if (!s->dir[i]) continue;
+            double M = local_curvature(M2[i], M3[i], &a, b, (int)i);
             if (crosses(s->dir[i], a.g[i], b->g[i])) {
                 crossing = 1;
-                double slack = 0.5 * M[i] * d;
+                double slack = 0.5 * M * d;
                 if (s->dir[i] > 0 ? sd_min2(a.dg[i], b->dg[i]) - slack <= 0.0
                                   : sd_max2(a.dg[i], b->dg[i]) + slack >= 0.0)
                     clear = 0;
-            } else if (clear && !stays_clear(s->dir[i], M[i], &a, b, (int)i)) {
+            } else if (clear && !stays_clear(s->dir[i], M, &a, b, (int)i)) {
                 clear = 0;
             }
         }
@@ -555,10 +582,11 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             int best = -1;
             for (size_t i = 0; i < ng; ++i) {
                 if (!s->dir[i] || !crosses(s->dir[i], a.g[i], b->g[i])) continue;
-                double tc = locate_affine(s, L, i, &a, b);
-                if (best < 0 || tc < *t_cross) {
+                guard_pt c;
+                locate_affine(s, L, i, &a, b, &c);
+                if (best < 0 || c.t < cross->t) {
                     best = (int)i;
-                    *t_cross = tc;
+                    *cross = c;
                 }
             }
             return best;
@@ -568,8 +596,8 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             --top;
             continue;
         }
-        double sn = sd_linprop_eval(&s->st.lin, tm, ym);
-        guard_point(s, L, tm, ym, sn, &stack[top++]);
+        double cs, sn = sd_linprop_eval(P, tm, ym, &cs);
+        guard_point(s, L, tm, ym, sn, cs, &stack[top++]);
     }
     return -1;
 }
@@ -591,16 +619,21 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
     st->t0 = s->t;
     st->t1 = t1;
     st->h = t1 - s->t;
-    double sn1 = sd_linprop_eval(&st->lin, t1, s->ynew);
+    double cs1, sn1 = sd_linprop_eval(&st->lin, t1, s->ynew, &cs1);
     if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;
     ++s->stats.steps;
     ++s->stats.exact_steps;
     double tc;
-    int which = bounded ? bounded_crossing(s, L, t1, s->ynew, sn1, &tc) : find_crossing(s, s->t, t1, &tc, 0);
+    guard_pt cross;
+    int which = bounded ? bounded_crossing(s, L, t1, s->ynew, sn1, cs1, &cross) : find_crossing(s, s->t, t1, &tc, 0);
     if (which >= 0) {
-        t1 = tc;
-        sd_linprop_eval(&st->lin, tc, s->ynew);
-        st->t1 = tc;
+        if (bounded) {
+            tc = cross.t;
+            memcpy(s->ynew, cross.y, sizeof cross.y); /* the closed form at tc, as evaluated there */
+        } else {
+            sd_linprop_eval(&st->lin, tc, s->ynew, NULL);
+        }
+        t1 = st->t1 = tc;
     }
     int stop = t1 > s->t && obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, t1);
     if (t1 > s->t) accept(s, t1);

@@ -20,7 +20,7 @@ typedef struct {
     double omega, phase, rate;
     int nilpotent;
     double t0, z0[2];
-    double sn0; /* sin(omega t0 + phase) (omega = 0: sin(phase)) */
+    double sn0, cs0; /* sin, cos(omega t0 + phase) (omega = 0: of the phase) */
 } sd_linprop;
 
 /* 1 and P set up from (t0, y0); 0 if the field is outside the cases solved
@@ -36,8 +36,9 @@ typedef struct {
 } sd_linprop_cache;
 int sd_linprop_init_cached(sd_linprop_cache *C, sd_linprop *P, const sd_linear_field *F, double t0,
                            const double *y0);
-/* y(t) into y; returns the forcing's sine at t (sd_linprop_forcing). */
-double sd_linprop_eval(const sd_linprop *P, double t, double *y);
+/* y(t) into y; returns the forcing's sine at t (sd_linprop_forcing) and,
+ * unless cs is NULL, its cosine in *cs. */
+double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs);
 /* sin(w t + phase), the forcing's sine at t (sin(phase) for w = 0). */
 double sd_linprop_forcing(const sd_linprop *P, double t);
 
@@ -52,9 +53,15 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
  * forcing's sine at t (from sd_linprop_eval or sd_linprop_forcing). */
 double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const double *y);
 
-/* A bound M >= |c . y''(t)| for every t in [t0, t0 + tau_max]: y'' = A^2 y +
- * A b + A d sin + w d cos, with y enclosed by sd_linprop_bound. */
-double sd_linprop_curvature(const sd_linprop *P, const double *c, double tau_max);
+/* yb[j] >= |y_j(t)| for every t in [t0, t0 + tau_max] (sd_linprop_bound). */
+void sd_linprop_abs_bounds(const sd_linprop *P, double tau_max, double *yb);
+
+/* A bound M >= |c . y^(k)(t)|, 1 <= k <= SD_LINPROP_MAX_ORDER, wherever
+ * |y_j| <= yb[j] (sd_linprop_abs_bounds): y^(k) = A^k y + A^(k-1) b +
+ * sum_i w^i A^(k-1-i) d sin(w t + phase + i pi / 2), the harmonic terms
+ * by their combined amplitude. */
+enum { SD_LINPROP_MAX_ORDER = 4 };
+double sd_linprop_deriv_bound(const sd_linprop *P, const double *c, int k, const double *yb);
 
 typedef struct {
     size_t n;
@@ -124,7 +131,7 @@ static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_step
     size_t n = st->n;
     double th = (t - st->t0) / (st->t1 - st->t0), th1 = 1.0 - th;
     if (st->kind == SD_DENSE_EXACT) {
-        sd_linprop_eval(&st->lin, t, y);
+        sd_linprop_eval(&st->lin, t, y, NULL);
     } else if (st->kind == SD_DENSE_DOP853) {
         /* Without the extra stages r[4..7] are not built: the cubic Hermite part. */
         int full = st->dense_ready;
