@@ -3,12 +3,14 @@
  * overdamped oscillator x'' + c x' + k x = F0 + a sin(w t) (complex and real
  * eigenvalues, transient plus steady-state response), free flight
  * x'' = F0 + a sin(w t) (the nilpotent case), the time of a crossing in free
- * flight, and the gear model (rectangular stiffness, no impact) against
- * dop853 at tight tolerance. */
+ * flight, the gear model (rectangular stiffness, no impact) against
+ * dop853 at tight tolerance, and the derivative bounds of the bounded
+ * crossing search against sampled maxima. */
 #include "check.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
 #include "spurdyn/solver.h"
+#include "../src/solver/stepper.h"
 
 #include <complex.h>
 #include <math.h>
@@ -300,6 +302,71 @@ int main(void)
             sd_pair_free(p);
         }
         sd_config_free(cfg);
+    }
+    /* 4. The bounds the bounded search rests on (src/solver/linprop.c):
+     *    |y_j| <= yb[j] and |c . y^(k)| <= sd_linprop_deriv_bound over the
+     *    span, for k = 1 .. 4, against the maxima sampled at 4001 points of
+     *    the closed form, its derivatives by y^(k) = A y^(k-1) + (d/dt)^(k-1)
+     *    of the forcing (checked for k = 1, 2 against central differences
+     *    of the closed form itself). Underdamped, overdamped, free flight,
+     *    and constant forcing (w = 0). */
+    {
+        const double fields[4][9] = {/* k, c, F0, a, w, x0, v0, c0, c1 */
+                                     {1.7, 0.2, 0.14, 0.3, 1.2, 0.3, -0.2, 1.0, 0.0},
+                                     {1.0, 3.0, -0.5, 0.8, 0.7, -0.4, 0.9, -1.0, 0.3},
+                                     {0.0, 0.0, 0.1, 0.2, 1.3, 0.3, -0.2, 0.0, 1.0},
+                                     {2.5, 0.1, 0.3, 0.4, 0.0, 1.0, 0.5, 1.0, -0.5}};
+        for (int f = 0; f < 4; ++f) {
+            const double *q = fields[f];
+            sd_linear_field F;
+            memset(&F, 0, sizeof F);
+            F.A[1] = 1.0;
+            F.A[2] = -q[0];
+            F.A[3] = -q[1];
+            F.b[1] = q[2];
+            F.d[1] = q[3];
+            F.omega = q[4];
+            F.phase = 0.4;
+            double y0[2] = {q[5], q[6]}, c[2] = {q[7], q[8]}, T = 5.0, t0 = 0.3;
+            sd_linprop P;
+            CHECK(sd_linprop_init(&P, &F, t0, y0), "field solved in closed form");
+            double yb[2], Mk[5] = {0}, seen[5] = {0}, ybs[2] = {0, 0}, fd_err = 0.0;
+            sd_linprop_abs_bounds(&P, T, yb);
+            for (int k = 1; k <= 4; ++k) Mk[k] = sd_linprop_deriv_bound(&P, c, k, yb);
+            for (int j = 0; j <= 4000; ++j) {
+                double t = t0 + T * j / 4000.0, y[5][2], th = F.omega * t + F.phase;
+                sd_linprop_eval(&P, t, y[0], NULL);
+                for (int k = 1; k <= 4; ++k) {
+                    /* (d/dt)^(k-1) sin(th) = w^(k-1) sin(th + (k-1) pi / 2) */
+                    double h = pow(F.omega, k - 1) * sin(th + (k - 1) * M_PI / 2.0);
+                    if (F.omega == 0.0) h = k == 1 ? sin(F.phase) : 0.0;
+                    for (int i = 0; i < 2; ++i)
+                        y[k][i] = F.A[2 * i] * y[k - 1][0] + F.A[2 * i + 1] * y[k - 1][1] +
+                                  (k == 1 ? F.b[i] : 0.0) + F.d[i] * h;
+                    seen[k] = fmax(seen[k], fabs(c[0] * y[k][0] + c[1] * y[k][1]));
+                }
+                for (int i = 0; i < 2; ++i) ybs[i] = fmax(ybs[i], fabs(y[0][i]));
+                if (j > 0 && j < 4000) {
+                    double e = 1e-4, ym[2], yp[2];
+                    sd_linprop_eval(&P, t - e, ym, NULL);
+                    sd_linprop_eval(&P, t + e, yp, NULL);
+                    for (int i = 0; i < 2; ++i) {
+                        fd_err = fmax(fd_err, fabs((yp[i] - ym[i]) / (2 * e) - y[1][i]));
+                        fd_err = fmax(fd_err, fabs((yp[i] - 2 * y[0][i] + ym[i]) / (e * e) - y[2][i]));
+                    }
+                }
+            }
+            printf("bounds, field %d: |y| %.3g, %.3g <= %.3g, %.3g; |c.y^(k)| k=1..4 %.3g %.3g %.3g %.3g <= %.3g %.3g "
+                   "%.3g %.3g; finite differences %.2g\n", f, ybs[0], ybs[1], yb[0], yb[1], seen[1], seen[2], seen[3],
+                   seen[4], Mk[1], Mk[2], Mk[3], Mk[4], fd_err);
+            CHECK(fd_err < 1e-5, "the derivatives of the closed form agree with its finite differences");
+            for (int i = 0; i < 2; ++i) CHECK(ybs[i] <= yb[i], "|y_j| within sd_linprop_abs_bounds");
+            for (int k = 1; k <= 4; ++k) {
+                CHECK(seen[k] <= Mk[k], "|c . y^(k)| within sd_linprop_deriv_bound");
+                /* not vacuous: within a factor 20 of the sampled maximum */
+                CHECK(Mk[k] <= 20.0 * seen[k] + 1e-12, "the bound is not vacuous");
+            }
+        }
     }
     return check_report("test_linprop");
 }
