@@ -500,8 +500,8 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
  * guard points' start; Newton where the curvature term would dominate),
  * kept inside the bracket (a step outside it takes the regula falsi point
  * instead); once a step is below the resolution of t the next probe goes
- * just past the estimate, to close the bracket. Ends like locate():
- * bracket within 4 ulp, the crossing side returned. */
+ * just past the estimate, to close the bracket. Ends like locate(): the
+ * crossed side returned within 4 ulp of the root. */
 static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, const guard_pt *a,
                           const guard_pt *b, guard_pt *out)
 {
@@ -509,7 +509,11 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
     int side = lo.g[i] < 0.0;
     for (int it = 0; it < 200; ++it) {
         double tol = 4.0 * DBL_EPSILON * sd_max2(fabs(lo.t), fabs(hi.t));
-        if (hi.t - lo.t <= tol) break;
+        /* Done when the crossed end is within 4 ulp of the root, by the
+         * bracket or by its own Newton step (|g / g'|: the monotone guard's
+         * root is that close; without this test a root an ulp from hi left
+         * the iteration bisecting towards it from lo). */
+        if (hi.t - lo.t <= tol || fabs(hi.g[i]) <= 0.5 * tol * fabs(hi.dg[i])) break;
         double tm = NAN, ta = sd_min2(lo.t, hi.t), tb = sd_max2(lo.t, hi.t);
         if (cur.dg[i] != 0.0) {
             double newton = -cur.g[i] / cur.dg[i], c = 0.5 * newton * cur.ddg[i] / cur.dg[i];
