@@ -130,7 +130,8 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
         if (!mat2_solve(A, nb, P->p0)) return 0;
     }
     /* Rate scale: the fastest of the free motion and the forcing. */
-    P->rate = fmax(fmax(sqrt(fabs(det)), fabs(P->mu)), fmax(fabs(F->omega), sqrt(fabs(P->q))));
+    P->r = sqrt(fabs(P->q));
+    P->rate = fmax(fmax(sqrt(fabs(det)), fabs(P->mu)), fmax(fabs(F->omega), P->r));
     start_at(P, t0, y0);
     return 1;
 }
@@ -139,11 +140,11 @@ double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs)
 {
     double tau = t - P->t0, C, S;
     if (P->q > 0.0) {
-        double r = sqrt(P->q);
+        double r = P->r;
         C = cosh(r * tau);
         S = sinh(r * tau) / r;
     } else if (P->q < 0.0) {
-        double r = sqrt(-P->q);
+        double r = P->r;
         C = cos(r * tau);
         S = sin(r * tau) / r;
     } else {
@@ -203,9 +204,9 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
         double em, es;
         if (P->q < 0.0) {
             em = P->mu > 0.0 ? exp(P->mu * T) : 1.0;
-            es = em * sd_min2(T, 1.0 / sqrt(-P->q));
+            es = em * sd_min2(T, 1.0 / P->r);
         } else {
-            double g = P->q > 0.0 ? P->mu + sqrt(P->q) : P->mu;
+            double g = P->q > 0.0 ? P->mu + P->r : P->mu;
             em = g > 0.0 ? exp(g * T) : 1.0;
             es = em * T;
         }

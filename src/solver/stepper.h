@@ -14,7 +14,7 @@ typedef enum { SD_DENSE_DOPRI5, SD_DENSE_HERMITE, SD_DENSE_DOP853, SD_DENSE_EXAC
 /* Closed-form solution of a 2-d linear field (linprop.c). */
 typedef struct {
     double A[4], Am[4];  /* A and A - mu I */
-    double mu, q;        /* tr A / 2, mu^2 - det A */
+    double mu, q, r;     /* tr A / 2, mu^2 - det A, sqrt |q| */
     double p0[2], ps[2], pc[2], b[2], Ab[2];
     double bf[2], d[2];  /* the field's constant and harmonic forcing (for y', y'') */
     double omega, phase, rate;
