@@ -33,6 +33,7 @@ struct sd_gear_model {
     sd_mesh_cycle cycle;         /* the caller's cycle functions (thread-safe, read-only) */
     double period;               /* 2 pi / omega */
     double ste_amp;              /* eps omega^2; -(omega / 2 pi)^2 for a cycle's STE */
+    double x_diverged;           /* |x| from which gear_rhs calls the run diverged: 1e6 (1 + D) */
     double hertz_c;              /* compression-time constant */
     double chi;                  /* damping coefficient of compliant boundary impacts */
 };
@@ -251,6 +252,7 @@ static void derive(sd_gear_model *m)
     m->period = 2.0 * M_PI / p->omega;
     m->ste_amp = m->cycle.ste_curvature ? -(p->omega / (2.0 * M_PI)) * (p->omega / (2.0 * M_PI))
                                         : p->ste * p->omega * p->omega;
+    m->x_diverged = 1e6 * (1.0 + p->backlash);
     m->hertz_c = p->hertz_constant == SD_HERTZ_PAPER ? 1.88 : sd_hertz_beta_constant();
     m->chi = sd_hertz_dissipation(p->dissipation, p->restitution);
 }
@@ -554,7 +556,7 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
     const sd_gear_model *m = g->m;
     /* Far outside the backlash the model means nothing: a diverging run
      * (an unstable fixed step, say) stops here with a clear status. */
-    if (!(fabs(y[0]) < 1e6 * (1.0 + m->p.backlash)) || !(fabs(y[1]) < 1e12)) return SD_RHS_DIVERGED;
+    if (!(fabs(y[0]) < m->x_diverged) || !(fabs(y[1]) < 1e12)) return SD_RHS_DIVERGED;
     f[0] = y[1];
     if (!(g->exc_t == t)) {
         g->exc_t = t;

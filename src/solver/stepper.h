@@ -118,10 +118,11 @@ static inline void sd_stepper_taken(sd_stepper *st, double t, double h, const do
     st->kind = kind;
 }
 
-/* Inline: the driver's guard checks read it several times a step. */
-static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_stepper *st, double t, double *y)
+/* Inline: the driver's guard checks read it several times a step; n as in
+ * sd_stepper_taken. */
+static inline __attribute__((always_inline)) void sd_stepper_dense_n(const sd_stepper *st, double t, double *y,
+                                                                     size_t n)
 {
-    size_t n = st->n;
     double th = (t - st->t0) / (st->t1 - st->t0), th1 = 1.0 - th;
     if (st->kind == SD_DENSE_EXACT) {
         sd_linprop_eval(&st->lin, t, y);
@@ -142,6 +143,13 @@ static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_step
         for (size_t i = 0; i < n; ++i)
             y[i] = h00 * st->r[0][i] + h10 * st->r[2][i] + h01 * st->r[1][i] + h11 * st->r[3][i];
     }
+}
+
+/* With the gear's n = 2 the loops unroll. */
+static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_stepper *st, double t, double *y)
+{
+    if (st->n == 2) sd_stepper_dense_n(st, t, y, 2);
+    else sd_stepper_dense_n(st, t, y, st->n);
 }
 
 #endif
