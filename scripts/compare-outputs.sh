@@ -18,7 +18,8 @@
 # --write after changes meant to change outputs, each stated in its commit:
 # the solver.method = auto default (dop853), the TLE continuing the
 # classified trajectory, dop853's event state off its dense output, and the pair's tables (scales.csv, stiffness.csv)
-# beside every config.ini with the sweep's length_um column.
+# beside every config.ini with the sweep's length_um column; the inline sine of the excitation and dop853's
+# eighth root (docs/MODEL.md §9.2b).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 B=$1

@@ -4,11 +4,13 @@
  * interpolant) and O(h^9) at the step's end on a nonlinear 2-d system, adaptive error following the
  * tolerance, impact times of an impact oscillator against their closed
  * form, and the gear model's Poincaré points against dopri5 at tight
- * tolerance (with and without meshing impact). */
+ * tolerance (with and without meshing impact); the step control's x^(1/8)
+ * (sd_root8) against pow within its stated 2 ulp. */
 #include "check.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
 #include "spurdyn/solver.h"
+#include "../src/solver/stepper.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -309,6 +311,16 @@ int main(void)
             sd_pair_free(p);
         }
         sd_config_free(cfg);
+    }
+    {
+        /* Over the range of error norms the control meets (and beyond). */
+        double worst = 0.0;
+        for (double x = 1e-30; x < 1e30; x *= 1.0137) {
+            double r = pow(x, 0.125), u = nextafter(r, INFINITY) - r;
+            worst = fmax(worst, fabs(sd_root8(x) - r) / u);
+        }
+        CHECK_CLOSE(worst, 0.0, 2.0, "sd_root8 against pow(x, 1/8): max ulp error");
+        CHECK(sd_root8(256.0) == 2.0 && sd_root8(1.0) == 1.0 && sd_root8(0.0) == 0.0, "sd_root8 exact powers");
     }
     return check_report("test_dop853");
 }

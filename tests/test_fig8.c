@@ -73,13 +73,17 @@ int main(void)
      *  d: 1, 2, 3, 5; no separation 6; period 1 with and without impact.
      *  e: only drive-side meshing 1 (with switching 5); period 1 both. */
     const fig8_row rows[] = {
+        /* a without impact: still in its transient after the 500 periods of
+         * the example (no period detected); from 2000 periods on it is the
+         * period-6 orbit it had before the inline sine (docs/MODEL.md
+         * §9.2b). The paper claims no period for a or b. */
         {'a', "Fig 8a", B(1) | B(2) | B(3) | B(5) | B(6) | B(7), 1, -1, -1,
-         B(3) | B(6) | B(7), 1, 1, 6},
-        /* b without impact: no period with the default method (auto = dop853
-         * at tol 1e-10); dopri5 lands on a period-12 orbit (docs/MODEL.md
-         * §9.2b). The paper claims no period for b. */
+         B(3) | B(6) | B(7), 1, 1, 0},
+        /* b without impact: period 12 (as dopri5), the chaotic band's
+         * attractor reached after rounding-level changes of the excitation
+         * (docs/MODEL.md §9.2b). */
         {'b', "Fig 8b", B(1) | B(2) | B(3) | B(4) | B(5) | B(8), 1, -1, -1,
-         B(1) | B(2) | B(3) | B(4) | B(5) | B(8), 1, 0, 0},
+         B(1) | B(2) | B(3) | B(4) | B(5) | B(8), 1, 0, 12},
         {'c', "Fig 8c", B(1) | B(2) | B(3) | B(5) | B(6), 0, 2, 1,
          B(1) | B(2) | B(3) | B(5), 0, 0, 0},
         {'d', "Fig 8d", B(1) | B(2) | B(3) | B(5), 0, 1, 1,

@@ -186,14 +186,18 @@ int main(void)
     }
     /* 2. Intervals that reach their peak and end (time events whose times
      *    move with the start state) with the paper's profile, whose force
-     *    jumps at the peak. */
+     *    jumps at the peak. The motion at kappa 20, load 1 is irregular, so
+     *    which periods hold such an interval moves with rounding-level
+     *    changes of the integration: the piece after 303 periods holds
+     *    three (the one after 300 held one before the inline sine of the
+     *    excitation, none after it). */
     for (int paper = 1; paper >= 0; --paper) {
         const char *sets[] = {"impact.hertz_ratio=20", paper ? "model.load=1.0" : "model.load=1.5",
                               paper ? "impact.profile=paper" : "impact.profile=peak"};
         sd_pair *p = load_case("examples/fig8d.ini", sets, 3);
         if (p) {
             fd_result r = fd_check(paper ? "kappa 20, load 1, paper profile" : "kappa 20, load 1.5, peak profile",
-                                   sd_pair_get_model(p), 300, 0.5, 2);
+                                   sd_pair_get_model(p), 303, 0.5, 2);
             CHECK(r.peaks >= 1 && r.ends >= 1, "the piece holds an interval that peaks and ends");
             CHECK(r.err_new <= 1e-4, "exact tangent = finite differences to 1e-4 (peak and end)");
             CHECK(r.err_old > 100.0 * r.err_new && r.err_old > 1e-3, "the old treatment misses (peak and end)");

@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../util/sine.h"
+
 #define MAX_BREAKS 64
 
 struct sd_gear_model {
@@ -564,7 +566,7 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
             double ph = phase_of(m, t);
             g->exc_v = m->cycle.ste_curvature(reduce_span(m, ph), m->cycle.ctx);
         } else {
-            g->exc_v = sin(m->p.omega * t + m->p.ste_phase);
+            g->exc_v = sd_sin(m->p.omega * t + m->p.ste_phase);
         }
     }
     double a = m->p.load + m->ste_amp * g->exc_v;

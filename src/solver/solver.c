@@ -191,8 +191,8 @@ static int initial_step(sd_solver *s, double span, double *h_out)
     }
     d2 = sqrt(d2 / n) / h0;
     double dm = fmax(d1, d2);
-    double order = s->opt.method == SD_METHOD_DOP853 ? 8.0 : 5.0;
-    double h1 = dm <= 1e-15 ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / dm, 1.0 / order);
+    int d8 = s->opt.method == SD_METHOD_DOP853;
+    double h1 = dm <= 1e-15 ? fmax(1e-6, h0 * 1e-3) : d8 ? sd_root8(0.01 / dm) : pow(0.01 / dm, 0.2);
     double h = fmin(100.0 * h0, h1);
     if (s->opt.h_max > 0.0 && h > s->opt.h_max) h = s->opt.h_max;
     *h_out = h;
@@ -376,6 +376,10 @@ static int fire_event(sd_solver *s, double t, int which, const sd_observer *obs)
         return 1;
     return SD_OK;
 }
+
+/* err^(-1/(q+1)), q the order of the error estimate: 7 for dop853 (by
+ * sd_root8, the bits pow would give within 2 ulp), 4 for dopri5. */
+static double err_factor(int d8, double err) { return d8 ? 1.0 / sd_root8(err) : pow(err, -0.2); }
 
 /* Fixed step that lands on `target`: equal sub-steps no longer than h. */
 static double aligned_step(double h_nominal, double span)
@@ -626,7 +630,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
      * estimate, and the bounds on the change per step (Hairer's codes:
      * dopri5 [0.2, 10] -> here [0.2, 5]; dop853 [1/3, 6]). */
     int d8 = s->opt.method == SD_METHOD_DOP853;
-    double expo = d8 ? 1.0 / 8.0 : 0.2, fac_min = d8 ? 0.333 : 0.2, fac_max = d8 ? 6.0 : 5.0;
+    double fac_min = d8 ? 0.333 : 0.2, fac_max = d8 ? 6.0 : 5.0;
     size_t ng = s->sys.nguards;
 
     while (s->t < t_end) {
@@ -702,7 +706,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
             if (finite && err <= 1.0) break;
             ++s->stats.rejected;
             s->stats.evals_rejected += s->st.last_evals;
-            double fac = finite ? fmax(fac_min, 0.9 * pow(err, -expo)) : 0.25;
+            double fac = finite ? fmax(fac_min, 0.9 * err_factor(d8, err)) : 0.25;
             h *= fac;
             lands = 0;
         }
@@ -714,7 +718,8 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         s->st.t1 = t1; /* exactly: t0 + h may round */
         ++s->stats.steps;
         if (adaptive) {
-            double fac = err > 0.0 ? fmin(fac_max, fmax(fac_min, 0.9 * pow(err, -expo))) : fac_max;
+            /* 0 < err <= 1 here: the plain min/max suffice. */
+            double fac = err > 0.0 ? sd_min2(fac_max, sd_max2(fac_min, 0.9 * err_factor(d8, err))) : fac_max;
             double hn = h * fac;
             if (s->opt.h_max > 0.0 && hn > s->opt.h_max) hn = s->opt.h_max;
             s->h = lands ? fmax(s->h, hn) : hn;

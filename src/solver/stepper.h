@@ -5,6 +5,7 @@
 #ifndef SPURDYN_SOLVER_STEPPER_H
 #define SPURDYN_SOLVER_STEPPER_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "spurdyn/solver.h"
@@ -93,6 +94,11 @@ int sd_stepper_dop853_dense_prepare(sd_stepper *st, const sd_system *sys);
 /* Classical RK4 step; dense output is the cubic Hermite interpolant. */
 int sd_stepper_rk4(sd_stepper *st, const sd_system *sys, double t, const double *y,
                    const double *f0, double h, double *ynew);
+
+/* x^(1/8) for x >= 0, dop853's step-size control (order 8): three correctly
+ * rounded square roots, within 2 ulp of pow (tests/test_dop853.c) at a
+ * tenth of its instructions. */
+static inline double sd_root8(double x) { return sqrt(sqrt(sqrt(x))); }
 
 /* fmin/fmax for the finite values of the guard tests and bounds: libm's
  * calls (kept for their NaN rules) cost more than the tests themselves. */
