@@ -552,7 +552,7 @@ static __attribute__((noinline)) double contact_term(sd_gear_sim *g, double t, c
     return h * F;
 }
 
-static int gear_rhs(double t, const double *y, double *f, void *params)
+static __attribute__((noinline)) int gear_rhs_general(double t, const double *y, double *f, void *params)
 {
     sd_gear_sim *g = params;
     const sd_gear_model *m = g->m;
@@ -581,6 +581,35 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
         } else {
             a -= contact_term(g, t, y);
         }
+    }
+    f[1] = a;
+    return 0;
+}
+
+/* The harmonic excitation with free flight or a constant segment (the
+ * cases gear_rhs_general computes from stored values) inline and without
+ * a stack frame: everything else goes on to gear_rhs_general (a tail call).
+ * The same operations as there, so the same bits. */
+static int gear_rhs(double t, const double *y, double *f, void *params)
+{
+    sd_gear_sim *g = params;
+    const sd_gear_model *m = g->m;
+    size_t seg = g->seg;
+    double x = m->p.omega * t + m->p.ste_phase;
+    if (m->cycle.ste_curvature || !(fabs(x) < SD_SIN_INLINE_MAX) ||
+        (g->contact != SD_CONTACT_NONE && (g->paper || !m->seg_const[seg] || g->bc.active || g->imp.active)))
+        return gear_rhs_general(t, y, f, params);
+    if (!(fabs(y[0]) < m->x_diverged) || !(fabs(y[1]) < 1e12)) return SD_RHS_DIVERGED;
+    f[0] = y[1];
+    if (!(g->exc_t == t)) {
+        g->exc_t = t;
+        g->exc_v = sd_sin_inline(x);
+    }
+    double a = m->p.load + m->ste_amp * g->exc_v;
+    if (g->contact != SD_CONTACT_NONE) {
+        const double *c = m->seg_val + 3 * seg;
+        double h = c[g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK];
+        a -= h * (c[MEMO_STIFFNESS] * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
     }
     f[1] = a;
     return 0;

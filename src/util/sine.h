@@ -22,9 +22,12 @@
 
 #include <math.h>
 
-static inline double sd_sin(double x)
+/* Where the reduction is valid: |n| < 2^20. */
+#define SD_SIN_INLINE_MAX 1e6
+
+/* sin x for |x| < SD_SIN_INLINE_MAX only (a caller that has checked). */
+static inline double sd_sin_inline(double x)
 {
-    if (!(fabs(x) < 1e6)) return sin(x); /* |n| < 2^20 below this */
     /* n = nearest integer to x 2/pi: adding 1.5 2^52 rounds away the fraction. */
     double n = (x * 0.63661977236758134308 + 0x1.8p52) - 0x1.8p52;
     double r = ((x - n * 0x1.921fb544p+0) - n * 0x1.0b4611a6p-34) - n * 0x1.3198a2e037073p-69;
@@ -50,5 +53,7 @@ static inline double sd_sin(double x)
     }
     return q & 2 ? -v : v;
 }
+
+static inline double sd_sin(double x) { return fabs(x) < SD_SIN_INLINE_MAX ? sd_sin_inline(x) : sin(x); }
 
 #endif
