@@ -586,10 +586,8 @@ static __attribute__((noinline)) int gear_rhs_general(double t, const double *y,
     return 0;
 }
 
-/* The harmonic excitation with free flight or a constant segment (the
- * cases gear_rhs_general computes from stored values) inline and without
- * a stack frame: everything else goes on to gear_rhs_general (a tail call).
- * The same operations as there, so the same bits. */
+/* gear_rhs_general's harmonic, free-flight and constant-segment path (the same
+ * operations, bits) without a stack frame; the rest a tail call into it. */
 static int gear_rhs(double t, const double *y, double *f, void *params)
 {
     sd_gear_sim *g = params;
