@@ -5,6 +5,7 @@
 #ifndef SPURDYN_SOLVER_STEPPER_H
 #define SPURDYN_SOLVER_STEPPER_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "spurdyn/solver.h"
@@ -101,6 +102,11 @@ int sd_stepper_dop853_dense_prepare(sd_stepper *st, const sd_system *sys);
 int sd_stepper_rk4(sd_stepper *st, const sd_system *sys, double t, const double *y,
                    const double *f0, double h, double *ynew);
 
+/* x^(1/8) for x >= 0, dop853's step-size control (order 8): three correctly
+ * rounded square roots, within 2 ulp of pow (tests/test_dop853.c) at a
+ * tenth of its instructions. */
+static inline double sd_root8(double x) { return sqrt(sqrt(sqrt(x))); }
+
 /* fmin/fmax for the finite values of the guard tests and bounds: libm's
  * calls (kept for their NaN rules) cost more than the tests themselves. */
 static inline double sd_min2(double a, double b) { return a < b ? a : b; }
@@ -125,10 +131,11 @@ static inline void sd_stepper_taken(sd_stepper *st, double t, double h, const do
     st->kind = kind;
 }
 
-/* Inline: the driver's guard checks read it several times a step. */
-static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_stepper *st, double t, double *y)
+/* Inline: the driver's guard checks read it several times a step; n as in
+ * sd_stepper_taken. */
+static inline __attribute__((always_inline)) void sd_stepper_dense_n(const sd_stepper *st, double t, double *y,
+                                                                     size_t n)
 {
-    size_t n = st->n;
     double th = (t - st->t0) / (st->t1 - st->t0), th1 = 1.0 - th;
     if (st->kind == SD_DENSE_EXACT) {
         sd_linprop_eval(&st->lin, t, y, NULL);
@@ -149,6 +156,13 @@ static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_step
         for (size_t i = 0; i < n; ++i)
             y[i] = h00 * st->r[0][i] + h10 * st->r[2][i] + h01 * st->r[1][i] + h11 * st->r[3][i];
     }
+}
+
+/* With the gear's n = 2 the loops unroll. */
+static inline __attribute__((always_inline)) void sd_stepper_dense(const sd_stepper *st, double t, double *y)
+{
+    if (st->n == 2) sd_stepper_dense_n(st, t, y, 2);
+    else sd_stepper_dense_n(st, t, y, st->n);
 }
 
 #endif
