@@ -1,4 +1,4 @@
-/* test_sine.c — sd_sin (src/util/sine.h) against libm's sin: the stated
+/* test_sine.c — sd_sin and sd_sincos (src/util/sine.h) against libm's sin, cos: the stated
  * bound of 2 ulp (plus 1e-30 absolute) on random arguments over the range
  * it serves, on the doubles next to multiples of pi/2 (where the reduction
  * cancels), at the ends of its range and for the values it hands to libm. */
@@ -59,5 +59,48 @@ int main(void)
     CHECK_CLOSE(ulps(sd_sin(nextafter(1e6, 0.0)), sin(nextafter(1e6, 0.0))), 0.0, 2.0, "just below 1e6");
     CHECK(sd_sin(1e6) == sin(1e6) && sd_sin(-3e7) == sin(-3e7), "libm from |x| = 1e6");
     CHECK(isnan(sd_sin(NAN)) && isnan(sd_sin(INFINITY)), "NaN for NaN and inf");
+    /* sd_sincos: its sine is sd_sin's bit for bit, its cosine within the
+     * same 2 ulp of libm's (and 1e-30 absolute next to odd multiples of
+     * pi/2, where cos x ~ r), over the same ranges, and libm's from 1e6. */
+    for (size_t k = 0; k < sizeof ranges / sizeof ranges[0]; ++k) {
+        double wc = 0.0;
+        int same = 1;
+        for (int i = 0; i < 400000; ++i) {
+            double x = (2.0 * uniform(&s) - 1.0) * ranges[k], sv, cv;
+            sd_sincos(x, &sv, &cv);
+            same &= sv == sd_sin(x);
+            double e = fabs(cv - cos(x)) > 1e-30 ? ulps(cv, cos(x)) : 0.0;
+            if (e > wc) wc = e;
+        }
+        char what[80];
+        snprintf(what, sizeof what, "sd_sincos: max ulp error of cos on |x| < %g", ranges[k]);
+        CHECK_CLOSE(wc, 0.0, 2.0, what);
+        CHECK(same, "sd_sincos: the sine is sd_sin's");
+    }
+    double wc = 0.0, wca = 0.0;
+    for (long k = 1; k < 600000; k += 7) {
+        double x = (double)k * (M_PI / 2.0);
+        for (int d = -2; d <= 2; ++d) {
+            double y = x, sv, cv;
+            for (int j = 0; j < (d < 0 ? -d : d); ++j) y = nextafter(y, d > 0 ? INFINITY : -INFINITY);
+            sd_sincos(y, &sv, &cv);
+            double e = fabs(cv - cos(y));
+            if (e > 1e-30 && ulps(cv, cos(y)) > wc) wc = ulps(cv, cos(y));
+            if (e > wca) wca = e;
+        }
+    }
+    CHECK_CLOSE(wc, 0.0, 2.0, "sd_sincos: max ulp error of cos next to k pi/2 (beyond 1e-30 absolute)");
+    CHECK_CLOSE(wca, 0.0, 1e-15, "sd_sincos: max absolute error of cos next to k pi/2");
+    {
+        double sv, cv;
+        sd_sincos(0.0, &sv, &cv);
+        CHECK(sv == 0.0 && cv == 1.0, "sincos(0) = (0, 1)");
+        sd_sincos(M_PI / 3.0, &sv, &cv);
+        CHECK_CLOSE(cv, 0.5, 2.3e-16, "cos(pi/3), M_PI / 3 within an ulp of pi/3");
+        sd_sincos(-3e7, &sv, &cv);
+        CHECK(sv == sin(-3e7) && cv == cos(-3e7), "sd_sincos: libm from |x| = 1e6");
+        sd_sincos(NAN, &sv, &cv);
+        CHECK(isnan(sv) && isnan(cv), "sd_sincos: NaN for NaN");
+    }
     return check_report("test_sine");
 }

@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "stepper.h"
+#include "../util/sine.h"
 
 static void mat2_vec(const double *M, const double *v, double *out)
 {
@@ -49,7 +50,8 @@ static double harmonic(const sd_linprop *L, double t, double *out, double *cs)
         *cs = L->cs0;
         return L->sn0;
     }
-    double th = L->omega * t + L->phase, sn = sin(th), c = cos(th);
+    double th = L->omega * t + L->phase, sn, c;
+    sd_sincos(th, &sn, &c);
     out[0] = L->ps[0] * sn + L->pc[0] * c;
     out[1] = L->ps[1] * sn + L->pc[1] * c;
     *cs = c;
@@ -108,8 +110,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
                     A[2] * A[1] + A[3] * A[3]};
     if (F->omega == 0.0) {
         /* Constant forcing: fold d sin(phase) into b. */
-        P->sn0 = sin(F->phase);
-        P->cs0 = cos(F->phase);
+        sd_sincos(F->phase, &P->sn0, &P->cs0);
         b[0] += F->d[0] * P->sn0;
         b[1] += F->d[1] * P->sn0;
     } else {
@@ -144,9 +145,9 @@ double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs)
         C = cosh(r * tau);
         S = sinh(r * tau) / r;
     } else if (P->q < 0.0) {
-        double r = P->r;
-        C = cos(r * tau);
-        S = sin(r * tau) / r;
+        double r = P->r, sr;
+        sd_sincos(r * tau, &sr, &C);
+        S = sr / r;
     } else {
         C = 1.0;
         S = tau;
@@ -221,7 +222,7 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
 
 double sd_linprop_forcing(const sd_linprop *P, double t)
 {
-    return P->omega == 0.0 || t == P->t0 ? P->sn0 : sin(P->omega * t + P->phase);
+    return P->omega == 0.0 || t == P->t0 ? P->sn0 : sd_sin(P->omega * t + P->phase);
 }
 
 double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const double *y)
