@@ -1,6 +1,8 @@
-/* sine.h — sin x (and sin, cos x together) inline for the hot path: the gear's excitation sin(omega
- * t + phase) is needed at nearly every right-hand-side call, where libm's
- * sin (a call, its rounding-mode guard) was a fifth of the instructions.
+/* sine.h — sin x (and sin x, cos x together) inline for the hot path: the
+ * gear's excitation sin(omega t + phase) is needed at nearly every
+ * right-hand-side call, where libm's sin (a call, its rounding-mode guard)
+ * was a fifth of the instructions, and the closed-form propagator needs
+ * both at every evaluation.
  * x = n pi/2 + r with pi/2 in three parts (33, 33, 53 bits): for |n| < 2^20
  * n P1 and n P2 are exact and x - n P1 is exact (Sterbenz), so r carries
  * two roundings and the 1e-37 the split drops. sin r and cos r on |r| <=
