@@ -104,6 +104,34 @@ static double run(forced o, double t_end, int exact, unsigned long *evals, doubl
     return e;
 }
 
+/* Observer comparing sd_solver_dense_grid with sd_solver_dense and with
+ * the independent closed form f_exact over each accepted step. */
+typedef struct {
+    const forced *o;
+    double worst_dense, worst_exact, worst_other;
+    long points;
+} grid_check;
+
+static int grid_step(void *ctx, const sd_solver *s, double t0, double t1)
+{
+    grid_check *g = ctx;
+    enum { N = 40 };
+    double dt = (t1 - t0) / N, y[2 * N];
+    sd_solver_dense_grid(s, t0, dt, 1, N - 1, y); /* t0 + dt .. t1 - dt */
+    for (int k = 0; k < N - 1; ++k) {
+        double t = t0 + (k + 1) * dt, yd[2], x, v;
+        sd_solver_dense(s, t, yd);
+        f_exact(g->o, 0.3, -0.2, t, &x, &v);
+        double e = fmax(fabs(y[2 * k] - yd[0]), fabs(y[2 * k + 1] - yd[1]));
+        double scale = 1.0 + fabs(x) + fabs(v);
+        if (sd_solver_get_stats(s).exact_steps) g->worst_dense = fmax(g->worst_dense, e / scale);
+        else g->worst_other = fmax(g->worst_other, e);
+        g->worst_exact = fmax(g->worst_exact, fmax(fabs(y[2 * k] - x), fabs(y[2 * k + 1] - v)) / scale);
+        g->points++;
+    }
+    return 0;
+}
+
 /* Five stiffness zones in turn, switched by time events every 0.7: more
  * fields than the closed form's set-up cache holds (4), so its hits and its
  * replacements both run; the reference is dop853 at tol 1e-13. */
@@ -302,6 +330,43 @@ int main(void)
             sd_pair_free(p);
         }
         sd_config_free(cfg);
+    }
+    /* 3b. sd_solver_dense_grid: on the closed form (its recurrence over
+     *     39 points a step) within 1e-13 of sd_solver_dense and of f_exact;
+     *     on dop853 steps the same values as sd_solver_dense. Underdamped,
+     *     overdamped and free flight, as in 1. */
+    {
+        forced cases[3] = {{0.2, 1.7, 0.14, 0.3, 1.2, INFINITY, 0, 0, 0},
+                           {3.0, 1.0, -0.5, 0.8, 0.7, INFINITY, 0, 0, 0},
+                           {0.0, 0.0, 0.1, 0.2, 1.3, INFINITY, 0, 0, 0}};
+        for (int i = 0; i < 3; ++i)
+            for (int exact = 1; exact >= 0; --exact) {
+                grid_check g = {&cases[i], 0.0, 0.0, 0.0, 0};
+                sd_system sys = {2, f_rhs, 1, f_guards, NULL, f_event, NULL, &cases[i]};
+                sd_solver_options opt = sd_solver_options_default();
+                opt.method = SD_METHOD_DOP853;
+                opt.rtol = opt.atol = 1e-12;
+                opt.exact_linear = exact;
+                opt.h_max = 0.5; /* several steps */
+                sd_solver *s = sd_solver_alloc(&sys, &opt);
+                sd_solver_set_linear(s, f_linear);
+                double y0[2] = {0.3, -0.2};
+                sd_solver_reset(s, 0.0, y0);
+                sd_observer obs = {grid_step, NULL, &g};
+                CHECK(sd_solver_advance(s, 12.0, &obs) == SD_OK, "grid run");
+                printf("dense grid, case %d, %s: %ld points, vs sd_solver_dense %.3g (relative), vs the exact "
+                       "solution %.3g\n", i, exact ? "closed form" : "dop853", g.points,
+                       exact ? g.worst_dense : g.worst_other, g.worst_exact);
+                CHECK(g.points > 100, "the grid was read");
+                if (exact) {
+                    CHECK(g.worst_dense < 1e-13, "closed-form grid = sd_solver_dense to 1e-13");
+                    CHECK(g.worst_exact < 1e-13, "closed-form grid = the exact solution to 1e-13");
+                } else {
+                    CHECK(g.worst_other == 0.0, "integrated steps: the grid is sd_solver_dense");
+                    CHECK(g.worst_exact < 1e-8, "dop853's dense output near the exact solution");
+                }
+                sd_solver_free(s);
+            }
     }
     /* 4. The bounds the bounded search rests on (src/solver/linprop.c):
      *    |y_j| <= yb[j] and |c . y^(k)| <= sd_linprop_deriv_bound over the

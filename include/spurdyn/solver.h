@@ -224,6 +224,14 @@ const double *sd_solver_state(const sd_solver *s);
 
 /* Dense output inside the last accepted step (valid in on_step). */
 void sd_solver_dense(const sd_solver *s, double t, double *y);
+/* The dense output at the n times t_base + (i0 + k) dt, k < n, all inside
+ * the last accepted step, into y + k dim: a run of uniform samples. The
+ * same as sd_solver_dense at each time, except on a closed-form step
+ * (exact_linear), which goes from the first point to the next by its own
+ * recurrence (E(dt) and the rotation of the forcing's phase by omega dt:
+ * a few flops a point instead of two sines and an exponential), within a
+ * few ulp per point of evaluating each. */
+void sd_solver_dense_grid(const sd_solver *s, double t_base, double dt, long i0, size_t n, double *y);
 
 /* Work counters since the last reset. rhs_evals is the total; the by_*
  * counters split off where evaluations go beside the accepted steps:

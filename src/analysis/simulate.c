@@ -128,15 +128,33 @@ static int on_step(void *ctx, const sd_solver *sv, double t0, double t1)
         /* Time in each meshing state (constant within a step). */
         double a = t0 > c->t_rec ? t0 : c->t_rec;
         c->sum->time_fraction[sd_gear_sim_state(c->g, 0.5 * (a + t1))] += t1 - a;
-        /* Uniform samples in (t0, t1]; the last is t_stop itself, whatever
-         * the rounding. */
-        for (; c->dt_sample > 0.0 && c->next_sample <= c->last_sample; c->next_sample++) {
-            double ts = c->next_sample == c->last_sample ? c->t_stop : c->t_rec + c->next_sample * c->dt_sample;
+        /* Uniform samples in (t0, t1], read in runs of up to SAMPLE_RUN
+         * (sd_solver_dense_grid); the last is t_stop itself, whatever the
+         * rounding. */
+        enum { SAMPLE_RUN = 64 };
+        double run[2 * SAMPLE_RUN];
+        while (c->dt_sample > 0.0 && c->next_sample <= c->last_sample) {
+            long i = c->next_sample, j = i;
+            if (i == c->last_sample) {
+                if (c->t_stop > t1) break;
+                c->next_sample++;
+                sd_solver_dense(sv, c->t_stop, y);
+                if (sample(c, c->t_stop, y, sd_gear_sim_force(c->g, c->t_stop, y), 0, 1)) return 1;
+                continue;
+            }
+            double ts = c->t_rec + i * c->dt_sample;
             if (ts > t1) break;
-            if (ts >= t0) {
-                sd_solver_dense(sv, ts, y);
-                if (sample(c, ts, y, sd_gear_sim_force(c->g, ts, y), c->next_sample < c->last_sample, 1))
-                    return 1;
+            if (ts < t0) {
+                c->next_sample++;
+                continue;
+            }
+            while (j < c->last_sample && j - i < SAMPLE_RUN && c->t_rec + j * c->dt_sample <= t1) ++j;
+            sd_solver_dense_grid(sv, c->t_rec, c->dt_sample, i, (size_t)(j - i), run);
+            for (long q = i; q < j; ++q) {
+                c->next_sample = q + 1;
+                ts = c->t_rec + q * c->dt_sample;
+                const double *yq = run + 2 * (q - i);
+                if (sample(c, ts, yq, sd_gear_sim_force(c->g, ts, yq), 1, 1)) return 1;
             }
         }
         /* Poincaré section times t_rec + n T in (t0, t1]. */

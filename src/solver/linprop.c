@@ -137,9 +137,10 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     return 1;
 }
 
-double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs)
+/* E(tau) v = e^{mu tau} (C v + S (A - mu I) v) into out. */
+static void propagate(const sd_linprop *P, double tau, const double *v, double *out)
 {
-    double tau = t - P->t0, C, S;
+    double C, S;
     if (P->q > 0.0) {
         double r = P->r;
         C = cosh(r * tau);
@@ -152,11 +153,28 @@ double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs)
         C = 1.0;
         S = tau;
     }
-    double e = P->mu == 0.0 ? 1.0 : exp(P->mu * tau);
-    double Ez[2];
-    mat2_vec(P->Am, P->z0, Ez);
-    Ez[0] = e * (C * P->z0[0] + S * Ez[0]);
-    Ez[1] = e * (C * P->z0[1] + S * Ez[1]);
+    double e = P->mu == 0.0 ? 1.0 : exp(P->mu * tau), Av[2];
+    mat2_vec(P->Am, v, Av);
+    out[0] = e * (C * v[0] + S * Av[0]);
+    out[1] = e * (C * v[1] + S * Av[1]);
+}
+
+/* y from the parts: equilibrium, harmonic response (sine sn, cosine c of
+ * the phase), homogeneous part Ez, and free flight's polynomial in tau. */
+static void assemble(const sd_linprop *P, double tau, double sn, double c, const double *Ez, double *y)
+{
+    y[0] = P->p0[0] + (P->ps[0] * sn + P->pc[0] * c) + Ez[0];
+    y[1] = P->p0[1] + (P->ps[1] * sn + P->pc[1] * c) + Ez[1];
+    if (P->nilpotent) {
+        y[0] += P->b[0] * tau + 0.5 * P->Ab[0] * tau * tau;
+        y[1] += P->b[1] * tau + 0.5 * P->Ab[1] * tau * tau;
+    }
+}
+
+double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs)
+{
+    double tau = t - P->t0, Ez[2];
+    propagate(P, tau, P->z0, Ez);
     double yh[2], c, sn = harmonic(P, t, yh, &c);
     if (cs) *cs = c;
     y[0] = P->p0[0] + yh[0] + Ez[0];
@@ -166,6 +184,33 @@ double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs)
         y[1] += P->b[1] * tau + 0.5 * P->Ab[1] * tau * tau;
     }
     return sn;
+}
+
+void sd_linprop_eval_grid(const sd_linprop *P, double t_first, double dt, size_t n, double *y)
+{
+    if (!n) return;
+    double tau = t_first - P->t0, Ez[2], c, sn = sd_linprop_eval(P, t_first, y, &c);
+    propagate(P, tau, P->z0, Ez);
+    /* One step dt of the homogeneous part (the columns E(dt) e_j) and of
+     * the harmonic phase. */
+    double E[4], e0[2] = {1.0, 0.0}, e1[2] = {0.0, 1.0}, col[2], sd = 0.0, cd = 1.0;
+    propagate(P, dt, e0, col);
+    E[0] = col[0];
+    E[2] = col[1];
+    propagate(P, dt, e1, col);
+    E[1] = col[0];
+    E[3] = col[1];
+    if (P->omega != 0.0) sd_sincos(P->omega * dt, &sd, &cd);
+    for (size_t k = 1; k < n; ++k) {
+        double w[2];
+        mat2_vec(E, Ez, w);
+        Ez[0] = w[0];
+        Ez[1] = w[1];
+        double s1 = sn * cd + c * sd;
+        c = c * cd - sn * sd;
+        sn = s1;
+        assemble(P, tau + (double)k * dt, sn, c, Ez, y + 2 * k);
+    }
 }
 
 /* Range of a + b tau + c tau^2 over [0, T]. */

@@ -150,6 +150,15 @@ void sd_solver_dense(const sd_solver *s, double t, double *y)
     sd_stepper_dense(&s->st, t, y);
 }
 
+void sd_solver_dense_grid(const sd_solver *s, double t_base, double dt, long i0, size_t n, double *y)
+{
+    if (s->st.kind == SD_DENSE_EXACT && n > 1) {
+        sd_linprop_eval_grid(&s->st.lin, t_base + (double)i0 * dt, dt, n, y);
+        return;
+    }
+    for (size_t k = 0; k < n; ++k) sd_solver_dense(s, t_base + (double)(i0 + (long)k) * dt, y + k * s->n);
+}
+
 static int eval_rhs(sd_solver *s, double t, const double *y, double *f)
 {
     ++s->stats.rhs_evals;

@@ -40,6 +40,11 @@ int sd_linprop_init_cached(sd_linprop_cache *C, sd_linprop *P, const sd_linear_f
 /* y(t) into y; returns the forcing's sine at t (sd_linprop_forcing) and,
  * unless cs is NULL, its cosine in *cs. */
 double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs);
+/* y(t_first + k dt) into y + 2 k for k < n: the first by sd_linprop_eval,
+ * the others by the recurrence E(tau + dt) = E(dt) E(tau) and the rotation
+ * of the harmonic phase by w dt (about 30 flops a point instead of two
+ * sines and an exponential; within a few ulp per step of sd_linprop_eval). */
+void sd_linprop_eval_grid(const sd_linprop *P, double t_first, double dt, size_t n, double *y);
 /* sin(w t + phase), the forcing's sine at t (sin(phase) for w = 0). */
 double sd_linprop_forcing(const sd_linprop *P, double t);
 
