@@ -458,12 +458,12 @@ static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, 
 /* A bound on |g_i''| over [a, b] from the curvatures at its ends and the
  * bound M3 on the third derivative over the span: |g''(t)| is at most
  * |g''(a)| + M3 (t - a) and |g''(b)| + M3 (b - t), whose smaller never
- * exceeds their mean at the point where they meet; never above the span's
- * own bound M2 (slack for the rounding of g'' at the ends). */
-static double local_curvature(double M2, double M3, const guard_pt *a, const guard_pt *b, int i)
+ * exceeds their mean at the point where they meet (slack for the rounding
+ * of g'' at the ends, on the scale M3 span of its change over the span). */
+static double local_curvature(double M3, double span, const guard_pt *a, const guard_pt *b, int i)
 {
     double m = 0.5 * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * (b->t - a->t));
-    return sd_min2(M2, m * (1.0 + 1e-12) + 1e-12 * M2);
+    return m * (1.0 + 1e-12) + 1e-12 * M3 * span;
 }
 
 /* Whether guard i provably stays off its crossing side on [a, b], given
@@ -487,6 +487,50 @@ static int stays_clear(int dir, double M, const guard_pt *a, const guard_pt *b, 
     hi = sd_min2(hi, ga == 0.0 && a->dg[i] < 0.0 ? sd_max2(ta, gb) : sd_max2(ga, ta));
     hi = sd_min2(hi, sd_max2(gb, gb - b->dg[i] * d + q));
     return hi < 0.0;
+}
+
+/* The smallest value on [0, T] of g + g1 t + g2 t^2 / 2 - M3 t^3 / 6, the
+ * Taylor bound from a point where the guard, its slope and curvature are
+ * g, g1, g2, given |g'''| <= M3: at an end or at a stationary point. */
+static double taylor3_min(double g, double g1, double g2, double M3, double T)
+{
+    double m = sd_min2(g, g + T * (g1 + T * (0.5 * g2 - M3 * T / 6.0)));
+    double D = g2 * g2 + 2.0 * M3 * g1; /* f'(t) = g1 + g2 t - M3 t^2 / 2 */
+    if (M3 > 0.0 && D > 0.0) {
+        double sq = sqrt(D);
+        for (int k = -1; k <= 1; k += 2) {
+            double t = (g2 + k * sq) / M3;
+            if (t > 0.0 && t < T) m = sd_min2(m, g + t * (g1 + t * (0.5 * g2 - M3 * t / 6.0)));
+        }
+    } else if (M3 == 0.0 && g2 != 0.0 && -g1 / g2 > 0.0 && -g1 / g2 < T) {
+        double t = -g1 / g2;
+        m = sd_min2(m, g + t * (g1 + 0.5 * g2 * t));
+    }
+    return m;
+}
+
+/* The proofs with the curvatures at both ends (|g'''| <= M3 on [a, b]),
+ * each end's Taylor bound over its half of the interval: guard i stays
+ * off its crossing side (taylor3_min), or its slope keeps the sign of the
+ * crossing (the concave quadratic bound on g' is smallest at an end of
+ * the half). Slack for the rounding of g, g', g'' at the ends. */
+static int clear_by_curvature(int dir, double M3, const guard_pt *a, const guard_pt *b, int i)
+{
+    double d = b->t - a->t, h = 0.5 * d, sg = dir < 0 ? 1.0 : -1.0; /* sg g must stay > 0 */
+    double lo = sd_min2(taylor3_min(sg * a->g[i], sg * a->dg[i], sg * a->ddg[i], M3, h),
+                        taylor3_min(sg * b->g[i], -sg * b->dg[i], sg * b->ddg[i], M3, h));
+    double slack = 1e-12 * (fabs(a->g[i]) + fabs(b->g[i]) + d * (fabs(a->dg[i]) + fabs(b->dg[i])) +
+                            d * d * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * d));
+    return lo > slack;
+}
+
+static int monotone_by_curvature(int dir, double M3, const guard_pt *a, const guard_pt *b, int i)
+{
+    double d = b->t - a->t, h = 0.5 * d, sg = dir > 0 ? 1.0 : -1.0, q = 0.5 * M3 * h * h; /* sg g' > 0 */
+    double ga = sg * a->dg[i], gb = sg * b->dg[i];
+    double lo = sd_min2(sd_min2(ga, ga + sg * a->ddg[i] * h - q), sd_min2(gb, gb - sg * b->ddg[i] * h - q));
+    double slack = 1e-12 * (fabs(ga) + fabs(gb) + d * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * d));
+    return lo > slack;
 }
 
 /* Affine guards declared for every guard, and each one exactly on its
@@ -559,14 +603,12 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
 {
     size_t ng = s->sys.nguards;
     const sd_linprop *P = &s->st.lin;
-    /* The span's bounds on |g''| and |g'''| per guard; each interval uses
-     * the tighter local bound on |g''| they give (local_curvature). */
-    double span = t1 - s->t, M2[SD_LINEAR_MAX_GUARDS], M3[SD_LINEAR_MAX_GUARDS], yb[2];
+    /* The span's bound on |g'''| per guard: with the curvatures at an
+     * interval's ends it bounds |g''| there (local_curvature) and gives the
+     * Taylor bounds of clear_by_curvature and monotone_by_curvature. */
+    double span = t1 - s->t, M3[SD_LINEAR_MAX_GUARDS], yb[2];
     sd_linprop_abs_bounds(P, span, yb);
-    for (size_t i = 0; i < ng; ++i) {
-        M2[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 2, yb) : 0.0;
-        M3[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 3, yb) : 0.0;
-    }
+    for (size_t i = 0; i < ng; ++i) M3[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 3, yb) : 0.0;
     enum { DEPTH = 64 };
     guard_pt stack[DEPTH + 1], a;
     guard_point(s, L, s->t, s->y, P->sn0, P->cs0, &a); /* s->t is the t0 of P */
@@ -582,14 +624,16 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
         double d = b->t - a.t;
         for (size_t i = 0; i < ng; ++i) {
             if (!s->dir[i]) continue;
-            double M = local_curvature(M2[i], M3[i], &a, b, (int)i);
+            double M = local_curvature(M3[i], span, &a, b, (int)i);
             if (crosses(s->dir[i], a.g[i], b->g[i])) {
                 crossing = 1;
                 double slack = 0.5 * M * d;
-                if (s->dir[i] > 0 ? sd_min2(a.dg[i], b->dg[i]) - slack <= 0.0
-                                  : sd_max2(a.dg[i], b->dg[i]) + slack >= 0.0)
+                if ((s->dir[i] > 0 ? sd_min2(a.dg[i], b->dg[i]) - slack <= 0.0
+                                   : sd_max2(a.dg[i], b->dg[i]) + slack >= 0.0) &&
+                    !monotone_by_curvature(s->dir[i], M3[i], &a, b, (int)i))
                     clear = 0;
-            } else if (clear && !stays_clear(s->dir[i], M, &a, b, (int)i)) {
+            } else if (clear && !stays_clear(s->dir[i], M, &a, b, (int)i) &&
+                       !clear_by_curvature(s->dir[i], M3[i], &a, b, (int)i)) {
                 clear = 0;
             }
         }
