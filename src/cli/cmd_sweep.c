@@ -18,6 +18,8 @@
 #include "spurdyn/sweep.h"
 #include "spurdyn/version.h"
 
+#include "../util/fmt_g.h"
+
 static const char *help =
     "usage: spurdyn sweep --param KEY --from A --to B --points N [--direction up|down|both]\n"
     "                     [--impact on|off|both] [--tle] [--threads N] [--chunks K [--overlap W]]\n"
@@ -151,9 +153,13 @@ static void write_points(FILE *f, const void *ctx)
         char vb[40];
         sd_sweep_format(w->value, vb, sizeof vb);
         const double *p = r->poincare + 2 * w->poincare_first;
-        for (size_t j = 0; j < w->poincare_count; ++j)
-            fprintf(f, "%s,%s,%s,%.15g,%.15g\n", vb, direction_name(w->direction), impact_name(w->impact), p[2 * j],
-                    p[2 * j + 1]);
+        char lead[96], x[SD_FMT_G_MAX], v[SD_FMT_G_MAX];
+        snprintf(lead, sizeof lead, "%s,%s,%s,", vb, direction_name(w->direction), impact_name(w->impact));
+        for (size_t j = 0; j < w->poincare_count; ++j) {
+            sd_fmt_g(x, p[2 * j], 15);
+            sd_fmt_g(v, p[2 * j + 1], 15);
+            fprintf(f, "%s%s,%s\n", lead, x, v);
+        }
     }
 }
 

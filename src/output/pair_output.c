@@ -15,46 +15,20 @@
 #include "spurdyn/stiffness.h"
 #include "spurdyn/tca.h"
 
+#include "../util/fmt_g.h"
+
 /* the samples of the mesh cycle and of a revolution (per mesh cycle) */
 enum { CYCLE_POINTS = 1201, REV_PER_CYCLE = 240 };
 
-/* The printed texts of the last few values: most of the mesh cycle's
- * fields repeat one printed shortly before (the constant k and friction
- * factors, the back flank's shares), and a %.17g costs more than the rest
- * of a row. Bitwise equality: -0 and 0 print differently. */
-typedef struct {
-    double v[8];
-    char s[8][32];
-    int n, next;
-} field_memo;
-
-static void print_value(FILE *f, double v, field_memo *m)
-{
-    if (!m) {
-        fprintf(f, "%.17g", v);
-        return;
-    }
-    for (int i = 0; i < m->n; ++i)
-        if (!memcmp(&m->v[i], &v, sizeof v)) {
-            fputs(m->s[i], f);
-            return;
-        }
-    int j = m->next;
-    m->next = (j + 1) % 8;
-    if (m->n < 8) ++m->n;
-    m->v[j] = v;
-    snprintf(m->s[j], sizeof m->s[j], "%.17g", v);
-    fputs(m->s[j], f);
-}
-
 /* A CSV row of n values with 17 digits, empty fields where not finite,
- * after a leading field lead (NULL: none); m (NULL: none) remembers texts. */
-static void row(FILE *f, const char *lead, const double *v, size_t n, field_memo *m)
+ * after a leading field lead (NULL: none). */
+static void row(FILE *f, const char *lead, const double *v, size_t n)
 {
     if (lead) fputs(lead, f);
+    char text[SD_FMT_G_MAX];
     for (size_t i = 0; i < n; ++i) {
         if (i || lead) fputc(',', f);
-        if (isfinite(v[i])) print_value(f, v[i], m);
+        if (isfinite(v[i])) fwrite(text, 1, sd_fmt_g(text, v[i], 17), f);
     }
     fputc('\n', f);
 }
@@ -85,7 +59,7 @@ static void write_scales(FILE *f, const sd_config *c, const sd_pair *p)
                         g->contact_ratio, sd_stiffness_mean(sd_pair_get_stiffness(p)),
                         tca ? sd_tca_cycle_load(tca) : NAN, rev ? sd_revolution_cycles(rev) : 0,
                         rev ? sd_revolution_healthy_mean(rev) : NAN};
-    row(f, NULL, v, sizeof v / sizeof v[0], NULL);
+    row(f, NULL, v, sizeof v / sizeof v[0]);
 }
 
 static void write_cycle(FILE *f, const sd_pair *p)
@@ -102,7 +76,6 @@ static void write_cycle(FILE *f, const sd_pair *p)
     fputs("s,k_N_per_um,k_loaded_N_per_um,share1_loaded,share2_loaded,L1_drive,L2_drive,L1_back,L2_back,h_drive,"
           "h_back\n",
           f);
-    field_memo m = {.n = 0};
     for (int i = 0; i < CYCLE_POINTS; ++i) {
         double s = (double)i / (CYCLE_POINTS - 1), si = i == CYCLE_POINTS - 1 ? 1.0 - 1e-12 : s;
         sd_tca_point tp;
@@ -116,7 +89,7 @@ static void write_cycle(FILE *f, const sd_pair *p)
                             d[1].in_contact ? d[1].L : NAN, b[0].in_contact ? b[0].L : NAN,
                             b[1].in_contact ? b[1].L : NAN, sd_mesh_friction_factor(mf, SD_FLANK_DRIVE, si),
                             sd_mesh_friction_factor(mf, SD_FLANK_BACK, si)};
-        row(f, NULL, v, sizeof v / sizeof v[0], &m);
+        row(f, NULL, v, sizeof v / sizeof v[0]);
     }
 }
 
@@ -135,7 +108,7 @@ static void write_revolution(FILE *f, const sd_revolution *rev)
         double si = i == n - 1 ? N - 1e-12 : s; /* the revolution's last row just inside it */
         const double v[] = {s, kmean * sd_revolution_eval(rev, si) / 1e6,
                             kmean * sd_revolution_eval_healthy(rev, si) / 1e6};
-        row(f, whole ? "revolution" : "closeup", v, 3, NULL);
+        row(f, whole ? "revolution" : "closeup", v, 3);
     }
 }
 

@@ -14,6 +14,8 @@
 #include "spurdyn/pair_output.h"
 #include "spurdyn/version.h"
 
+#include "../util/fmt_g.h"
+
 typedef struct {
     FILE *ts, *pc, *ev, *im;
     double omega, mesh_phase;
@@ -31,11 +33,31 @@ typedef struct {
     const sd_simout_options *o;
 } sinks;
 
+/* "v0,v1,...," of n values with prec digits (%.Ng) at p; returns the end. */
+static char *put_values(char *p, const double *v, size_t n, int prec)
+{
+    for (size_t i = 0; i < n; ++i) {
+        p += sd_fmt_g(p, v[i], prec);
+        *p++ = ',';
+    }
+    return p;
+}
+
+/* The line ending at p (its last ',' becomes the newline) to f. */
+static void put_line(FILE *f, char *line, char *p)
+{
+    p[-1] = '\n';
+    fwrite(line, 1, (size_t)(p - line), f);
+}
+
 static int sample(void *ctx, double tau, const double *y, double F, int state, int in_impact)
 {
     sinks *s = ctx;
-    fprintf(s->ts, "%.12g,%.12g,%.12g,%.12g,%s,%d,%.12g,%.12g,%.12g\n", tau, y[0], y[1], F, sd_mesh_state_name(state),
-            in_impact, tau * s->t_scale, y[0] * s->length_um, F * s->force_N);
+    char line[8 * SD_FMT_G_MAX + 64], *p = line;
+    double a[4] = {tau, y[0], y[1], F}, b[3] = {tau * s->t_scale, y[0] * s->length_um, F * s->force_N};
+    p = put_values(p, a, 4, 12);
+    p += snprintf(p, 48, "%s,%d,", sd_mesh_state_name(state), in_impact);
+    put_line(s->ts, line, put_values(p, b, 3, 12));
     if (s->pending) {
         s->n++;
         double dx = s->px - s->mx;
@@ -52,7 +74,10 @@ static int sample(void *ctx, double tau, const double *y, double F, int state, i
 static int poincare(void *ctx, long n, double tau, const double *y)
 {
     sinks *s = ctx;
-    fprintf(s->pc, "%ld,%.15g,%.15g,%.15g\n", n, tau, y[0], y[1]);
+    char line[4 * SD_FMT_G_MAX + 24], *p = line;
+    double v[3] = {tau, y[0], y[1]};
+    p += snprintf(p, 24, "%ld,", n);
+    put_line(s->pc, line, put_values(p, v, 3, 15));
     return 0;
 }
 
@@ -60,8 +85,11 @@ static int event(void *ctx, double tau, int kind, const double *yb, const double
 {
     sinks *s = ctx;
     if (kind == SD_EV_SEGMENT) return 0;
-    fprintf(s->ev, "%.15g,%s,%.15g,%.15g,%.15g,%.15g,%.15g\n", tau, sd_gear_event_name(kind), yb[0], yb[1], ya[0], ya[1],
-            impact_force);
+    char line[8 * SD_FMT_G_MAX + 64], *p = line;
+    double v[5] = {yb[0], yb[1], ya[0], ya[1], impact_force};
+    p = put_values(p, &tau, 1, 15);
+    p += snprintf(p, 48, "%s,", sd_gear_event_name(kind));
+    put_line(s->ev, line, put_values(p, v, 5, 15));
     /* The impact map: the section x = +D crossed from the gap (every
      * drive-side boundary impact), as mesh phase and arrival velocity. */
     if (kind == SD_EV_DRIVE_MESH_IN || kind == SD_EV_DRIVE_SEPARATION) {
