@@ -84,19 +84,31 @@ static int scaled(uint64_t m, int e, int k, uint64_t *D)
     return 1;
 }
 
-/* The N digits of D into out (D < 10^N). */
+/* The N digits of D into out (D < 10^N), two at a time. */
 static void digits(uint64_t D, int N, char *out)
 {
-    for (int i = N - 1; i >= 0; --i) {
-        out[i] = (char)('0' + D % 10);
-        D /= 10;
+    static const char pairs[] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+                                "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+                                "8081828384858687888990919293949596979899";
+    int i = N;
+    for (; i >= 2; i -= 2) {
+        memcpy(out + i - 2, pairs + 2 * (D % 100), 2);
+        D /= 100;
     }
+    if (i) out[0] = (char)('0' + D);
 }
 
 size_t sd_fmt_g(char *buf, double x, int prec)
 {
     int N = prec < 1 ? 1 : prec > 17 ? 17 : prec;
-    if (!isfinite(x) || x == 0.0) return (size_t)snprintf(buf, SD_FMT_G_MAX, "%.*g", N, x);
+    if (x == 0.0) { /* "0" or "-0" at any precision */
+        size_t n = 0;
+        if (signbit(x)) buf[n++] = '-';
+        buf[n++] = '0';
+        buf[n] = '\0';
+        return n;
+    }
+    if (!isfinite(x)) return (size_t)snprintf(buf, SD_FMT_G_MAX, "%.*g", N, x);
     uint64_t u;
     memcpy(&u, &x, sizeof u);
     int be = (int)(u >> 52 & 0x7ff);
