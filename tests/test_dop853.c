@@ -4,7 +4,8 @@
  * interpolant) and O(h^9) at the step's end on a nonlinear 2-d system, adaptive error following the
  * tolerance, impact times of an impact oscillator against their closed
  * form, and the gear model's Poincaré points against dopri5 at tight
- * tolerance (with and without meshing impact); the step control's x^(1/8)
+ * tolerance (with and without meshing impact) and unchanged by declared affine
+ * guards (the skipped checks of clear steps); the step control's x^(1/8)
  * (sd_root8) against pow within its stated 2 ulp. */
 #include "check.h"
 #include "spurdyn/pair.h"
@@ -159,8 +160,10 @@ static double osc_run(double tol, int *n)
     return osc_time_error(&o, 0.0, 1.0);
 }
 
-/* Section points of periods 21..40 of the gear model from rest. */
-static int gear_points(const sd_gear_model *m, sd_method method, double tol, double *pts)
+/* Section points of periods 21..40 of the gear model from rest; linear:
+ * with the model's linear-field declaration (its affine guards). */
+static int gear_points_lin(const sd_gear_model *m, sd_method method, double tol, double *pts, int linear,
+                           unsigned long *events)
 {
     double T = sd_gear_model_mesh_period(m);
     sd_gear_sim *g = sd_gear_sim_alloc(m, 0);
@@ -169,6 +172,7 @@ static int gear_points(const sd_gear_model *m, sd_method method, double tol, dou
     o.rtol = o.atol = tol;
     sd_solver *s = sd_solver_alloc(sd_gear_sim_system(g), &o);
     double y0[2] = {0.0, 0.0};
+    if (linear) sd_solver_set_linear(s, sd_gear_sim_linear);
     sd_gear_sim_start(g, 0.0, y0);
     sd_solver_reset(s, 0.0, y0);
     int rc = SD_OK;
@@ -176,9 +180,25 @@ static int gear_points(const sd_gear_model *m, sd_method method, double tol, dou
         rc = sd_solver_advance(s, p * T, NULL);
         if (p > 20) memcpy(pts + 2 * (p - 21), sd_solver_state(s), 2 * sizeof(double));
     }
+    if (events) *events = sd_solver_get_stats(s).events;
     sd_solver_free(s);
     sd_gear_sim_free(g);
     return rc;
+}
+
+static int gear_points(const sd_gear_model *m, sd_method method, double tol, double *pts)
+{
+    return gear_points_lin(m, method, tol, pts, 0, NULL);
+}
+
+/* The impact oscillator's guard declared affine: x - b. */
+static int osc_linear(double t, sd_linear_field *L, void *p)
+{
+    (void)t;
+    L->naffine = 1;
+    L->gc[0][0] = 1.0;
+    L->ge[0] = -((osc *)p)->b;
+    return 0; /* the guard alone: no closed form asked for */
 }
 
 int main(void)
@@ -254,6 +274,55 @@ int main(void)
             printf("gear %s: dop853 vs dopri5 Poincaré points at tol 1e-12: max |diff| %.3g\n", cases[c][0], d);
             CHECK(d < 1e-10, c ? "gear with impact: dop853 = dopri5 to 1e-10" : "gear without impact: dop853 = dopri5 to 1e-10");
             sd_pair_free(p);
+            sd_config_free(cfg);
+        }
+    }
+    /* 5b. Affine guards declared (sd_linear_field): the checks of steps
+     *     provably clear on the Hermite part are skipped, nothing else may
+     *     change: the same bits as the sampled checks, on the impact
+     *     oscillator and on the gear with and without impact (fig8d's
+     *     time-varying stiffness: guards affine, field not linear). */
+    {
+        osc a = {0.5, 0.95, {0}, 0}, b = a;
+        sd_system sa = {2, osc_rhs, 1, osc_guards, NULL, osc_event, NULL, &a}, sb = sa;
+        sb.params = &b;
+        sd_solver_options opt = sd_solver_options_default();
+        opt.method = SD_METHOD_DOP853;
+        opt.rtol = opt.atol = 1e-10;
+        sd_solver *s1 = sd_solver_alloc(&sa, &opt), *s2 = sd_solver_alloc(&sb, &opt);
+        sd_solver_set_linear(s2, osc_linear);
+        double y0[2] = {0.0, 1.0};
+        sd_solver_reset(s1, 0.0, y0);
+        sd_solver_reset(s2, 0.0, y0);
+        CHECK(sd_solver_advance(s1, 60.0, NULL) == SD_OK && sd_solver_advance(s2, 60.0, NULL) == SD_OK,
+              "impact oscillator with and without affine guards");
+        int same = a.n == b.n && a.n >= 9 && !memcmp(sd_solver_state(s1), sd_solver_state(s2), 2 * sizeof(double));
+        for (int i = 0; i < a.n && same; ++i) same = a.times[i] == b.times[i];
+        CHECK(same, "impact oscillator: affine guards give the same impacts, bit for bit");
+        sd_solver_free(s1);
+        sd_solver_free(s2);
+        static const char *cases[3][2] = {{"stiffness.model=rectangular", "impact.enabled=false"},
+                                          {"stiffness.model=rectangular", "impact.enabled=true"},
+                                          {"impact.enabled=true", "model.omega=0.5"}};
+        for (int c = 0; c < 3; ++c) {
+            size_t n;
+            const sd_config_key *schema = sd_schema(&n);
+            sd_config *cfg = sd_config_alloc(schema, n);
+            char err[512];
+            if (c == 2) CHECK(sd_config_load_file(cfg, "examples/fig8d.ini", err, sizeof err) == 0, err);
+            for (int k = 0; k < 2; ++k) CHECK(sd_config_set(cfg, cases[c][k], err, sizeof err) == 0, err);
+            sd_pair *p = sd_pair_from_config(cfg, err, sizeof err);
+            CHECK(p != NULL, err);
+            if (p) {
+                double pa[40], pb[40];
+                unsigned long ea = 0, eb = 0;
+                CHECK(gear_points_lin(sd_pair_get_model(p), SD_METHOD_DOP853, 1e-10, pa, 0, &ea) == SD_OK &&
+                          gear_points_lin(sd_pair_get_model(p), SD_METHOD_DOP853, 1e-10, pb, 1, &eb) == SD_OK,
+                      "gear with and without affine guards");
+                CHECK(ea == eb && ea > 40 && !memcmp(pa, pb, sizeof pa),
+                      "gear: affine guards give the same events and section points, bit for bit");
+                sd_pair_free(p);
+            }
             sd_config_free(cfg);
         }
     }

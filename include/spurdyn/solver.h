@@ -128,7 +128,10 @@ typedef struct {
      * equals the number of guards, the solver bounds each armed guard over
      * the whole span to the next time event on the closed form
      * (sd_linprop_bound); where no crossing is possible it takes the span
-     * in one step without sampling it. */
+     * in one step without sampling it. dop853 reads it even where the
+     * function returns 0 (guards may be affine where the field is not):
+     * a step whose cubic Hermite part keeps every armed guard clear skips
+     * the sampled crossing checks (they could find nothing there). */
     int naffine;
     double gc[SD_LINEAR_MAX_GUARDS][2], ge[SD_LINEAR_MAX_GUARDS];
 } sd_linear_field;

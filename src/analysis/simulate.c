@@ -209,7 +209,8 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
     double y0[2] = {opt->x0, opt->v0};
     s->status = SD_ERR_NOMEM;
     if (sv) {
-        if (so.exact_linear) sd_solver_set_linear(sv, sd_gear_sim_linear);
+        /* Also without exact_linear: its affine guards spare dop853 the sampled crossing checks of clear steps. */
+        sd_solver_set_linear(sv, sd_gear_sim_linear);
         sd_gear_sim_start(g, 0.0, y0);
         if (sd_solver_reset(sv, 0.0, y0) != SD_OK) s->status = SD_ERR_NONFINITE;
         else c = calloc(1, sizeof *c);

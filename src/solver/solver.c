@@ -37,6 +37,8 @@ struct sd_solver {
     double h_last;       /* the last accepted step of the adaptive control */
     int dense_status;    /* a failed rhs while sd_solver_dense built dop853's dense output */
     sd_linear_fn linear; /* the system's linear-field declaration (may be NULL) */
+    int naffine;         /* its affine guards for the current discrete state; -1: not asked yet */
+    double gc[SD_LINEAR_MAX_GUARDS][2], ge[SD_LINEAR_MAX_GUARDS];
     sd_stepper st;       /* stage storage and dense output of the last step */
     double *ynew, *ytry, *yev, *ybefore; /* y, these, f0 and g0, g1, gq share y's allocation */
     double *g0, *g1, *gq;
@@ -109,6 +111,7 @@ int sd_solver_reset(sd_solver *s, double t0, const double *y0)
     s->t = t0;
     memcpy(s->y, y0, s->n * sizeof(double));
     s->f0_valid = 0;
+    s->naffine = -1;
     s->h = s->h_last = 0.0;
     s->dense_status = SD_OK;
     s->ring_pos = s->ring_count = 0;
@@ -119,7 +122,11 @@ int sd_solver_reset(sd_solver *s, double t0, const double *y0)
     return SD_OK;
 }
 
-void sd_solver_set_linear(sd_solver *s, sd_linear_fn fn) { s->linear = fn; }
+void sd_solver_set_linear(sd_solver *s, sd_linear_fn fn)
+{
+    s->linear = fn;
+    s->naffine = -1;
+}
 
 double sd_solver_time(const sd_solver *s) { return s->t; }
 const double *sd_solver_state(const sd_solver *s) { return s->y; }
@@ -322,6 +329,45 @@ static int find_crossing(sd_solver *s, double t0, double t1, double *t_cross, in
     return -1;
 }
 
+/* 1 when no armed guard can cross on the cubic Hermite part of the dop853
+ * step just taken, so that find_crossing's detection (samples of the same
+ * cubic) would find nothing: the guards declared affine (sd_linear_field,
+ * asked once per discrete state), each armed one's Bernstein control
+ * values on the clear side by a margin far above the rounding of the
+ * samples (the cubic lies in their hull). 0: sample as before. */
+static int hermite_clear(sd_solver *s)
+{
+    size_t ng = s->sys.nguards;
+    if (s->naffine < 0) {
+        sd_linear_field L;
+        memset(&L, 0, sizeof L);
+        (void)s->linear(s->t, &L, s->sys.params); /* the guards may be affine where the field is not */
+        s->naffine = L.naffine >= 0 && L.naffine <= SD_LINEAR_MAX_GUARDS ? L.naffine : 0;
+        memcpy(s->gc, L.gc, sizeof s->gc);
+        memcpy(s->ge, L.ge, sizeof s->ge);
+    }
+    if ((size_t)s->naffine != ng || s->n != 2) return 0;
+    double *const *r = s->st.r;
+    for (size_t i = 0; i < ng; ++i) {
+        if (!s->dir[i]) continue;
+        if (s->g0[i] == 0.0) return 0; /* find_crossing's start on the surface */
+        double q0 = s->ge[i], q1 = q0, q2 = q0, q3 = q0, sc = fabs(q0);
+        for (int j = 0; j < 2; ++j) {
+            double c = s->gc[i][j], a = r[0][j], b = r[1][j], d = r[2][j], e = r[3][j];
+            q0 += c * a;
+            q1 += c * (a + (b + d) / 3.0);
+            q2 += c * ((a + b) - (b - d - e) / 3.0);
+            q3 += c * (a + b);
+            sc += fabs(c) * (fabs(a) + fabs(b) + fabs(d) + fabs(e));
+        }
+        double margin = 1e-12 * sc;
+        if (s->dir[i] > 0 ? sd_max2(sd_max2(q0, q1), sd_max2(q2, q3)) >= -margin
+                          : sd_min2(sd_min2(q0, q1), sd_min2(q2, q3)) <= margin)
+            return 0;
+    }
+    return 1;
+}
+
 /* One step of the chosen method from (s->t, s->y) with size h into ynew,
  * building the dense output. For dopri5 with control, *err_norm is the
  * scaled error estimate. Requires f0. */
@@ -362,6 +408,7 @@ static int fire_event(sd_solver *s, double t, int which, const sd_observer *obs)
     if (kind < 0) return kind;
     if (!finite_state(s->y, s->n)) return SD_ERR_NONFINITE;
     s->f0_valid = 0;
+    s->naffine = -1;
     /* dop853: a scheduled event (a stiffness switch) keeps the step-size
      * proposal: the vector field jumps but its time scale stays, and
      * restarting from the starting-step heuristic at every switch costs an
@@ -625,6 +672,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
 {
     if (!(t_end >= s->t)) return SD_ERR_BADARG;
     if (s->opt.method == SD_METHOD_RK4_PAPER) return advance_paper(s, t_end, obs);
+    s->naffine = -1; /* the caller may have changed the discrete state */
     int adaptive = sd_method_is_adaptive(s->opt.method) && !(s->opt.h_fixed > 0.0);
     /* Step-size control: exponent 1/(q+1) for the order q of the error
      * estimate, and the bounds on the change per step (Hairer's codes:
@@ -730,7 +778,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         int which;
         if (s->st.kind == SD_DENSE_DOP853 && !s->st.dense_ready) {
             /* Detect on the Hermite part; locate on the full dense output. */
-            which = find_crossing(s, s->t, t1, &tc, 1);
+            which = s->linear && hermite_clear(s) ? -1 : find_crossing(s, s->t, t1, &tc, 1);
             if (which >= 0) {
                 if ((rc = prepare_dense(s)) != SD_OK) return rc;
                 which = find_crossing(s, s->t, t1, &tc, 0);
