@@ -4,11 +4,14 @@
  * interpolant) and O(h^9) at the step's end on a nonlinear 2-d system, adaptive error following the
  * tolerance, impact times of an impact oscillator against their closed
  * form, and the gear model's Poincaré points against dopri5 at tight
- * tolerance (with and without meshing impact). */
+ * tolerance (with and without meshing impact) and unchanged by declared affine
+ * guards (the skipped checks of clear steps); the step control's x^(1/8)
+ * (sd_root8) against pow within its stated 2 ulp. */
 #include "check.h"
 #include "spurdyn/pair.h"
 #include "spurdyn/schema.h"
 #include "spurdyn/solver.h"
+#include "../src/solver/stepper.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -157,8 +160,10 @@ static double osc_run(double tol, int *n)
     return osc_time_error(&o, 0.0, 1.0);
 }
 
-/* Section points of periods 21..40 of the gear model from rest. */
-static int gear_points(const sd_gear_model *m, sd_method method, double tol, double *pts)
+/* Section points of periods 21..40 of the gear model from rest; linear:
+ * with the model's linear-field declaration (its affine guards). */
+static int gear_points_lin(const sd_gear_model *m, sd_method method, double tol, double *pts, int linear,
+                           unsigned long *events)
 {
     double T = sd_gear_model_mesh_period(m);
     sd_gear_sim *g = sd_gear_sim_alloc(m, 0);
@@ -167,6 +172,7 @@ static int gear_points(const sd_gear_model *m, sd_method method, double tol, dou
     o.rtol = o.atol = tol;
     sd_solver *s = sd_solver_alloc(sd_gear_sim_system(g), &o);
     double y0[2] = {0.0, 0.0};
+    if (linear) sd_solver_set_linear(s, sd_gear_sim_linear);
     sd_gear_sim_start(g, 0.0, y0);
     sd_solver_reset(s, 0.0, y0);
     int rc = SD_OK;
@@ -174,9 +180,25 @@ static int gear_points(const sd_gear_model *m, sd_method method, double tol, dou
         rc = sd_solver_advance(s, p * T, NULL);
         if (p > 20) memcpy(pts + 2 * (p - 21), sd_solver_state(s), 2 * sizeof(double));
     }
+    if (events) *events = sd_solver_get_stats(s).events;
     sd_solver_free(s);
     sd_gear_sim_free(g);
     return rc;
+}
+
+static int gear_points(const sd_gear_model *m, sd_method method, double tol, double *pts)
+{
+    return gear_points_lin(m, method, tol, pts, 0, NULL);
+}
+
+/* The impact oscillator's guard declared affine: x - b. */
+static int osc_linear(double t, sd_linear_field *L, void *p)
+{
+    (void)t;
+    L->naffine = 1;
+    L->gc[0][0] = 1.0;
+    L->ge[0] = -((osc *)p)->b;
+    return 0; /* the guard alone: no closed form asked for */
 }
 
 int main(void)
@@ -255,6 +277,55 @@ int main(void)
             sd_config_free(cfg);
         }
     }
+    /* 5b. Affine guards declared (sd_linear_field): the checks of steps
+     *     provably clear on the Hermite part are skipped, nothing else may
+     *     change: the same bits as the sampled checks, on the impact
+     *     oscillator and on the gear with and without impact (fig8d's
+     *     time-varying stiffness: guards affine, field not linear). */
+    {
+        osc a = {0.5, 0.95, {0}, 0}, b = a;
+        sd_system sa = {2, osc_rhs, 1, osc_guards, NULL, osc_event, NULL, &a}, sb = sa;
+        sb.params = &b;
+        sd_solver_options opt = sd_solver_options_default();
+        opt.method = SD_METHOD_DOP853;
+        opt.rtol = opt.atol = 1e-10;
+        sd_solver *s1 = sd_solver_alloc(&sa, &opt), *s2 = sd_solver_alloc(&sb, &opt);
+        sd_solver_set_linear(s2, osc_linear);
+        double y0[2] = {0.0, 1.0};
+        sd_solver_reset(s1, 0.0, y0);
+        sd_solver_reset(s2, 0.0, y0);
+        CHECK(sd_solver_advance(s1, 60.0, NULL) == SD_OK && sd_solver_advance(s2, 60.0, NULL) == SD_OK,
+              "impact oscillator with and without affine guards");
+        int same = a.n == b.n && a.n >= 9 && !memcmp(sd_solver_state(s1), sd_solver_state(s2), 2 * sizeof(double));
+        for (int i = 0; i < a.n && same; ++i) same = a.times[i] == b.times[i];
+        CHECK(same, "impact oscillator: affine guards give the same impacts, bit for bit");
+        sd_solver_free(s1);
+        sd_solver_free(s2);
+        static const char *cases[3][2] = {{"stiffness.model=rectangular", "impact.enabled=false"},
+                                          {"stiffness.model=rectangular", "impact.enabled=true"},
+                                          {"impact.enabled=true", "model.omega=0.5"}};
+        for (int c = 0; c < 3; ++c) {
+            size_t n;
+            const sd_config_key *schema = sd_schema(&n);
+            sd_config *cfg = sd_config_alloc(schema, n);
+            char err[512];
+            if (c == 2) CHECK(sd_config_load_file(cfg, "examples/fig8d.ini", err, sizeof err) == 0, err);
+            for (int k = 0; k < 2; ++k) CHECK(sd_config_set(cfg, cases[c][k], err, sizeof err) == 0, err);
+            sd_pair *p = sd_pair_from_config(cfg, err, sizeof err);
+            CHECK(p != NULL, err);
+            if (p) {
+                double pa[40], pb[40];
+                unsigned long ea = 0, eb = 0;
+                CHECK(gear_points_lin(sd_pair_get_model(p), SD_METHOD_DOP853, 1e-10, pa, 0, &ea) == SD_OK &&
+                          gear_points_lin(sd_pair_get_model(p), SD_METHOD_DOP853, 1e-10, pb, 1, &eb) == SD_OK,
+                      "gear with and without affine guards");
+                CHECK(ea == eb && ea > 40 && !memcmp(pa, pb, sizeof pa),
+                      "gear: affine guards give the same events and section points, bit for bit");
+                sd_pair_free(p);
+            }
+            sd_config_free(cfg);
+        }
+    }
     /* 6. An unknown method is refused. */
     {
         sd_system sys = {1, tan_rhs, 0, NULL, NULL, NULL, NULL, NULL};
@@ -309,6 +380,16 @@ int main(void)
             sd_pair_free(p);
         }
         sd_config_free(cfg);
+    }
+    {
+        /* Over the range of error norms the control meets (and beyond). */
+        double worst = 0.0;
+        for (double x = 1e-30; x < 1e30; x *= 1.0137) {
+            double r = pow(x, 0.125), u = nextafter(r, INFINITY) - r;
+            worst = fmax(worst, fabs(sd_root8(x) - r) / u);
+        }
+        CHECK_CLOSE(worst, 0.0, 2.0, "sd_root8 against pow(x, 1/8): max ulp error");
+        CHECK(sd_root8(256.0) == 2.0 && sd_root8(1.0) == 1.0 && sd_root8(0.0) == 0.0, "sd_root8 exact powers");
     }
     return check_report("test_dop853");
 }

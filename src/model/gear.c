@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../util/sine.h"
+
 #define MAX_BREAKS 64
 
 struct sd_gear_model {
@@ -33,6 +35,7 @@ struct sd_gear_model {
     sd_mesh_cycle cycle;         /* the caller's cycle functions (thread-safe, read-only) */
     double period;               /* 2 pi / omega */
     double ste_amp;              /* eps omega^2; -(omega / 2 pi)^2 for a cycle's STE */
+    double x_diverged;           /* |x| from which gear_rhs calls the run diverged: 1e6 (1 + D) */
     double hertz_c;              /* compression-time constant */
     double chi;                  /* damping coefficient of compliant boundary impacts */
 };
@@ -251,6 +254,7 @@ static void derive(sd_gear_model *m)
     m->period = 2.0 * M_PI / p->omega;
     m->ste_amp = m->cycle.ste_curvature ? -(p->omega / (2.0 * M_PI)) * (p->omega / (2.0 * M_PI))
                                         : p->ste * p->omega * p->omega;
+    m->x_diverged = 1e6 * (1.0 + p->backlash);
     m->hertz_c = p->hertz_constant == SD_HERTZ_PAPER ? 1.88 : sd_hertz_beta_constant();
     m->chi = sd_hertz_dissipation(p->dissipation, p->restitution);
 }
@@ -548,13 +552,13 @@ static __attribute__((noinline)) double contact_term(sd_gear_sim *g, double t, c
     return h * F;
 }
 
-static int gear_rhs(double t, const double *y, double *f, void *params)
+static __attribute__((noinline)) int gear_rhs_general(double t, const double *y, double *f, void *params)
 {
     sd_gear_sim *g = params;
     const sd_gear_model *m = g->m;
     /* Far outside the backlash the model means nothing: a diverging run
      * (an unstable fixed step, say) stops here with a clear status. */
-    if (!(fabs(y[0]) < 1e6 * (1.0 + m->p.backlash)) || !(fabs(y[1]) < 1e12)) return SD_RHS_DIVERGED;
+    if (!(fabs(y[0]) < m->x_diverged) || !(fabs(y[1]) < 1e12)) return SD_RHS_DIVERGED;
     f[0] = y[1];
     if (!(g->exc_t == t)) {
         g->exc_t = t;
@@ -562,7 +566,7 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
             double ph = phase_of(m, t);
             g->exc_v = m->cycle.ste_curvature(reduce_span(m, ph), m->cycle.ctx);
         } else {
-            g->exc_v = sin(m->p.omega * t + m->p.ste_phase);
+            g->exc_v = sd_sin(m->p.omega * t + m->p.ste_phase);
         }
     }
     double a = m->p.load + m->ste_amp * g->exc_v;
@@ -577,6 +581,33 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
         } else {
             a -= contact_term(g, t, y);
         }
+    }
+    f[1] = a;
+    return 0;
+}
+
+/* gear_rhs_general's harmonic, free-flight and constant-segment path (the same
+ * operations, bits) without a stack frame; the rest a tail call into it. */
+static int gear_rhs(double t, const double *y, double *f, void *params)
+{
+    sd_gear_sim *g = params;
+    const sd_gear_model *m = g->m;
+    size_t seg = g->seg;
+    double x = m->p.omega * t + m->p.ste_phase;
+    if (m->cycle.ste_curvature || !(fabs(x) < SD_SIN_INLINE_MAX) ||
+        (g->contact != SD_CONTACT_NONE && (g->paper || !m->seg_const[seg] || g->bc.active || g->imp.active)))
+        return gear_rhs_general(t, y, f, params);
+    if (!(fabs(y[0]) < m->x_diverged) || !(fabs(y[1]) < 1e12)) return SD_RHS_DIVERGED;
+    f[0] = y[1];
+    if (!(g->exc_t == t)) {
+        g->exc_t = t;
+        g->exc_v = sd_sin_inline(x);
+    }
+    double a = m->p.load + m->ste_amp * g->exc_v;
+    if (g->contact != SD_CONTACT_NONE) {
+        const double *c = m->seg_val + 3 * seg;
+        double h = c[g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK];
+        a -= h * (c[MEMO_STIFFNESS] * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
     }
     f[1] = a;
     return 0;

@@ -37,6 +37,8 @@ struct sd_solver {
     double h_last;       /* the last accepted step of the adaptive control */
     int dense_status;    /* a failed rhs while sd_solver_dense built dop853's dense output */
     sd_linear_fn linear; /* the system's linear-field declaration (may be NULL) */
+    int naffine;         /* its affine guards for the current discrete state; -1: not asked yet */
+    double gc[SD_LINEAR_MAX_GUARDS][2], ge[SD_LINEAR_MAX_GUARDS];
     sd_stepper st;       /* stage storage and dense output of the last step */
     double *ynew, *ytry, *yev, *ybefore; /* y, these, f0 and g0, g1, gq share y's allocation */
     double *g0, *g1, *gq;
@@ -109,6 +111,7 @@ int sd_solver_reset(sd_solver *s, double t0, const double *y0)
     s->t = t0;
     memcpy(s->y, y0, s->n * sizeof(double));
     s->f0_valid = 0;
+    s->naffine = -1;
     s->h = s->h_last = 0.0;
     s->dense_status = SD_OK;
     s->ring_pos = s->ring_count = 0;
@@ -119,7 +122,11 @@ int sd_solver_reset(sd_solver *s, double t0, const double *y0)
     return SD_OK;
 }
 
-void sd_solver_set_linear(sd_solver *s, sd_linear_fn fn) { s->linear = fn; }
+void sd_solver_set_linear(sd_solver *s, sd_linear_fn fn)
+{
+    s->linear = fn;
+    s->naffine = -1;
+}
 
 double sd_solver_time(const sd_solver *s) { return s->t; }
 const double *sd_solver_state(const sd_solver *s) { return s->y; }
@@ -148,6 +155,15 @@ void sd_solver_dense(const sd_solver *s, double t, double *y)
         if (rc != SD_OK && m->dense_status == SD_OK) m->dense_status = rc;
     }
     sd_stepper_dense(&s->st, t, y);
+}
+
+void sd_solver_dense_grid(const sd_solver *s, double t_base, double dt, long i0, size_t n, double *y)
+{
+    if (s->st.kind == SD_DENSE_EXACT && n > 1) {
+        sd_linprop_eval_grid(&s->st.lin, t_base + (double)i0 * dt, dt, n, y);
+        return;
+    }
+    for (size_t k = 0; k < n; ++k) sd_solver_dense(s, t_base + (double)(i0 + (long)k) * dt, y + k * s->n);
 }
 
 static int eval_rhs(sd_solver *s, double t, const double *y, double *f)
@@ -191,8 +207,8 @@ static int initial_step(sd_solver *s, double span, double *h_out)
     }
     d2 = sqrt(d2 / n) / h0;
     double dm = fmax(d1, d2);
-    double order = s->opt.method == SD_METHOD_DOP853 ? 8.0 : 5.0;
-    double h1 = dm <= 1e-15 ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / dm, 1.0 / order);
+    int d8 = s->opt.method == SD_METHOD_DOP853;
+    double h1 = dm <= 1e-15 ? fmax(1e-6, h0 * 1e-3) : d8 ? sd_root8(0.01 / dm) : pow(0.01 / dm, 0.2);
     double h = fmin(100.0 * h0, h1);
     if (s->opt.h_max > 0.0 && h > s->opt.h_max) h = s->opt.h_max;
     *h_out = h;
@@ -322,6 +338,45 @@ static int find_crossing(sd_solver *s, double t0, double t1, double *t_cross, in
     return -1;
 }
 
+/* 1 when no armed guard can cross on the cubic Hermite part of the dop853
+ * step just taken, so that find_crossing's detection (samples of the same
+ * cubic) would find nothing: the guards declared affine (sd_linear_field,
+ * asked once per discrete state), each armed one's Bernstein control
+ * values on the clear side by a margin far above the rounding of the
+ * samples (the cubic lies in their hull). 0: sample as before. */
+static int hermite_clear(sd_solver *s)
+{
+    size_t ng = s->sys.nguards;
+    if (s->naffine < 0) {
+        sd_linear_field L;
+        memset(&L, 0, sizeof L);
+        (void)s->linear(s->t, &L, s->sys.params); /* the guards may be affine where the field is not */
+        s->naffine = L.naffine >= 0 && L.naffine <= SD_LINEAR_MAX_GUARDS ? L.naffine : 0;
+        memcpy(s->gc, L.gc, sizeof s->gc);
+        memcpy(s->ge, L.ge, sizeof s->ge);
+    }
+    if ((size_t)s->naffine != ng || s->n != 2) return 0;
+    double *const *r = s->st.r;
+    for (size_t i = 0; i < ng; ++i) {
+        if (!s->dir[i]) continue;
+        if (s->g0[i] == 0.0) return 0; /* find_crossing's start on the surface */
+        double q0 = s->ge[i], q1 = q0, q2 = q0, q3 = q0, sc = fabs(q0);
+        for (int j = 0; j < 2; ++j) {
+            double c = s->gc[i][j], a = r[0][j], b = r[1][j], d = r[2][j], e = r[3][j];
+            q0 += c * a;
+            q1 += c * (a + (b + d) / 3.0);
+            q2 += c * ((a + b) - (b - d - e) / 3.0);
+            q3 += c * (a + b);
+            sc += fabs(c) * (fabs(a) + fabs(b) + fabs(d) + fabs(e));
+        }
+        double margin = 1e-12 * sc;
+        if (s->dir[i] > 0 ? sd_max2(sd_max2(q0, q1), sd_max2(q2, q3)) >= -margin
+                          : sd_min2(sd_min2(q0, q1), sd_min2(q2, q3)) <= margin)
+            return 0;
+    }
+    return 1;
+}
+
 /* One step of the chosen method from (s->t, s->y) with size h into ynew,
  * building the dense output. For dopri5 with control, *err_norm is the
  * scaled error estimate. Requires f0. */
@@ -362,6 +417,7 @@ static int fire_event(sd_solver *s, double t, int which, const sd_observer *obs)
     if (kind < 0) return kind;
     if (!finite_state(s->y, s->n)) return SD_ERR_NONFINITE;
     s->f0_valid = 0;
+    s->naffine = -1;
     /* dop853: a scheduled event (a stiffness switch) keeps the step-size
      * proposal: the vector field jumps but its time scale stays, and
      * restarting from the starting-step heuristic at every switch costs an
@@ -376,6 +432,10 @@ static int fire_event(sd_solver *s, double t, int which, const sd_observer *obs)
         return 1;
     return SD_OK;
 }
+
+/* err^(-1/(q+1)), q the order of the error estimate: 7 for dop853 (by
+ * sd_root8, the bits pow would give within 2 ulp), 4 for dopri5. */
+static double err_factor(int d8, double err) { return d8 ? 1.0 / sd_root8(err) : pow(err, -0.2); }
 
 /* Fixed step that lands on `target`: equal sub-steps no longer than h. */
 static double aligned_step(double h_nominal, double span)
@@ -445,12 +505,12 @@ static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, 
 /* A bound on |g_i''| over [a, b] from the curvatures at its ends and the
  * bound M3 on the third derivative over the span: |g''(t)| is at most
  * |g''(a)| + M3 (t - a) and |g''(b)| + M3 (b - t), whose smaller never
- * exceeds their mean at the point where they meet; never above the span's
- * own bound M2 (slack for the rounding of g'' at the ends). */
-static double local_curvature(double M2, double M3, const guard_pt *a, const guard_pt *b, int i)
+ * exceeds their mean at the point where they meet (slack for the rounding
+ * of g'' at the ends, on the scale M3 span of its change over the span). */
+static double local_curvature(double M3, double span, const guard_pt *a, const guard_pt *b, int i)
 {
     double m = 0.5 * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * (b->t - a->t));
-    return sd_min2(M2, m * (1.0 + 1e-12) + 1e-12 * M2);
+    return m * (1.0 + 1e-12) + 1e-12 * M3 * span;
 }
 
 /* Whether guard i provably stays off its crossing side on [a, b], given
@@ -474,6 +534,50 @@ static int stays_clear(int dir, double M, const guard_pt *a, const guard_pt *b, 
     hi = sd_min2(hi, ga == 0.0 && a->dg[i] < 0.0 ? sd_max2(ta, gb) : sd_max2(ga, ta));
     hi = sd_min2(hi, sd_max2(gb, gb - b->dg[i] * d + q));
     return hi < 0.0;
+}
+
+/* The smallest value on [0, T] of g + g1 t + g2 t^2 / 2 - M3 t^3 / 6, the
+ * Taylor bound from a point where the guard, its slope and curvature are
+ * g, g1, g2, given |g'''| <= M3: at an end or at a stationary point. */
+static double taylor3_min(double g, double g1, double g2, double M3, double T)
+{
+    double m = sd_min2(g, g + T * (g1 + T * (0.5 * g2 - M3 * T / 6.0)));
+    double D = g2 * g2 + 2.0 * M3 * g1; /* f'(t) = g1 + g2 t - M3 t^2 / 2 */
+    if (M3 > 0.0 && D > 0.0) {
+        double sq = sqrt(D);
+        for (int k = -1; k <= 1; k += 2) {
+            double t = (g2 + k * sq) / M3;
+            if (t > 0.0 && t < T) m = sd_min2(m, g + t * (g1 + t * (0.5 * g2 - M3 * t / 6.0)));
+        }
+    } else if (M3 == 0.0 && g2 != 0.0 && -g1 / g2 > 0.0 && -g1 / g2 < T) {
+        double t = -g1 / g2;
+        m = sd_min2(m, g + t * (g1 + 0.5 * g2 * t));
+    }
+    return m;
+}
+
+/* The proofs with the curvatures at both ends (|g'''| <= M3 on [a, b]),
+ * each end's Taylor bound over its half of the interval: guard i stays
+ * off its crossing side (taylor3_min), or its slope keeps the sign of the
+ * crossing (the concave quadratic bound on g' is smallest at an end of
+ * the half). Slack for the rounding of g, g', g'' at the ends. */
+static int clear_by_curvature(int dir, double M3, const guard_pt *a, const guard_pt *b, int i)
+{
+    double d = b->t - a->t, h = 0.5 * d, sg = dir < 0 ? 1.0 : -1.0; /* sg g must stay > 0 */
+    double lo = sd_min2(taylor3_min(sg * a->g[i], sg * a->dg[i], sg * a->ddg[i], M3, h),
+                        taylor3_min(sg * b->g[i], -sg * b->dg[i], sg * b->ddg[i], M3, h));
+    double slack = 1e-12 * (fabs(a->g[i]) + fabs(b->g[i]) + d * (fabs(a->dg[i]) + fabs(b->dg[i])) +
+                            d * d * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * d));
+    return lo > slack;
+}
+
+static int monotone_by_curvature(int dir, double M3, const guard_pt *a, const guard_pt *b, int i)
+{
+    double d = b->t - a->t, h = 0.5 * d, sg = dir > 0 ? 1.0 : -1.0, q = 0.5 * M3 * h * h; /* sg g' > 0 */
+    double ga = sg * a->dg[i], gb = sg * b->dg[i];
+    double lo = sd_min2(sd_min2(ga, ga + sg * a->ddg[i] * h - q), sd_min2(gb, gb - sg * b->ddg[i] * h - q));
+    double slack = 1e-12 * (fabs(ga) + fabs(gb) + d * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * d));
+    return lo > slack;
 }
 
 /* Affine guards declared for every guard, and each one exactly on its
@@ -500,8 +604,8 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
  * guard points' start; Newton where the curvature term would dominate),
  * kept inside the bracket (a step outside it takes the regula falsi point
  * instead); once a step is below the resolution of t the next probe goes
- * just past the estimate, to close the bracket. Ends like locate():
- * bracket within 4 ulp, the crossing side returned. */
+ * just past the estimate, to close the bracket. Ends like locate(): the
+ * crossed side returned within 4 ulp of the root. */
 static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, const guard_pt *a,
                           const guard_pt *b, guard_pt *out)
 {
@@ -509,7 +613,11 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
     int side = lo.g[i] < 0.0;
     for (int it = 0; it < 200; ++it) {
         double tol = 4.0 * DBL_EPSILON * sd_max2(fabs(lo.t), fabs(hi.t));
-        if (hi.t - lo.t <= tol) break;
+        /* Done when the crossed end is within 4 ulp of the root, by the
+         * bracket or by its own Newton step (|g / g'|: the monotone guard's
+         * root is that close; without this test a root an ulp from hi left
+         * the iteration bisecting towards it from lo). */
+        if (hi.t - lo.t <= tol || fabs(hi.g[i]) <= 0.5 * tol * fabs(hi.dg[i])) break;
         double tm = NAN, ta = sd_min2(lo.t, hi.t), tb = sd_max2(lo.t, hi.t);
         if (cur.dg[i] != 0.0) {
             double newton = -cur.g[i] / cur.dg[i], c = 0.5 * newton * cur.ddg[i] / cur.dg[i];
@@ -542,14 +650,12 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
 {
     size_t ng = s->sys.nguards;
     const sd_linprop *P = &s->st.lin;
-    /* The span's bounds on |g''| and |g'''| per guard; each interval uses
-     * the tighter local bound on |g''| they give (local_curvature). */
-    double span = t1 - s->t, M2[SD_LINEAR_MAX_GUARDS], M3[SD_LINEAR_MAX_GUARDS], yb[2];
+    /* The span's bound on |g'''| per guard: with the curvatures at an
+     * interval's ends it bounds |g''| there (local_curvature) and gives the
+     * Taylor bounds of clear_by_curvature and monotone_by_curvature. */
+    double span = t1 - s->t, M3[SD_LINEAR_MAX_GUARDS], yb[2];
     sd_linprop_abs_bounds(P, span, yb);
-    for (size_t i = 0; i < ng; ++i) {
-        M2[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 2, yb) : 0.0;
-        M3[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 3, yb) : 0.0;
-    }
+    for (size_t i = 0; i < ng; ++i) M3[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 3, yb) : 0.0;
     enum { DEPTH = 64 };
     guard_pt stack[DEPTH + 1], a;
     guard_point(s, L, s->t, s->y, P->sn0, P->cs0, &a); /* s->t is the t0 of P */
@@ -565,14 +671,16 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
         double d = b->t - a.t;
         for (size_t i = 0; i < ng; ++i) {
             if (!s->dir[i]) continue;
-            double M = local_curvature(M2[i], M3[i], &a, b, (int)i);
+            double M = local_curvature(M3[i], span, &a, b, (int)i);
             if (crosses(s->dir[i], a.g[i], b->g[i])) {
                 crossing = 1;
                 double slack = 0.5 * M * d;
-                if (s->dir[i] > 0 ? sd_min2(a.dg[i], b->dg[i]) - slack <= 0.0
-                                  : sd_max2(a.dg[i], b->dg[i]) + slack >= 0.0)
+                if ((s->dir[i] > 0 ? sd_min2(a.dg[i], b->dg[i]) - slack <= 0.0
+                                   : sd_max2(a.dg[i], b->dg[i]) + slack >= 0.0) &&
+                    !monotone_by_curvature(s->dir[i], M3[i], &a, b, (int)i))
                     clear = 0;
-            } else if (clear && !stays_clear(s->dir[i], M, &a, b, (int)i)) {
+            } else if (clear && !stays_clear(s->dir[i], M, &a, b, (int)i) &&
+                       !clear_by_curvature(s->dir[i], M3[i], &a, b, (int)i)) {
                 clear = 0;
             }
         }
@@ -654,12 +762,13 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
 {
     if (!(t_end >= s->t)) return SD_ERR_BADARG;
     if (s->opt.method == SD_METHOD_RK4_PAPER) return advance_paper(s, t_end, obs);
+    s->naffine = -1; /* the caller may have changed the discrete state */
     int adaptive = sd_method_is_adaptive(s->opt.method) && !(s->opt.h_fixed > 0.0);
     /* Step-size control: exponent 1/(q+1) for the order q of the error
      * estimate, and the bounds on the change per step (Hairer's codes:
      * dopri5 [0.2, 10] -> here [0.2, 5]; dop853 [1/3, 6]). */
     int d8 = s->opt.method == SD_METHOD_DOP853;
-    double expo = d8 ? 1.0 / 8.0 : 0.2, fac_min = d8 ? 0.333 : 0.2, fac_max = d8 ? 6.0 : 5.0;
+    double fac_min = d8 ? 0.333 : 0.2, fac_max = d8 ? 6.0 : 5.0;
     size_t ng = s->sys.nguards;
 
     while (s->t < t_end) {
@@ -735,7 +844,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
             if (finite && err <= 1.0) break;
             ++s->stats.rejected;
             s->stats.evals_rejected += s->st.last_evals;
-            double fac = finite ? fmax(fac_min, 0.9 * pow(err, -expo)) : 0.25;
+            double fac = finite ? fmax(fac_min, 0.9 * err_factor(d8, err)) : 0.25;
             h *= fac;
             lands = 0;
         }
@@ -747,7 +856,8 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         s->st.t1 = t1; /* exactly: t0 + h may round */
         ++s->stats.steps;
         if (adaptive) {
-            double fac = err > 0.0 ? fmin(fac_max, fmax(fac_min, 0.9 * pow(err, -expo))) : fac_max;
+            /* 0 < err <= 1 here: the plain min/max suffice. */
+            double fac = err > 0.0 ? sd_min2(fac_max, sd_max2(fac_min, 0.9 * err_factor(d8, err))) : fac_max;
             double hn = h * fac;
             if (s->opt.h_max > 0.0 && hn > s->opt.h_max) hn = s->opt.h_max;
             s->h = lands ? fmax(s->h, hn) : hn;
@@ -758,7 +868,7 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         int which;
         if (s->st.kind == SD_DENSE_DOP853 && !s->st.dense_ready) {
             /* Detect on the Hermite part; locate on the full dense output. */
-            which = find_crossing(s, s->t, t1, &tc, 1);
+            which = s->linear && hermite_clear(s) ? -1 : find_crossing(s, s->t, t1, &tc, 1);
             if (which >= 0) {
                 if ((rc = prepare_dense(s)) != SD_OK) return rc;
                 which = find_crossing(s, s->t, t1, &tc, 0);
