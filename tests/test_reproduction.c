@@ -162,7 +162,7 @@ static size_t read_doc(doc_row *rows, size_t max)
         snprintf(what, sizeof what, DOC ": row %.31s has 7 columns (with the orbit column)", cells[0]);
         CHECK(nc == 7, what);
         /* Cells may be wrapped in backticks in the document. */
-        snprintf(rows[n].id, sizeof rows[n].id, "%s", cells[0]);
+        snprintf(rows[n].id, sizeof rows[n].id, "%.*s", (int)sizeof rows[n].id - 1, cells[0]);
         snprintf(rows[n].spurdyn, sizeof rows[n].spurdyn, "%s", cells[3]);
         snprintf(rows[n].match, sizeof rows[n].match, "%s", cells[4]);
         snprintf(rows[n].orbit, sizeof rows[n].orbit, "%s", nc > 5 ? cells[5] : "");
