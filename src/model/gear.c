@@ -552,6 +552,22 @@ static __attribute__((noinline)) double contact_term(sd_gear_sim *g, double t, c
     return h * F;
 }
 
+/* In mesh on a constant segment (rectangular stiffness, friction none or
+ * constant) outside impacts: the contact term from the values stored per
+ * segment, no phase (the same operations as contact_term there). */
+static inline int on_constant_segment(const sd_gear_sim *g)
+{
+    return !g->paper && g->m->seg_const[g->seg] && !g->bc.active && !g->imp.active;
+}
+
+static inline double constant_contact_term(const sd_gear_sim *g, const double *y)
+{
+    const sd_gear_model *m = g->m;
+    const double *c = m->seg_val + 3 * g->seg;
+    double h = c[g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK];
+    return h * (c[MEMO_STIFFNESS] * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
+}
+
 static __attribute__((noinline)) int gear_rhs_general(double t, const double *y, double *f, void *params)
 {
     sd_gear_sim *g = params;
@@ -570,18 +586,7 @@ static __attribute__((noinline)) int gear_rhs_general(double t, const double *y,
         }
     }
     double a = m->p.load + m->ste_amp * g->exc_v;
-    if (g->contact != SD_CONTACT_NONE) {
-        /* In mesh on a constant segment (rectangular stiffness, friction
-         * none or constant) outside impacts: the stored values, no phase. */
-        size_t seg = g->seg;
-        if (!g->paper && m->seg_const[seg] && !g->bc.active && !g->imp.active) {
-            const double *c = m->seg_val + 3 * seg;
-            double h = c[g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK];
-            a -= h * (c[MEMO_STIFFNESS] * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
-        } else {
-            a -= contact_term(g, t, y);
-        }
-    }
+    if (g->contact != SD_CONTACT_NONE) a -= on_constant_segment(g) ? constant_contact_term(g, y) : contact_term(g, t, y);
     f[1] = a;
     return 0;
 }
@@ -592,10 +597,9 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
 {
     sd_gear_sim *g = params;
     const sd_gear_model *m = g->m;
-    size_t seg = g->seg;
     double x = m->p.omega * t + m->p.ste_phase;
     if (m->cycle.ste_curvature || !(fabs(x) < SD_SIN_INLINE_MAX) ||
-        (g->contact != SD_CONTACT_NONE && (g->paper || !m->seg_const[seg] || g->bc.active || g->imp.active)))
+        (g->contact != SD_CONTACT_NONE && !on_constant_segment(g)))
         return gear_rhs_general(t, y, f, params);
     if (!(fabs(y[0]) < m->x_diverged) || !(fabs(y[1]) < 1e12)) return SD_RHS_DIVERGED;
     f[0] = y[1];
@@ -604,11 +608,7 @@ static int gear_rhs(double t, const double *y, double *f, void *params)
         g->exc_v = sd_sin_inline(x);
     }
     double a = m->p.load + m->ste_amp * g->exc_v;
-    if (g->contact != SD_CONTACT_NONE) {
-        const double *c = m->seg_val + 3 * seg;
-        double h = c[g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK];
-        a -= h * (c[MEMO_STIFFNESS] * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1]);
-    }
+    if (g->contact != SD_CONTACT_NONE) a -= constant_contact_term(g, y);
     f[1] = a;
     return 0;
 }
