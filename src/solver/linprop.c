@@ -40,21 +40,18 @@ static int mat2_solve(const double *M, const double *r, double *x)
     return 1;
 }
 
-/* y_h(t) into out; returns the forcing's sine at t and its cosine in *cs,
- * which the guards' slopes and curvatures at the same point reuse (a sine
- * costs more than the rest). */
-static double harmonic(const sd_linprop *L, double t, double *out, double *cs)
+/* sin and cos of the forcing's phase w t + phase (w = 0: of the phase,
+ * set up once): the sine returned, the cosine in *cs. The guards' slopes
+ * and curvatures at the same point reuse both (a sine costs more than the
+ * rest). */
+static double forcing_phase(const sd_linprop *L, double t, double *cs)
 {
     if (L->omega == 0.0) {
-        out[0] = out[1] = 0.0;
         *cs = L->cs0;
         return L->sn0;
     }
-    double th = L->omega * t + L->phase, sn, c;
-    sd_sincos(th, &sn, &c);
-    out[0] = L->ps[0] * sn + L->pc[0] * c;
-    out[1] = L->ps[1] * sn + L->pc[1] * c;
-    *cs = c;
+    double sn;
+    sd_sincos(L->omega * t + L->phase, &sn, cs);
     return sn;
 }
 
@@ -62,10 +59,9 @@ static double harmonic(const sd_linprop *L, double t, double *out, double *cs)
 static void start_at(sd_linprop *P, double t0, const double *y0)
 {
     P->t0 = t0;
-    double yh[2];
-    P->sn0 = harmonic(P, t0, yh, &P->cs0);
-    P->z0[0] = y0[0] - P->p0[0] - yh[0];
-    P->z0[1] = y0[1] - P->p0[1] - yh[1];
+    P->sn0 = forcing_phase(P, t0, &P->cs0);
+    P->z0[0] = y0[0] - P->p0[0] - (P->ps[0] * P->sn0 + P->pc[0] * P->cs0);
+    P->z0[1] = y0[1] - P->p0[1] - (P->ps[1] * P->sn0 + P->pc[1] * P->cs0);
 }
 
 int sd_linprop_init_cached(sd_linprop_cache *C, sd_linprop *P, const sd_linear_field *F, double t0,
@@ -173,24 +169,19 @@ static void assemble(const sd_linprop *P, double tau, double sn, double c, const
 
 double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs)
 {
-    double tau = t - P->t0, Ez[2];
+    double tau = t - P->t0, Ez[2], c, sn = forcing_phase(P, t, &c);
     propagate(P, tau, P->z0, Ez);
-    double yh[2], c, sn = harmonic(P, t, yh, &c);
+    assemble(P, tau, sn, c, Ez, y);
     if (cs) *cs = c;
-    y[0] = P->p0[0] + yh[0] + Ez[0];
-    y[1] = P->p0[1] + yh[1] + Ez[1];
-    if (P->nilpotent) {
-        y[0] += P->b[0] * tau + 0.5 * P->Ab[0] * tau * tau;
-        y[1] += P->b[1] * tau + 0.5 * P->Ab[1] * tau * tau;
-    }
     return sn;
 }
 
 void sd_linprop_eval_grid(const sd_linprop *P, double t_first, double dt, size_t n, double *y)
 {
     if (!n) return;
-    double tau = t_first - P->t0, Ez[2], c, sn = sd_linprop_eval(P, t_first, y, &c);
+    double tau = t_first - P->t0, Ez[2], c, sn = forcing_phase(P, t_first, &c);
     propagate(P, tau, P->z0, Ez);
+    assemble(P, tau, sn, c, Ez, y);
     /* One step dt of the homogeneous part (the columns E(dt) e_j) and of
      * the harmonic phase. */
     double E[4], e0[2] = {1.0, 0.0}, e1[2] = {0.0, 1.0}, col[2], sd = 0.0, cd = 1.0;
