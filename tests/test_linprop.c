@@ -108,7 +108,7 @@ static double run(forced o, double t_end, int exact, unsigned long *evals, doubl
  * the independent closed form f_exact over each accepted step. */
 typedef struct {
     const forced *o;
-    double worst_dense, worst_exact, worst_other;
+    double worst_dense, worst_exact; /* relative to 1 + |x| + |v| */
     long points;
 } grid_check;
 
@@ -124,8 +124,7 @@ static int grid_step(void *ctx, const sd_solver *s, double t0, double t1)
         f_exact(g->o, 0.3, -0.2, t, &x, &v);
         double e = fmax(fabs(y[2 * k] - yd[0]), fabs(y[2 * k + 1] - yd[1]));
         double scale = 1.0 + fabs(x) + fabs(v);
-        if (sd_solver_get_stats(s).exact_steps) g->worst_dense = fmax(g->worst_dense, e / scale);
-        else g->worst_other = fmax(g->worst_other, e);
+        g->worst_dense = fmax(g->worst_dense, e / scale);
         g->worst_exact = fmax(g->worst_exact, fmax(fabs(y[2 * k] - x), fabs(y[2 * k + 1] - v)) / scale);
         g->points++;
     }
@@ -341,7 +340,7 @@ int main(void)
                            {0.0, 0.0, 0.1, 0.2, 1.3, INFINITY, 0, 0, 0}};
         for (int i = 0; i < 3; ++i)
             for (int exact = 1; exact >= 0; --exact) {
-                grid_check g = {&cases[i], 0.0, 0.0, 0.0, 0};
+                grid_check g = {&cases[i], 0.0, 0.0, 0};
                 sd_system sys = {2, f_rhs, 1, f_guards, NULL, f_event, NULL, &cases[i]};
                 sd_solver_options opt = sd_solver_options_default();
                 opt.method = SD_METHOD_DOP853;
@@ -356,13 +355,13 @@ int main(void)
                 CHECK(sd_solver_advance(s, 12.0, &obs) == SD_OK, "grid run");
                 printf("dense grid, case %d, %s: %ld points, vs sd_solver_dense %.3g (relative), vs the exact "
                        "solution %.3g\n", i, exact ? "closed form" : "dop853", g.points,
-                       exact ? g.worst_dense : g.worst_other, g.worst_exact);
+                       g.worst_dense, g.worst_exact);
                 CHECK(g.points > 100, "the grid was read");
                 if (exact) {
                     CHECK(g.worst_dense < 1e-13, "closed-form grid = sd_solver_dense to 1e-13");
                     CHECK(g.worst_exact < 1e-13, "closed-form grid = the exact solution to 1e-13");
                 } else {
-                    CHECK(g.worst_other == 0.0, "integrated steps: the grid is sd_solver_dense");
+                    CHECK(g.worst_dense == 0.0, "integrated steps: the grid is sd_solver_dense");
                     CHECK(g.worst_exact < 1e-8, "dop853's dense output near the exact solution");
                 }
                 sd_solver_free(s);
