@@ -89,8 +89,11 @@ check "basins: 2 ranks give byte-identical basins.csv, attractors.csv, config.in
 check "basins: both ranks computed cells" "shared basins2.out" "$(cat basins2.out)"
 
 # ---- stopped by SIGTERM, resumed on 2 ranks and serially ----
-# ~0.5 s a point: a signal sent once 3 points are checkpointed finds the run going
-SLOW=(map --x model.omega:0.8:1.6:6 --y model.load:0.06:0.14:2 --set solver.transient=30000
+# ~1 s a point (RelWithDebInfo, one core): a signal sent once 3 points are
+# checkpointed finds the run going even when mpirun forwards it late on a
+# loaded machine. 30000 periods (0.28 s a point after the sixth session's
+# speed-ups) once let both ranks finish all 12 points before the signal landed.
+SLOW=(map --x model.omega:0.8:1.6:6 --y model.load:0.06:0.14:2 --set solver.transient=100000
       --set solver.periods=60)
 "$B" "${SLOW[@]}" --threads 1 -q -o slow1
 for how in mpi serial; do
