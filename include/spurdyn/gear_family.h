@@ -47,6 +47,8 @@ void sd_gear_family_free(sd_gear_family *g);
 /* Hands the base configuration's pair over to the caller (sd_pair_free)
  * once the family's runs are over: g must not run again. */
 sd_pair *sd_gear_family_take_pair(sd_gear_family *g);
+/* The base configuration's pair (valid while g lives and keeps it). */
+const sd_pair *sd_gear_family_pair(const sd_gear_family *g);
 
 /* The model of c's pair p with the real-valued key set to v, when the key
  * only changes the model's parameters (model.omega, model.damping, ...:

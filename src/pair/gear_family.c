@@ -357,6 +357,7 @@ sd_pair *sd_gear_family_take_pair(sd_gear_family *g)
     return p;
 }
 
+const sd_pair *sd_gear_family_pair(const sd_gear_family *g) { return g->pair; }
 const sd_family *sd_gear_family_get(const sd_gear_family *g) { return &g->fam; }
 const sd_family *sd_gear_family_simulated(const sd_gear_family *g) { return &g->simulated; }
 void sd_gear_family_rebuild_always(sd_gear_family *g) { g->all_fast = 0; }

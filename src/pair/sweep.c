@@ -42,7 +42,9 @@ static int impact_settings(int impact, int *set)
 
 #define ARG_FAIL(...) do { snprintf(err, errlen, __VA_ARGS__); return SD_SWEEP_ERR_ARG; } while (0)
 
-int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, size_t errlen)
+/* The checks that build nothing: the key, the option values, the ends
+ * within the key's bounds. */
+static int check_options(const sd_config *c, const sd_sweep_options *o, char *err, size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
     if (!o->param || !o->param[0])
@@ -69,7 +71,16 @@ int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, siz
     if (o->overlap < 0 || o->overlap >= o->points)
         ARG_FAIL("--overlap %ld: invalid (allowed: integer in [0, --points - 1 = %ld])", o->overlap, o->points - 1);
     if (o->tle && sd_config_get_enum(c, "impact.boundary") == SD_BOUNDARY_COMPLIANT) ARG_FAIL("--tle: impact.boundary = compliant has no tangent dynamics (allowed: --tle with impact.boundary = instantaneous)");
+    return 0;
+}
 
+/* The pair buildable at both ends for each impact setting. given: NULL, or
+ * the pair of each setting built from c (the sweep's families), from which
+ * a model key's end values are derived without building (for any other
+ * key each end is built, as without it). */
+static int check_ends(const sd_config *c, const sd_sweep_options *o, const sd_pair *const *given, char *err,
+                      size_t errlen)
+{
     char why[1024];
     sd_config *d = sd_config_copy(c);
     if (!d) ARG_FAIL("out of memory");
@@ -95,7 +106,8 @@ int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, siz
                 break;
             }
             int fast = 0;
-            sd_gear_model *m = first[s] ? sd_gear_model_at_key(d, first[s], o->param, v, &fast, why, sizeof why) : NULL;
+            const sd_pair *from = given ? given[s] : first[s];
+            sd_gear_model *m = from ? sd_gear_model_at_key(d, from, o->param, v, &fast, why, sizeof why) : NULL;
             sd_pair *p = fast ? NULL : sd_pair_from_config(d, why, sizeof why);
             if (fast ? !m : !p) {
                 snprintf(err, errlen, "%s %.17g: %s", opt, v, why);
@@ -110,6 +122,12 @@ int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, siz
     sd_pair_free(first[1]);
     sd_config_free(d);
     return rc;
+}
+
+int sd_sweep_check(const sd_config *c, const sd_sweep_options *o, char *err, size_t errlen)
+{
+    int rc = check_options(c, o, err, errlen);
+    return rc ? rc : check_ends(c, o, NULL, err, errlen);
 }
 
 /* ----- the sweep over the family engine -------------------------------------- */
@@ -186,7 +204,7 @@ static int hook_stop(void *ctx)
 int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result **out, char *err, size_t errlen)
 {
     *out = NULL;
-    int rc = sd_sweep_check(c, o, err, errlen);
+    int rc = check_options(c, o, err, errlen);
     if (rc) return rc;
     int settings[2], ns = impact_settings(o->impact, settings);
     sd_gear_family *gf[2];
@@ -194,7 +212,17 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
     const char *labels[2];
     sd_family_sweep_result *resume = NULL;
     sd_family_sweep_result *fr = NULL;
+    /* The families' pairs serve the check of the ends (a model key's ends
+     * need no pair of their own); when they cannot be built, the check's
+     * message about the ends comes first, as from sd_sweep_check. */
     rc = sd_gear_variants(c, &o->param, 1, settings, ns, gf, err, errlen);
+    if (rc) {
+        int rc_ends = check_ends(c, o, NULL, err, errlen);
+        if (rc_ends) rc = rc_ends;
+    } else {
+        const sd_pair *pairs[2] = {sd_gear_family_pair(gf[0]), ns > 1 ? sd_gear_family_pair(gf[1]) : NULL};
+        rc = check_ends(c, o, pairs, err, errlen);
+    }
     for (int i = 0; !rc && i < ns; ++i) labels[i] = sd_gear_impact_label(settings[i]);
     if (!rc && ns > 1) variants[0] = sd_gear_family_simulated(gf[1]);
     if (!rc && o->resume) {

@@ -64,23 +64,22 @@ static void start_at(sd_linprop *P, double t0, const double *y0)
     P->z0[1] = y0[1] - P->p0[1] - (P->ps[1] * P->sn0 + P->pc[1] * P->cs0);
 }
 
-int sd_linprop_init_cached(sd_linprop_cache *C, sd_linprop *P, const sd_linear_field *F, double t0,
-                           const double *y0)
+sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F, double t0, const double *y0)
 {
     double key[10] = {F->A[0], F->A[1], F->A[2], F->A[3], F->b[0], F->b[1], F->d[0], F->d[1], F->omega, F->phase};
     for (int i = 0; i < C->n; ++i)
         if (!memcmp(C->key[i], key, sizeof key)) {
-            *P = C->p[i];
-            start_at(P, t0, y0);
-            return 1;
+            start_at(&C->p[i], t0, y0);
+            return &C->p[i];
         }
-    if (!sd_linprop_init(P, F, t0, y0)) return 0;
+    sd_linprop P;
+    if (!sd_linprop_init(&P, F, t0, y0)) return NULL;
     int j = C->next;
     C->next = (j + 1) % 4;
     if (C->n < 4) ++C->n;
     memcpy(C->key[j], key, sizeof key);
-    C->p[j] = *P;
-    return 1;
+    C->p[j] = P;
+    return &C->p[j];
 }
 
 int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const double *y0)
@@ -125,6 +124,32 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     } else {
         double nb[2] = {-b[0], -b[1]};
         if (!mat2_solve(A, nb, P->p0)) return 0;
+    }
+    /* The powers of A and its products with the forcing that bound the
+     * derivatives of any c . y (sd_linprop_deriv_bound). */
+    double Ad[SD_LINPROP_MAX_ORDER][2]; /* A^j d */
+    memcpy(P->Ak[0], A, sizeof P->Ak[0]);
+    memcpy(P->Akb[0], F->b, sizeof P->Akb[0]);
+    memcpy(Ad[0], F->d, sizeof Ad[0]);
+    for (int j = 1; j < SD_LINPROP_MAX_ORDER; ++j) {
+        const double *B = P->Ak[j - 1];
+        double *C = P->Ak[j];
+        C[0] = B[0] * A[0] + B[1] * A[2];
+        C[1] = B[0] * A[1] + B[1] * A[3];
+        C[2] = B[2] * A[0] + B[3] * A[2];
+        C[3] = B[2] * A[1] + B[3] * A[3];
+        mat2_vec(A, P->Akb[j - 1], P->Akb[j]);
+        mat2_vec(A, Ad[j - 1], Ad[j]);
+    }
+    /* d/dt of w^i A^(k-1-i) d sin(theta + i pi / 2), summed over i < k:
+     * the terms of even i on sin(theta) (signs + - ...), odd on cos. */
+    for (int j = 0; j < SD_LINPROP_MAX_ORDER; ++j) {
+        double wi = 1.0;
+        for (int i = 0; i <= j && (i == 0 || F->omega != 0.0); ++i, wi *= F->omega) {
+            double sign = (i % 4) < 2 ? 1.0 : -1.0, *h = i % 2 ? P->Hc[j] : P->Hs[j];
+            h[0] += sign * wi * Ad[j - i][0];
+            h[1] += sign * wi * Ad[j - i][1];
+        }
     }
     /* Rate scale: the fastest of the free motion and the forcing. */
     P->r = sqrt(fabs(P->q));
@@ -279,28 +304,15 @@ void sd_linprop_abs_bounds(const sd_linprop *P, double tau_max, double *yb)
 
 double sd_linprop_deriv_bound(const sd_linprop *P, const double *c, int k, const double *yb)
 {
-    const double *A = P->A;
-    /* Row vectors r_i = c A^i, i = 0 .. k; with them the forcing's part of
-     * c . y^(k) is sum_i w^i (r_{k-1-i} . d) sin(theta + i pi / 2). */
-    double r[SD_LINPROP_MAX_ORDER + 1][2];
-    r[0][0] = c[0];
-    r[0][1] = c[1];
-    for (int i = 1; i <= k; ++i) {
-        r[i][0] = r[i - 1][0] * A[0] + r[i - 1][1] * A[2];
-        r[i][1] = r[i - 1][0] * A[1] + r[i - 1][1] * A[3];
-    }
-    double M = fabs(r[k][0]) * yb[0] + fabs(r[k][1]) * yb[1];
-    double rb = r[k - 1][0] * P->bf[0] + r[k - 1][1] * P->bf[1];
+    /* c . y^(k) = (c A^k) y + c A^(k-1) b + the harmonic part, the last by
+     * its amplitude (omega = 0: constant, folded into the others). */
+    const double *Ak = P->Ak[k - 1], *bk = P->Akb[k - 1], *hs = P->Hs[k - 1], *hc = P->Hc[k - 1];
+    double M = fabs(c[0] * Ak[0] + c[1] * Ak[2]) * yb[0] + fabs(c[0] * Ak[1] + c[1] * Ak[3]) * yb[1];
+    double rb = c[0] * bk[0] + c[1] * bk[1], S = c[0] * hs[0] + c[1] * hs[1];
     if (P->omega == 0.0) {
-        M += fabs(rb + (r[k - 1][0] * P->d[0] + r[k - 1][1] * P->d[1]) * P->sn0);
+        M += fabs(rb + S * P->sn0);
     } else {
-        double S = 0.0, C = 0.0, wi = 1.0;
-        for (int i = 0; i < k; ++i, wi *= P->omega) {
-            double rd = wi * (r[k - 1 - i][0] * P->d[0] + r[k - 1 - i][1] * P->d[1]);
-            double sign = (i % 4) < 2 ? 1.0 : -1.0;
-            if (i % 2) C += sign * rd;
-            else S += sign * rd;
-        }
+        double C = c[0] * hc[0] + c[1] * hc[1];
         M += fabs(rb) + sqrt(S * S + C * C);
     }
     return M * (1.0 + 1e-12);

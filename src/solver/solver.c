@@ -160,7 +160,7 @@ void sd_solver_dense(const sd_solver *s, double t, double *y)
 void sd_solver_dense_grid(const sd_solver *s, double t_base, double dt, long i0, size_t n, double *y)
 {
     if (s->st.kind == SD_DENSE_EXACT && n > 1) {
-        sd_linprop_eval_grid(&s->st.lin, t_base + (double)i0 * dt, dt, n, y);
+        sd_linprop_eval_grid(s->st.lin, t_base + (double)i0 * dt, dt, n, y);
         return;
     }
     for (size_t k = 0; k < n; ++k) sd_solver_dense(s, t_base + (double)(i0 + (long)k) * dt, y + k * s->n);
@@ -485,7 +485,7 @@ typedef struct {
 static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, const double *y, double sn,
                         double cs, guard_pt *p)
 {
-    const sd_linprop *P = &s->st.lin;
+    const sd_linprop *P = s->st.lin;
     /* y' = A y + b + d sn, y'' = A y' + w d cs */
     double f[2] = {P->A[0] * y[0] + P->A[1] * y[1] + P->bf[0] + P->d[0] * sn,
                    P->A[2] * y[0] + P->A[3] * y[1] + P->bf[1] + P->d[1] * sn};
@@ -592,7 +592,7 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
     if (L->naffine <= 0 || (size_t)L->naffine != ng || ng > SD_LINEAR_MAX_GUARDS) return 0;
     for (size_t i = 0; i < ng; ++i) {
         if (s->dir[i] == 0 || s->g0[i] != 0.0) continue;
-        double dg = sd_linprop_slope(&s->st.lin, L->gc[i], sd_linprop_forcing(&s->st.lin, s->t), s->y);
+        double dg = sd_linprop_slope(s->st.lin, L->gc[i], sd_linprop_forcing(s->st.lin, s->t), s->y);
         if (!(s->dir[i] < 0 ? dg > 0.0 : dg < 0.0)) return 0;
     }
     return 1;
@@ -620,8 +620,12 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
         if (hi.t - lo.t <= tol || fabs(hi.g[i]) <= 0.5 * tol * fabs(hi.dg[i])) break;
         double tm = NAN, ta = sd_min2(lo.t, hi.t), tb = sd_max2(lo.t, hi.t);
         if (cur.dg[i] != 0.0) {
+            /* A quarter of tol past the estimate, towards the crossed end
+             * (later times): a converged estimate then lands on the crossed
+             * side within tol and ends the iteration, instead of needing a
+             * probe across the root after it. */
             double newton = -cur.g[i] / cur.dg[i], c = 0.5 * newton * cur.ddg[i] / cur.dg[i];
-            tm = cur.t + (fabs(c) < 0.5 ? newton / (1.0 + c) : newton);
+            tm = cur.t + (fabs(c) < 0.5 ? newton / (1.0 + c) : newton) + 0.25 * tol;
         }
         if (!(tm > ta && tm < tb)) tm = (lo.g[i] * hi.t - hi.g[i] * lo.t) / (lo.g[i] - hi.g[i]);
         if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
@@ -631,7 +635,7 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
             tm = cur.t + dir * 0.5 * tol;
             if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
         }
-        double y[2], cs, sn = sd_linprop_eval(&s->st.lin, tm, y, &cs);
+        double y[2], cs, sn = sd_linprop_eval(s->st.lin, tm, y, &cs);
         guard_point(s, L, tm, y, sn, cs, &cur);
         if (cur.g[i] == 0.0) break;
         if ((cur.g[i] < 0.0) == side) lo = cur;
@@ -649,7 +653,7 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
                             double cs1, guard_pt *cross)
 {
     size_t ng = s->sys.nguards;
-    const sd_linprop *P = &s->st.lin;
+    const sd_linprop *P = s->st.lin;
     /* The span's bound on |g'''| per guard: with the curvatures at an
      * interval's ends it bounds |g''| there (local_curvature) and gives the
      * Taylor bounds of clear_by_curvature and monotone_by_curvature. */
@@ -720,14 +724,14 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
 {
     sd_stepper *st = &s->st;
     int bounded = bounded_search_applies(s, L);
-    double hx = bounded || !(st->lin.rate > 0.0) ? span : 1.5 / st->lin.rate;
+    double hx = bounded || !(st->lin->rate > 0.0) ? span : 1.5 / st->lin->rate;
     int lands = hx >= span * (1.0 - 1e-9);
     double t1 = lands ? target : s->t + hx;
     st->kind = SD_DENSE_EXACT;
     st->t0 = s->t;
     st->t1 = t1;
     st->h = t1 - s->t;
-    double cs1, sn1 = sd_linprop_eval(&st->lin, t1, s->ynew, &cs1);
+    double cs1, sn1 = sd_linprop_eval(st->lin, t1, s->ynew, &cs1);
     if (!finite_state(s->ynew, s->n)) return SD_ERR_NONFINITE;
     ++s->stats.steps;
     ++s->stats.exact_steps;
@@ -739,7 +743,7 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
             tc = cross.t;
             memcpy(s->ynew, cross.y, sizeof cross.y); /* the closed form at tc, as evaluated there */
         } else {
-            sd_linprop_eval(&st->lin, tc, s->ynew, NULL);
+            sd_linprop_eval(st->lin, tc, s->ynew, NULL);
         }
         t1 = st->t1 = tc;
     }
@@ -808,7 +812,11 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
         if (s->linear && s->opt.exact_linear && s->n == 2) {
             sd_linear_field L;
             memset(&L, 0, sizeof L);
-            if (s->linear(s->t, &L, s->sys.params) && sd_linprop_init_cached(&s->st.lin_cache, &s->st.lin, &L, s->t, s->y)) {
+            const sd_linprop *P = s->linear(s->t, &L, s->sys.params)
+                                      ? sd_linprop_init_cached(&s->st.lin_cache, &L, s->t, s->y)
+                                      : NULL;
+            if (P) {
+                s->st.lin = P;
                 rc = exact_step(s, &L, target, span, is_time_event, obs);
                 if (rc) return ended(rc);
                 continue;

@@ -12,6 +12,8 @@
 
 typedef enum { SD_DENSE_DOPRI5, SD_DENSE_HERMITE, SD_DENSE_DOP853, SD_DENSE_EXACT } sd_dense_kind;
 
+enum { SD_LINPROP_MAX_ORDER = 4 };
+
 /* Closed-form solution of a 2-d linear field (linprop.c). */
 typedef struct {
     double A[4], Am[4];  /* A and A - mu I */
@@ -22,6 +24,11 @@ typedef struct {
     int nilpotent;
     double t0, z0[2];
     double sn0, cs0; /* sin, cos(omega t0 + phase) (omega = 0: of the phase) */
+    /* For sd_linprop_deriv_bound of order k = j + 1: Ak[j] = A^k, Akb[j] =
+     * A^j bf, and the harmonic part of y^(k) as Hs[j] sin(theta) + Hc[j]
+     * cos(theta) (omega = 0: Hs[j] = A^j d, the constant forcing's). */
+    double Ak[SD_LINPROP_MAX_ORDER][4], Akb[SD_LINPROP_MAX_ORDER][2];
+    double Hs[SD_LINPROP_MAX_ORDER][2], Hc[SD_LINPROP_MAX_ORDER][2];
 } sd_linprop;
 
 /* 1 and P set up from (t0, y0); 0 if the field is outside the cases solved
@@ -29,14 +36,15 @@ typedef struct {
 int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const double *y0);
 /* The same through the set-ups of the last fields seen (a piecewise linear
  * system cycles through a few: the stiffness zones, free flight): all of
- * P but its start depends on the field alone. C zeroed before first use. */
+ * a set-up but its start depends on the field alone, so the cache's entry
+ * for F is started at (t0, y0) in place and returned (valid until the next
+ * call), or NULL as sd_linprop_init's 0. C zeroed before first use. */
 typedef struct {
     sd_linprop p[4];
     double key[4][10]; /* A, b, d, omega, phase */
     int n, next;
 } sd_linprop_cache;
-int sd_linprop_init_cached(sd_linprop_cache *C, sd_linprop *P, const sd_linear_field *F, double t0,
-                           const double *y0);
+sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F, double t0, const double *y0);
 /* y(t) into y; returns the forcing's sine at t (sd_linprop_forcing) and,
  * unless cs is NULL, its cosine in *cs. */
 double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs);
@@ -66,7 +74,6 @@ void sd_linprop_abs_bounds(const sd_linprop *P, double tau_max, double *yb);
  * |y_j| <= yb[j] (sd_linprop_abs_bounds): y^(k) = A^k y + A^(k-1) b +
  * sum_i w^i A^(k-1-i) d sin(w t + phase + i pi / 2), the harmonic terms
  * by their combined amplitude. */
-enum { SD_LINPROP_MAX_ORDER = 4 };
 double sd_linprop_deriv_bound(const sd_linprop *P, const double *c, int k, const double *yb);
 
 typedef struct {
@@ -81,7 +88,7 @@ typedef struct {
     int dense_ready;     /* dop853: the extra stages of the dense output are in r[4..7] */
     unsigned last_evals; /* rhs evaluations made by the last step */
     unsigned long dense_evals; /* dop853: evaluations for dense output, cumulative */
-    sd_linprop lin;      /* SD_DENSE_EXACT: the step is the closed-form solution */
+    const sd_linprop *lin; /* SD_DENSE_EXACT: the step is the closed-form solution (in lin_cache) */
     sd_linprop_cache lin_cache;
 } sd_stepper;
 
@@ -143,7 +150,7 @@ static inline __attribute__((always_inline)) void sd_stepper_dense_n(const sd_st
 {
     double th = (t - st->t0) / (st->t1 - st->t0), th1 = 1.0 - th;
     if (st->kind == SD_DENSE_EXACT) {
-        sd_linprop_eval(&st->lin, t, y, NULL);
+        sd_linprop_eval(st->lin, t, y, NULL);
     } else if (st->kind == SD_DENSE_DOP853) {
         /* Without the extra stages r[4..7] are not built: the cubic Hermite part. */
         int full = st->dense_ready;
