@@ -1222,8 +1222,10 @@ static size_t lookup(const sd_config *c, const char *name, int type, const char 
         size_t slen = (size_t)(dot - name);
         for (size_t i = 0; i < c->n; ++i) {
             const sd_config_key *k = &c->schema[i];
-            if (strlen(k->section) == slen && memcmp(k->section, name, slen) == 0
-                && strcmp(k->key, dot + 1) == 0) {
+            /* First characters first: most keys differ there (a lookup is
+             * a scan of the schema, ~150 keys). */
+            if (k->key[0] == dot[1] && k->section[0] == name[0] && strncmp(k->section, name, slen) == 0 &&
+                k->section[slen] == '\0' && strcmp(k->key, dot + 1) == 0) {
                 if (type && (int)k->type != type) {
                     fprintf(stderr, "spurdyn: %s(\"%s\"): key has another type\n", who, name);
                     abort();

@@ -248,7 +248,11 @@ static int set_params(sd_gear_model *m, const sd_gear_params *p, char *err, size
 }
 
 /* What follows from the parameters and the cycle's excitation form. */
-static void derive(sd_gear_model *m)
+/* What follows from the parameters; chi (a root of Crossley's relation,
+ * about 30 k instructions) only when `from` (a model m was copied from)
+ * has another dissipation law or restitution, as a sweep over the speed
+ * has not. */
+static void derive(sd_gear_model *m, const sd_gear_model *from)
 {
     const sd_gear_params *p = &m->p;
     m->period = 2.0 * M_PI / p->omega;
@@ -256,7 +260,8 @@ static void derive(sd_gear_model *m)
                                         : p->ste * p->omega * p->omega;
     m->x_diverged = 1e6 * (1.0 + p->backlash);
     m->hertz_c = p->hertz_constant == SD_HERTZ_PAPER ? 1.88 : sd_hertz_beta_constant();
-    m->chi = sd_hertz_dissipation(p->dissipation, p->restitution);
+    if (!from || from->p.dissipation != p->dissipation || from->p.restitution != p->restitution)
+        m->chi = sd_hertz_dissipation(p->dissipation, p->restitution);
 }
 
 sd_gear_model *sd_gear_model_alloc(const sd_gear_params *p, const sd_mesh_cycle *cycle, char *err,
@@ -340,7 +345,7 @@ sd_gear_model *sd_gear_model_alloc(const sd_gear_params *p, const sd_mesh_cycle 
         memcpy(m->seg_val + 3 * i, v, sizeof v);
     }
 
-    derive(m);
+    derive(m, NULL);
     return m;
 }
 
@@ -358,7 +363,7 @@ sd_gear_model *sd_gear_model_with_params(const sd_gear_model *base, const sd_gea
     memcpy(m->seg_const, base->seg_const, nb * sizeof *m->seg_const);
     memcpy(m->seg_val, base->seg_val, 3 * nb * sizeof *m->seg_val);
     if (set_params(m, p, err, errlen)) FAIL_QUIET();
-    derive(m);
+    derive(m, base);
     return m;
 }
 

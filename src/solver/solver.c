@@ -598,6 +598,37 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
     return 1;
 }
 
+/* The root in (0, 1) of the quintic Hermite interpolant of guard i on
+ * [a, b] (its value, slope and curvature at both ends; a sign change
+ * between them), as a time: Newton on the polynomial, kept in its bracket
+ * by bisection. The interpolant is within O(d^6) of the guard, so the root
+ * it gives is close enough for one Halley step on the closed form to finish. */
+static double hermite5_root(const guard_pt *a, const guard_pt *b, int i)
+{
+    double d = b->t - a->t, g0 = a->g[i], g1 = a->dg[i] * d, g2 = 0.5 * a->ddg[i] * d * d;
+    double r0 = b->g[i] - (g0 + g1 + g2), r1 = b->dg[i] * d - (g1 + 2.0 * g2), r2 = (b->ddg[i] - a->ddg[i]) * d * d;
+    double c3 = 10.0 * r0 - 4.0 * r1 + 0.5 * r2, c4 = -15.0 * r0 + 7.0 * r1 - r2, c5 = 6.0 * r0 - 3.0 * r1 + 0.5 * r2;
+    double lo = 0.0, hi = 1.0, th = g0 / (g0 - b->g[i]);
+    int neg0 = g0 < 0.0;
+    for (int it = 0; it < 8; ++it) {
+        double p = g0 + th * (g1 + th * (g2 + th * (c3 + th * (c4 + th * c5))));
+        double dp = g1 + th * (2.0 * g2 + th * (3.0 * c3 + th * (4.0 * c4 + th * 5.0 * c5)));
+        double ddp = 2.0 * g2 + th * (6.0 * c3 + th * (12.0 * c4 + th * 20.0 * c5));
+        if ((p < 0.0) == neg0) lo = th;
+        else hi = th;
+        double step = NAN;
+        if (dp != 0.0) {
+            double newton = p / dp, c = 0.5 * newton * ddp / dp;
+            step = fabs(c) < 0.5 ? newton / (1.0 - c) : newton;
+        }
+        double next = th - step;
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        th = next;
+        if (fabs(step) < 1e-6) break;
+    }
+    return a->t + th * d;
+}
+
 /* Root of affine guard i on [a, b] (crossing bracketed, b on the crossed
  * side) on the closed form, into *out: Halley steps with the exact slope
  * and curvature (cubic convergence: about three evaluations from the
@@ -619,7 +650,9 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
          * the iteration bisecting towards it from lo). */
         if (hi.t - lo.t <= tol || fabs(hi.g[i]) <= 0.5 * tol * fabs(hi.dg[i])) break;
         double tm = NAN, ta = sd_min2(lo.t, hi.t), tb = sd_max2(lo.t, hi.t);
-        if (cur.dg[i] != 0.0) {
+        if (it == 0) {
+            tm = hermite5_root(a, b, (int)i) + 0.25 * tol;
+        } else if (cur.dg[i] != 0.0) {
             /* A quarter of tol past the estimate, towards the crossed end
              * (later times): a converged estimate then lands on the crossed
              * side within tol and ends the iteration, instead of needing a
