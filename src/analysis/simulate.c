@@ -70,10 +70,10 @@ static void track_force(run_ctx *c, double F, int from_impact)
     if (from_impact && fabs(F) > s->F_impact_max) s->F_impact_max = fabs(F);
 }
 
-static void track(run_ctx *c, const double *y, double F)
+static void track_in(run_ctx *c, const double *y, double F, int boundary)
 {
     sd_sim_summary *s = c->sum;
-    track_force(c, F, sd_gear_sim_in_boundary_impact(c->g));
+    track_force(c, F, boundary);
     if (y[0] < s->x_min) s->x_min = y[0];
     if (y[0] > s->x_max) s->x_max = y[0];
     if (y[1] < s->v_min) s->v_min = y[1];
@@ -83,27 +83,37 @@ static void track(run_ctx *c, const double *y, double F)
     if (gap < s->min_gap_drive) s->min_gap_drive = gap;
 }
 
-/* A sample into the summary and the sums (F too with with_F: F_mean's
- * samples leave out the window's end), the spectrum's ring with to_ring,
- * and to the sink; 1 when the sink asks to stop. */
-static int sample(run_ctx *c, double ts, const double *y, double F, int with_F, int to_ring)
+/* A state of the window and its force into the summary's extremes. */
+static void track(run_ctx *c, const double *y, double F) { track_in(c, y, F, sd_gear_sim_in_boundary_impact(c->g)); }
+
+/* Samples at t_base + (i0 + q) dt, q < n, their states in ys, all within
+ * one step (the impact flags hold throughout): into the summary and the
+ * sums (F too with with_F: F_mean's samples leave out the window's end),
+ * the spectrum's ring with to_ring, and to the sink; 1 when the sink asks
+ * to stop. */
+static int sample_run(run_ctx *c, double t_base, double dt, long i0, long n, const double *ys, int with_F,
+                      int to_ring)
 {
     const sd_sim_sink *k = c->sink;
-    track(c, y, F);
-    c->x2sum += y[0] * y[0];
-    c->nx++;
-    if (with_F) {
-        c->Fsum += F;
-        c->nF++;
+    int boundary = sd_gear_sim_in_boundary_impact(c->g), in_impact = sd_gear_sim_in_impact(c->g);
+    for (long q = 0; q < n && !c->stopped; ++q) {
+        double ts = t_base + (double)(i0 + q) * dt, F = sd_gear_sim_force(c->g, ts, ys + 2 * q);
+        const double *y = ys + 2 * q;
+        track_in(c, y, F, boundary);
+        c->x2sum += y[0] * y[0];
+        c->nx++;
+        if (with_F) {
+            c->Fsum += F;
+            c->nF++;
+        }
+        if (to_ring && c->ring_n) {
+            c->ring_x[c->ring_len % c->ring_n] = y[0];
+            c->ring_F[c->ring_len % c->ring_n] = F;
+            c->ring_len++;
+        }
+        if (k && k->on_sample && k->on_sample(k->ctx, ts, y, F, sd_gear_sim_state(c->g, ts), in_impact))
+            c->stopped = 1;
     }
-    if (to_ring && c->ring_n) {
-        c->ring_x[c->ring_len % c->ring_n] = y[0];
-        c->ring_F[c->ring_len % c->ring_n] = F;
-        c->ring_len++;
-    }
-    if (k && k->on_sample &&
-        k->on_sample(k->ctx, ts, y, F, sd_gear_sim_state(c->g, ts), sd_gear_sim_in_impact(c->g)))
-        c->stopped = 1;
     return c->stopped;
 }
 
@@ -139,7 +149,7 @@ static int on_step(void *ctx, const sd_solver *sv, double t0, double t1)
                 if (c->t_stop > t1) break;
                 c->next_sample++;
                 sd_solver_dense(sv, c->t_stop, y);
-                if (sample(c, c->t_stop, y, sd_gear_sim_force(c->g, c->t_stop, y), 0, 1)) return 1;
+                if (sample_run(c, c->t_stop, 0.0, 0, 1, y, 0, 1)) return 1;
                 continue;
             }
             double ts = c->t_rec + i * c->dt_sample;
@@ -150,12 +160,8 @@ static int on_step(void *ctx, const sd_solver *sv, double t0, double t1)
             }
             while (j < c->last_sample && j - i < SAMPLE_RUN && c->t_rec + j * c->dt_sample <= t1) ++j;
             sd_solver_dense_grid(sv, c->t_rec, c->dt_sample, i, (size_t)(j - i), run);
-            for (long q = i; q < j; ++q) {
-                c->next_sample = q + 1;
-                ts = c->t_rec + q * c->dt_sample;
-                const double *yq = run + 2 * (q - i);
-                if (sample(c, ts, yq, sd_gear_sim_force(c->g, ts, yq), 1, 1)) return 1;
-            }
+            c->next_sample = j;
+            if (sample_run(c, c->t_rec, c->dt_sample, i, j - i, run, 1, 1)) return 1;
         }
         /* Poincaré section times t_rec + n T in (t0, t1]. */
         for (; c->next_poincare <= c->last_poincare; c->next_poincare++) {
@@ -262,12 +268,11 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
         sd_gear_sim_clear_counts(g);
         /* The state exactly at t_rec is Poincaré point 0 and sample 0. */
         const double *y = sd_solver_state(sv);
-        double F = sd_gear_sim_force(g, c->t_rec, y);
         if (c->dt_sample > 0.0) {
-            sample(c, c->t_rec, y, F, 1, 0);
+            sample_run(c, c->t_rec, 0.0, 0, 1, y, 1, 0);
             c->next_sample = 1;
         } else {
-            track(c, y, F);
+            track(c, y, sd_gear_sim_force(g, c->t_rec, y));
         }
         poincare(c, 0, c->t_rec, y);
         c->next_poincare = 1;

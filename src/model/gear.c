@@ -1073,7 +1073,8 @@ double sd_gear_sim_force(const sd_gear_sim *g, double tau, const double *y)
     double s;
     size_t seg = segment_at(g, tau, &s);
     const sd_gear_model *m = g->m;
-    return eval_seg(m, m->cycle.stiffness, seg, s) * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
+    double k = m->seg_const[seg] ? m->seg_val[3 * seg + MEMO_STIFFNESS] : eval_seg(m, m->cycle.stiffness, seg, s);
+    return k * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
 }
 
 void sd_gear_sim_counts(const sd_gear_sim *g, unsigned long *counts, unsigned long *impacts,
