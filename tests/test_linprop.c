@@ -394,13 +394,14 @@ int main(void)
             double y0[2] = {q[5], q[6]}, c[2] = {q[7], q[8]}, T = 5.0, t0 = 0.3;
             sd_linprop P;
             CHECK(sd_linprop_init(&P, &F, t0, y0), "field solved in closed form");
-            double yb[2], Mk[5] = {0}, seen[5] = {0}, ybs[2] = {0, 0}, fd_err = 0.0;
+            double yb[2], Mk[SD_LINPROP_MAX_ORDER + 1] = {0}, seen[SD_LINPROP_MAX_ORDER + 1] = {0}, ybs[2] = {0, 0};
+            double fd_err = 0.0;
             sd_linprop_abs_bounds(&P, T, yb);
-            for (int k = 1; k <= 4; ++k) Mk[k] = sd_linprop_deriv_bound(&P, c, k, yb);
+            for (int k = 1; k <= SD_LINPROP_MAX_ORDER; ++k) Mk[k] = sd_linprop_deriv_bound(&P, c, k, yb);
             for (int j = 0; j <= 4000; ++j) {
-                double t = t0 + T * j / 4000.0, y[5][2], th = F.omega * t + F.phase;
+                double t = t0 + T * j / 4000.0, y[SD_LINPROP_MAX_ORDER + 1][2], th = F.omega * t + F.phase;
                 sd_linprop_eval(&P, t, y[0], NULL);
-                for (int k = 1; k <= 4; ++k) {
+                for (int k = 1; k <= SD_LINPROP_MAX_ORDER; ++k) {
                     /* (d/dt)^(k-1) sin(th) = w^(k-1) sin(th + (k-1) pi / 2) */
                     double h = pow(F.omega, k - 1) * sin(th + (k - 1) * M_PI / 2.0);
                     if (F.omega == 0.0) h = k == 1 ? sin(F.phase) : 0.0;
@@ -420,12 +421,13 @@ int main(void)
                     }
                 }
             }
-            printf("bounds, field %d: |y| %.3g, %.3g <= %.3g, %.3g; |c.y^(k)| k=1..4 %.3g %.3g %.3g %.3g <= %.3g %.3g "
-                   "%.3g %.3g; finite differences %.2g\n", f, ybs[0], ybs[1], yb[0], yb[1], seen[1], seen[2], seen[3],
-                   seen[4], Mk[1], Mk[2], Mk[3], Mk[4], fd_err);
+            printf("bounds, field %d: |y| %.3g, %.3g <= %.3g, %.3g; |c.y^(k)| <= bound, k = 1..%d:", f, ybs[0], ybs[1],
+                   yb[0], yb[1], SD_LINPROP_MAX_ORDER);
+            for (int k = 1; k <= SD_LINPROP_MAX_ORDER; ++k) printf(" %.3g <= %.3g", seen[k], Mk[k]);
+            printf("; finite differences %.2g\n", fd_err);
             CHECK(fd_err < 1e-5, "the derivatives of the closed form agree with its finite differences");
             for (int i = 0; i < 2; ++i) CHECK(ybs[i] <= yb[i], "|y_j| within sd_linprop_abs_bounds");
-            for (int k = 1; k <= 4; ++k) {
+            for (int k = 1; k <= SD_LINPROP_MAX_ORDER; ++k) {
                 CHECK(seen[k] <= Mk[k], "|c . y^(k)| within sd_linprop_deriv_bound");
                 /* not vacuous: within a factor 20 of the sampled maximum */
                 CHECK(Mk[k] <= 20.0 * seen[k] + 1e-12, "the bound is not vacuous");

@@ -502,89 +502,54 @@ static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, 
     }
 }
 
-/* A bound on |g_i''| over [a, b] from the curvatures at its ends and the
- * bound M3 on the third derivative over the span: |g''(t)| is at most
- * |g''(a)| + M3 (t - a) and |g''(b)| + M3 (b - t), whose smaller never
- * exceeds their mean at the point where they meet (slack for the rounding
- * of g'' at the ends, on the scale M3 span of its change over the span). */
-static double local_curvature(double M3, double span, const guard_pt *a, const guard_pt *b, int i)
-{
-    double m = 0.5 * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * (b->t - a->t));
-    return m * (1.0 + 1e-12) + 1e-12 * M3 * span;
-}
+/* The proofs with the quintic Hermite interpolant p of guard i on [a, b]
+ * (its value, slope and curvature at both ends) and the bounds M6, M7 on
+ * |g^(6)|, |g^(7)| over the span: g - p = g[a,a,a,b,b,b,t] w(t) with
+ * w = (t-a)^3 (t-b)^3, so |g - p| <= M6 (d/2)^6 / 6! and |g' - p'| <=
+ * M7 (d/2)^6 / 7! + M6 (3 d^5 / 16) / 6!; p and p' lie within the ranges
+ * of their Bernstein coefficients. The guard stays off its crossing side
+ * (clear), or its slope keeps the crossing's sign (monotone: one root),
+ * when those ranges with the errors prove it; slack for the rounding of
+ * the end values. O(d^6) where the cubic Taylor bounds are O(d^3): most
+ * spans need no split. */
+typedef struct {
+    double lo, hi, dlo, dhi; /* the ranges of p and p' over [a, b] */
+    double err, derr, slack;
+    /* A guard exactly on its surface at a (just reset there): with B_0 = 0,
+     * p >= theta min_{j>=1} B_j (p <= theta max) and |g - p| <= theta e1,
+     * e1 = M6 d^6 max(theta^2 (1-theta)^3) / 6!, so the sign of lo1 - e1
+     * (hi1 + e1) holds on all of (a, b]. */
+    double lo1, hi1, err1;
+} hermite5_bounds;
 
-/* Whether guard i provably stays off its crossing side on [a, b], given
- * |g''| <= M there: the chord plus M d^2 / 8, and the Taylor bounds from
- * either end with its slope (the one that proves a guard just left). */
-static int stays_clear(int dir, double M, const guard_pt *a, const guard_pt *b, int i)
+static void hermite5(const guard_pt *a, const guard_pt *b, int i, double M6, double M7, hermite5_bounds *h)
 {
-    double d = b->t - a->t, ga = a->g[i], gb = b->g[i], q = 0.5 * M * d * d;
-    /* From a, on (a, b]: the concave (convex) Taylor bound is smallest at an
-     * end; a guard exactly on its surface at a and leaving it only needs
-     * the bound at b. */
-    if (dir < 0) { /* must stay > 0 */
-        double ta = ga + a->dg[i] * d - q;
-        double lo = sd_min2(ga, gb) - 0.25 * q;
-        lo = sd_max2(lo, ga == 0.0 && a->dg[i] > 0.0 ? sd_min2(ta, gb) : sd_min2(ga, ta));
-        lo = sd_max2(lo, sd_min2(gb, gb - b->dg[i] * d - q));
-        return lo > 0.0;
+    double d = b->t - a->t, g0 = a->g[i], g1 = b->g[i], s0 = a->dg[i] * d, s1 = b->dg[i] * d;
+    double c0 = a->ddg[i] * d * d, c1 = b->ddg[i] * d * d;
+    double B[6] = {g0, g0 + 0.2 * s0, g0 + 0.4 * s0 + 0.05 * c0, g1 - 0.4 * s1 + 0.05 * c1, g1 - 0.2 * s1, g1};
+    h->lo1 = h->hi1 = B[1];
+    h->dlo = h->dhi = 5.0 * (B[1] - B[0]) / d;
+    for (int j = 2; j < 6; ++j) {
+        h->lo1 = sd_min2(h->lo1, B[j]);
+        h->hi1 = sd_max2(h->hi1, B[j]);
+        double c = 5.0 * (B[j] - B[j - 1]) / d;
+        h->dlo = sd_min2(h->dlo, c);
+        h->dhi = sd_max2(h->dhi, c);
     }
-    double ta = ga + a->dg[i] * d + q;
-    double hi = sd_max2(ga, gb) + 0.25 * q;
-    hi = sd_min2(hi, ga == 0.0 && a->dg[i] < 0.0 ? sd_max2(ta, gb) : sd_max2(ga, ta));
-    hi = sd_min2(hi, sd_max2(gb, gb - b->dg[i] * d + q));
-    return hi < 0.0;
-}
-
-/* The smallest value on [0, T] of g + g1 t + g2 t^2 / 2 - M3 t^3 / 6, the
- * Taylor bound from a point where the guard, its slope and curvature are
- * g, g1, g2, given |g'''| <= M3: at an end or at a stationary point. */
-static double taylor3_min(double g, double g1, double g2, double M3, double T)
-{
-    double m = sd_min2(g, g + T * (g1 + T * (0.5 * g2 - M3 * T / 6.0)));
-    double D = g2 * g2 + 2.0 * M3 * g1; /* f'(t) = g1 + g2 t - M3 t^2 / 2 */
-    if (M3 > 0.0 && D > 0.0) {
-        double sq = sqrt(D);
-        for (int k = -1; k <= 1; k += 2) {
-            double t = (g2 + k * sq) / M3;
-            if (t > 0.0 && t < T) m = sd_min2(m, g + t * (g1 + t * (0.5 * g2 - M3 * t / 6.0)));
-        }
-    } else if (M3 == 0.0 && g2 != 0.0 && -g1 / g2 > 0.0 && -g1 / g2 < T) {
-        double t = -g1 / g2;
-        m = sd_min2(m, g + t * (g1 + 0.5 * g2 * t));
-    }
-    return m;
-}
-
-/* The proofs with the curvatures at both ends (|g'''| <= M3 on [a, b]),
- * each end's Taylor bound over its half of the interval: guard i stays
- * off its crossing side (taylor3_min), or its slope keeps the sign of the
- * crossing (the concave quadratic bound on g' is smallest at an end of
- * the half). Slack for the rounding of g, g', g'' at the ends. */
-static int clear_by_curvature(int dir, double M3, const guard_pt *a, const guard_pt *b, int i)
-{
-    double d = b->t - a->t, h = 0.5 * d, sg = dir < 0 ? 1.0 : -1.0; /* sg g must stay > 0 */
-    double lo = sd_min2(taylor3_min(sg * a->g[i], sg * a->dg[i], sg * a->ddg[i], M3, h),
-                        taylor3_min(sg * b->g[i], -sg * b->dg[i], sg * b->ddg[i], M3, h));
-    double slack = 1e-12 * (fabs(a->g[i]) + fabs(b->g[i]) + d * (fabs(a->dg[i]) + fabs(b->dg[i])) +
-                            d * d * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * d));
-    return lo > slack;
-}
-
-static int monotone_by_curvature(int dir, double M3, const guard_pt *a, const guard_pt *b, int i)
-{
-    double d = b->t - a->t, h = 0.5 * d, sg = dir > 0 ? 1.0 : -1.0, q = 0.5 * M3 * h * h; /* sg g' > 0 */
-    double ga = sg * a->dg[i], gb = sg * b->dg[i];
-    double lo = sd_min2(sd_min2(ga, ga + sg * a->ddg[i] * h - q), sd_min2(gb, gb - sg * b->ddg[i] * h - q));
-    double slack = 1e-12 * (fabs(ga) + fabs(gb) + d * (fabs(a->ddg[i]) + fabs(b->ddg[i]) + M3 * d));
-    return lo > slack;
+    h->lo = sd_min2(B[0], h->lo1);
+    h->hi = sd_max2(B[0], h->hi1);
+    double q = 0.5 * d, q2 = q * q, q6 = q2 * q2 * q2;
+    h->err = M6 * q6 / 720.0;
+    h->err1 = M6 * (64.0 * q6) * (108.0 / 3125.0) / 720.0;
+    h->derr = M7 * q6 / 5040.0 + M6 * (3.0 / 16.0) * d * d * d * d * d / 720.0;
+    h->slack = 1e-12 * (fabs(g0) + fabs(g1) + fabs(s0) + fabs(s1) + fabs(c0) + fabs(c1));
 }
 
 /* Affine guards declared for every guard, and each one exactly on its
  * surface at the start (just put there by a reset) moving off it to the
- * clear side: its slope proves it clear for a while (stays_clear's Taylor
- * bound). A guard on its surface without that keeps the sampled search,
- * which takes the sign of the departing motion. */
+ * clear side: its slope proves it clear for a while (hermite5's bound for
+ * a guard on its surface). A guard on its surface without that keeps the
+ * sampled search, which takes the sign of the departing motion. */
 static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 {
     size_t ng = s->sys.nguards;
@@ -679,7 +644,7 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
 
 /* Earliest crossing of an armed affine guard on the closed form over
  * [s->t, t1] (y1 the state at t1), or -1: intervals are split only where
- * the curvature bound cannot rule a crossing out, so a span far from every
+ * the quintic Hermite bounds cannot rule a crossing out, so a span far from every
  * surface costs one evaluation, and no crossing, however brief, is missed
  * (down to an interval of 1e-12 of the span: a tangency within rounding). */
 static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, const double *y1, double sn1,
@@ -687,12 +652,15 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
 {
     size_t ng = s->sys.nguards;
     const sd_linprop *P = s->st.lin;
-    /* The span's bound on |g'''| per guard: with the curvatures at an
-     * interval's ends it bounds |g''| there (local_curvature) and gives the
-     * Taylor bounds of clear_by_curvature and monotone_by_curvature. */
-    double span = t1 - s->t, M3[SD_LINEAR_MAX_GUARDS], yb[2];
+    /* The span's bounds on |g^(6)|, |g^(7)| per guard, for hermite5. */
+    double span = t1 - s->t, M6[SD_LINEAR_MAX_GUARDS], M7[SD_LINEAR_MAX_GUARDS], yb[2];
     sd_linprop_abs_bounds(P, span, yb);
-    for (size_t i = 0; i < ng; ++i) M3[i] = s->dir[i] ? sd_linprop_deriv_bound(P, L->gc[i], 3, yb) : 0.0;
+    for (size_t i = 0; i < ng; ++i) {
+        M6[i] = M7[i] = 0.0;
+        if (!s->dir[i]) continue;
+        M6[i] = sd_linprop_deriv_bound(P, L->gc[i], 6, yb);
+        M7[i] = sd_linprop_deriv_bound(P, L->gc[i], 7, yb);
+    }
     enum { DEPTH = 64 };
     guard_pt stack[DEPTH + 1], a;
     guard_point(s, L, s->t, s->y, P->sn0, P->cs0, &a); /* s->t is the t0 of P */
@@ -701,25 +669,24 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
     while (top > 0) {
         guard_pt *b = &stack[top - 1];
         /* A crossing is located only where it is the first: its guard
-         * provably monotone on [a, b] (one root; |g''| <= M gives
-         * g' >= min(g'(a), g'(b)) - M d / 2) and every other armed guard
-         * provably clear; otherwise the interval is split. */
+         * provably monotone on [a, b] (one root) and every other armed
+         * guard provably clear (hermite5); otherwise the interval is split. */
         int crossing = 0, clear = 1;
         double d = b->t - a.t;
         for (size_t i = 0; i < ng; ++i) {
             if (!s->dir[i]) continue;
-            double M = local_curvature(M3[i], span, &a, b, (int)i);
-            if (crosses(s->dir[i], a.g[i], b->g[i])) {
-                crossing = 1;
-                double slack = 0.5 * M * d;
-                if ((s->dir[i] > 0 ? sd_min2(a.dg[i], b->dg[i]) - slack <= 0.0
-                                   : sd_max2(a.dg[i], b->dg[i]) + slack >= 0.0) &&
-                    !monotone_by_curvature(s->dir[i], M3[i], &a, b, (int)i))
-                    clear = 0;
-            } else if (clear && !stays_clear(s->dir[i], M, &a, b, (int)i) &&
-                       !clear_by_curvature(s->dir[i], M3[i], &a, b, (int)i)) {
-                clear = 0;
-            }
+            int cr = crosses(s->dir[i], a.g[i], b->g[i]);
+            crossing |= cr;
+            /* A surface at infinity (a disarmed wall): no crossing. */
+            if ((!cr && !clear) || (isinf(a.g[i]) && a.g[i] == b->g[i])) continue;
+            hermite5_bounds h;
+            hermite5(&a, b, (int)i, M6[i], M7[i], &h);
+            int on_surface = a.g[i] == 0.0;
+            if (cr ? (s->dir[i] > 0 ? h.dlo - h.derr > h.slack / d : h.dhi + h.derr < -h.slack / d)
+                   : s->dir[i] < 0 ? (on_surface ? h.lo1 - h.err1 > h.slack : h.lo - h.err > h.slack)
+                                   : (on_surface ? h.hi1 + h.err1 < -h.slack : h.hi + h.err < -h.slack))
+                continue;
+            clear = 0;
         }
         double tm = 0.5 * (a.t + b->t), ym[2];
         int resolved = clear || d <= 1e-12 * span || top == DEPTH || !(tm > a.t && tm < b->t);

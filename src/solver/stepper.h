@@ -12,7 +12,7 @@
 
 typedef enum { SD_DENSE_DOPRI5, SD_DENSE_HERMITE, SD_DENSE_DOP853, SD_DENSE_EXACT } sd_dense_kind;
 
-enum { SD_LINPROP_MAX_ORDER = 4 };
+enum { SD_LINPROP_MAX_ORDER = 7 };
 
 /* Closed-form solution of a 2-d linear field (linprop.c). */
 typedef struct {
