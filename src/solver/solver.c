@@ -507,48 +507,62 @@ static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, 
  * |g^(6)|, |g^(7)| over the span: g - p = g[a,a,a,b,b,b,t] w(t) with
  * w = (t-a)^3 (t-b)^3, so |g - p| <= M6 (d/2)^6 / 6! and |g' - p'| <=
  * M7 (d/2)^6 / 7! + M6 (3 d^5 / 16) / 6!; p and p' lie within the ranges
- * of their Bernstein coefficients. The guard stays off its crossing side
- * (clear), or its slope keeps the crossing's sign (monotone: one root),
- * when those ranges with the errors prove it; slack for the rounding of
- * the end values. O(d^6) where the cubic Taylor bounds are O(d^3): most
- * spans need no split. */
+ * of their Bernstein coefficients B_j (p' of 5 (B_j+1 - B_j) / d). The
+ * guard stays off its crossing side (clear), or its slope keeps the
+ * crossing's sign (monotone: one root), when those ranges with the errors
+ * prove it; slack for the rounding of the end values. O(d^6) where cubic
+ * Taylor bounds are O(d^3): most spans need no split. sg: +1 when the
+ * guard must stay (clear) or rise (monotone) positive, -1 for negative. */
 typedef struct {
-    double lo, hi, dlo, dhi; /* the ranges of p and p' over [a, b] */
-    double err, derr, slack;
-    /* A guard exactly on its surface at a (just reset there): with B_0 = 0,
-     * p >= theta min_{j>=1} B_j (p <= theta max) and |g - p| <= theta e1,
-     * e1 = M6 d^6 max(theta^2 (1-theta)^3) / 6!, so the sign of lo1 - e1
-     * (hi1 + e1) holds on all of (a, b]. */
-    double lo1, hi1, err1;
-} hermite5_bounds;
+    double B[6], d, slack;
+} hermite5;
 
-static void hermite5(const guard_pt *a, const guard_pt *b, int i, double M6, double M7, hermite5_bounds *h)
+static inline void hermite5_at(const guard_pt *a, const guard_pt *b, int i, double sg, hermite5 *h)
 {
-    double d = b->t - a->t, g0 = a->g[i], g1 = b->g[i], s0 = a->dg[i] * d, s1 = b->dg[i] * d;
-    double c0 = a->ddg[i] * d * d, c1 = b->ddg[i] * d * d;
-    double B[6] = {g0, g0 + 0.2 * s0, g0 + 0.4 * s0 + 0.05 * c0, g1 - 0.4 * s1 + 0.05 * c1, g1 - 0.2 * s1, g1};
-    h->lo1 = h->hi1 = B[1];
-    h->dlo = h->dhi = 5.0 * (B[1] - B[0]) / d;
-    for (int j = 2; j < 6; ++j) {
-        h->lo1 = sd_min2(h->lo1, B[j]);
-        h->hi1 = sd_max2(h->hi1, B[j]);
-        double c = 5.0 * (B[j] - B[j - 1]) / d;
-        h->dlo = sd_min2(h->dlo, c);
-        h->dhi = sd_max2(h->dhi, c);
-    }
-    h->lo = sd_min2(B[0], h->lo1);
-    h->hi = sd_max2(B[0], h->hi1);
-    double q = 0.5 * d, q2 = q * q, q6 = q2 * q2 * q2;
-    h->err = M6 * q6 / 720.0;
-    h->err1 = M6 * (64.0 * q6) * (108.0 / 3125.0) / 720.0;
-    h->derr = M7 * q6 / 5040.0 + M6 * (3.0 / 16.0) * d * d * d * d * d / 720.0;
+    double d = b->t - a->t, g0 = sg * a->g[i], g1 = sg * b->g[i], s0 = sg * a->dg[i] * d, s1 = sg * b->dg[i] * d;
+    double c0 = sg * a->ddg[i] * d * d, c1 = sg * b->ddg[i] * d * d;
+    h->B[0] = g0;
+    h->B[1] = g0 + 0.2 * s0;
+    h->B[2] = g0 + 0.4 * s0 + 0.05 * c0;
+    h->B[3] = g1 - 0.4 * s1 + 0.05 * c1;
+    h->B[4] = g1 - 0.2 * s1;
+    h->B[5] = g1;
+    h->d = d;
     h->slack = 1e-12 * (fabs(g0) + fabs(g1) + fabs(s0) + fabs(s1) + fabs(c0) + fabs(c1));
+}
+
+/* Clear: p - |g - p| > 0 on [a, b]. A guard exactly on its surface at a
+ * (just reset there, B_0 = 0) has p >= theta min_{j>=1} B_j and
+ * |g - p| <= theta M6 d^6 max(theta^2 (1-theta)^3) / 6!, so the same
+ * test with B_1 .. B_5 and that error holds on all of (a, b]. */
+static int hermite5_clear(const guard_pt *a, const guard_pt *b, int i, double sg, double M6)
+{
+    hermite5 h;
+    hermite5_at(a, b, i, sg, &h);
+    int on_surface = h.B[0] == 0.0;
+    double lo = h.B[1];
+    for (int j = 2; j < 6; ++j) lo = sd_min2(lo, h.B[j]);
+    double d2 = h.d * h.d, d6 = d2 * d2 * d2;
+    if (on_surface) return lo - M6 * d6 * (108.0 / 3125.0 / 720.0) > h.slack;
+    return sd_min2(lo, h.B[0]) - M6 * d6 / (64.0 * 720.0) > h.slack;
+}
+
+/* Monotone: p' - |g' - p'| > 0 on [a, b], scaled by d / 5. */
+static int hermite5_monotone(const guard_pt *a, const guard_pt *b, int i, double sg, double M6, double M7)
+{
+    hermite5 h;
+    hermite5_at(a, b, i, sg, &h);
+    double lo = h.B[1] - h.B[0];
+    for (int j = 2; j < 6; ++j) lo = sd_min2(lo, h.B[j] - h.B[j - 1]);
+    double d = h.d, d2 = d * d, d6 = d2 * d2 * d2;
+    double derr = M7 * d6 / (64.0 * 5040.0) + M6 * (3.0 / 16.0) * d6 / (d * 720.0);
+    return lo - 0.2 * d * derr > 0.2 * h.slack;
 }
 
 /* Affine guards declared for every guard, and each one exactly on its
  * surface at the start (just put there by a reset) moving off it to the
- * clear side: its slope proves it clear for a while (hermite5's bound for
- * a guard on its surface). A guard on its surface without that keeps the
+ * clear side: its slope proves it clear for a while (hermite5_clear's
+ * bound for a guard on its surface). A guard on its surface without that keeps the
  * sampled search, which takes the sign of the departing motion. */
 static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 {
@@ -652,14 +666,15 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
 {
     size_t ng = s->sys.nguards;
     const sd_linprop *P = s->st.lin;
-    /* The span's bounds on |g^(6)|, |g^(7)| per guard, for hermite5. */
+    /* The span's bounds on |g^(6)|, |g^(7)| per guard (hermite5_clear,
+     * hermite5_monotone). */
     double span = t1 - s->t, M6[SD_LINEAR_MAX_GUARDS], M7[SD_LINEAR_MAX_GUARDS], yb[2];
     sd_linprop_abs_bounds(P, span, yb);
     for (size_t i = 0; i < ng; ++i) {
         M6[i] = M7[i] = 0.0;
         if (!s->dir[i]) continue;
         M6[i] = sd_linprop_deriv_bound(P, L->gc[i], 6, yb);
-        M7[i] = sd_linprop_deriv_bound(P, L->gc[i], 7, yb);
+        M7[i] = -1.0; /* only a crossing interval needs it: on first use */
     }
     enum { DEPTH = 64 };
     guard_pt stack[DEPTH + 1], a;
@@ -670,7 +685,7 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
         guard_pt *b = &stack[top - 1];
         /* A crossing is located only where it is the first: its guard
          * provably monotone on [a, b] (one root) and every other armed
-         * guard provably clear (hermite5); otherwise the interval is split. */
+         * guard provably clear (hermite5_*); otherwise the interval is split. */
         int crossing = 0, clear = 1;
         double d = b->t - a.t;
         for (size_t i = 0; i < ng; ++i) {
@@ -679,13 +694,12 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             crossing |= cr;
             /* A surface at infinity (a disarmed wall): no crossing. */
             if ((!cr && !clear) || (isinf(a.g[i]) && a.g[i] == b->g[i])) continue;
-            hermite5_bounds h;
-            hermite5(&a, b, (int)i, M6[i], M7[i], &h);
-            int on_surface = a.g[i] == 0.0;
-            if (cr ? (s->dir[i] > 0 ? h.dlo - h.derr > h.slack / d : h.dhi + h.derr < -h.slack / d)
-                   : s->dir[i] < 0 ? (on_surface ? h.lo1 - h.err1 > h.slack : h.lo - h.err > h.slack)
-                                   : (on_surface ? h.hi1 + h.err1 < -h.slack : h.hi + h.err < -h.slack))
+            if (cr) {
+                if (M7[i] < 0.0) M7[i] = sd_linprop_deriv_bound(P, L->gc[i], 7, yb);
+                if (hermite5_monotone(&a, b, (int)i, s->dir[i] > 0 ? 1.0 : -1.0, M6[i], M7[i])) continue;
+            } else if (hermite5_clear(&a, b, (int)i, s->dir[i] < 0 ? 1.0 : -1.0, M6[i])) {
                 continue;
+            }
             clear = 0;
         }
         double tm = 0.5 * (a.t + b->t), ym[2];
