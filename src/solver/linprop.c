@@ -151,6 +151,8 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
             h[1] += sign * wi * Ad[j - i][1];
         }
     }
+    P->Hy[0] = sqrt(P->ps[0] * P->ps[0] + P->pc[0] * P->pc[0]);
+    P->Hy[1] = sqrt(P->ps[1] * P->ps[1] + P->pc[1] * P->pc[1]);
     /* Rate scale: the fastest of the free motion and the forcing. */
     P->r = sqrt(fabs(P->q));
     P->rate = fmax(fmax(sqrt(fabs(det)), fabs(P->mu)), fmax(fabs(F->omega), P->r));
@@ -245,33 +247,34 @@ static void quad_range(double a, double b, double c, double T, double *lo, doubl
     }
 }
 
-void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, double *lo, double *hi)
+/* The factors bounding |e^{mu tau} C| and |e^{mu tau} S| on [0, T] (not
+ * for the nilpotent case): for q < 0 |C| <= 1, |S| <= min(tau, 1/r); for
+ * q > 0 cosh(r tau) <= e^{r tau} and sinh(r tau)/r <= tau e^{r tau}; for
+ * q = 0 C = 1, S = tau. */
+static void decay_bounds(const sd_linprop *P, double T, double *em, double *es)
 {
-    double T = tau_max > 0.0 ? tau_max : 0.0;
-    double cz = c[0] * P->z0[0] + c[1] * P->z0[1];
-    double caz = c[0] * (P->Am[0] * P->z0[0] + P->Am[1] * P->z0[1]) + c[1] * (P->Am[2] * P->z0[0] + P->Am[3] * P->z0[1]);
-    double cps = c[0] * P->ps[0] + c[1] * P->ps[1], cpc = c[0] * P->pc[0] + c[1] * P->pc[1];
-    double H = sqrt(cps * cps + cpc * cpc);
-    double center = c[0] * P->p0[0] + c[1] * P->p0[1];
+    if (P->q < 0.0) {
+        *em = P->mu > 0.0 ? exp(P->mu * T) : 1.0;
+        *es = *em * sd_min2(T, 1.0 / P->r);
+    } else {
+        double g = P->q > 0.0 ? P->mu + P->r : P->mu;
+        *em = g > 0.0 ? exp(g * T) : 1.0;
+        *es = *em * T;
+    }
+}
+
+/* The range of c . y from its parts: cz = c . z0, caz = c . (A - mu I) z0,
+ * cb = c . b, cab = c . A b (nilpotent), H the harmonic amplitude and the
+ * equilibrium `center`. */
+static void range_of(const sd_linprop *P, double T, double em, double es, double cz, double caz, double cb,
+                     double cab, double H, double center, double *lo, double *hi)
+{
     double plo, phi;
     if (P->nilpotent) {
         /* E(tau) = I + tau A exactly (mu = q = 0, Am = A): with the constant
          * part the non-harmonic motion is a quadratic in tau. */
-        double cb = c[0] * P->b[0] + c[1] * P->b[1], cab = c[0] * P->Ab[0] + c[1] * P->Ab[1];
         quad_range(cz, caz + cb, 0.5 * cab, T, &plo, &phi);
     } else {
-        /* |e^{mu tau} C| and |e^{mu tau} S| on [0, T]: for q < 0 |C| <= 1,
-         * |S| <= min(tau, 1/r); for q > 0 cosh(r tau) <= e^{r tau} and
-         * sinh(r tau)/r <= tau e^{r tau}; for q = 0 C = 1, S = tau. */
-        double em, es;
-        if (P->q < 0.0) {
-            em = P->mu > 0.0 ? exp(P->mu * T) : 1.0;
-            es = em * sd_min2(T, 1.0 / P->r);
-        } else {
-            double g = P->q > 0.0 ? P->mu + P->r : P->mu;
-            em = g > 0.0 ? exp(g * T) : 1.0;
-            es = em * T;
-        }
         double R = em * fabs(cz) + es * fabs(caz);
         plo = -R;
         phi = R;
@@ -279,6 +282,17 @@ void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, doub
     double slack = 1e-12 * (fabs(center) + H + sd_max2(fabs(plo), fabs(phi)));
     *lo = center + plo - H - slack;
     *hi = center + phi + H + slack;
+}
+
+void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, double *lo, double *hi)
+{
+    double T = tau_max > 0.0 ? tau_max : 0.0, em = 1.0, es = 0.0;
+    if (!P->nilpotent) decay_bounds(P, T, &em, &es);
+    double cz = c[0] * P->z0[0] + c[1] * P->z0[1];
+    double caz = c[0] * (P->Am[0] * P->z0[0] + P->Am[1] * P->z0[1]) + c[1] * (P->Am[2] * P->z0[0] + P->Am[3] * P->z0[1]);
+    double cps = c[0] * P->ps[0] + c[1] * P->ps[1], cpc = c[0] * P->pc[0] + c[1] * P->pc[1];
+    double cb = c[0] * P->b[0] + c[1] * P->b[1], cab = c[0] * P->Ab[0] + c[1] * P->Ab[1];
+    range_of(P, T, em, es, cz, caz, cb, cab, sqrt(cps * cps + cpc * cpc), c[0] * P->p0[0] + c[1] * P->p0[1], lo, hi);
 }
 
 double sd_linprop_forcing(const sd_linprop *P, double t)
@@ -295,9 +309,14 @@ double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const d
 
 void sd_linprop_abs_bounds(const sd_linprop *P, double tau_max, double *yb)
 {
+    /* sd_linprop_bound for c = e_0, e_1, sharing the decay factors and
+     * (A - mu I) z0; the harmonic amplitudes are the field's (P->Hy). */
+    double T = tau_max > 0.0 ? tau_max : 0.0, em = 1.0, es = 0.0, az[2];
+    if (!P->nilpotent) decay_bounds(P, T, &em, &es);
+    mat2_vec(P->Am, P->z0, az);
     for (int j = 0; j < 2; ++j) {
-        double e[2] = {j == 0, j == 1}, lo, hi;
-        sd_linprop_bound(P, e, tau_max, &lo, &hi);
+        double lo, hi;
+        range_of(P, T, em, es, P->z0[j], az[j], P->b[j], P->Ab[j], P->Hy[j], P->p0[j], &lo, &hi);
         yb[j] = sd_max2(fabs(lo), fabs(hi));
     }
 }

@@ -29,6 +29,7 @@ typedef struct {
      * cos(theta) (omega = 0: Hs[j] = A^j d, the constant forcing's). */
     double Ak[SD_LINPROP_MAX_ORDER][4], Akb[SD_LINPROP_MAX_ORDER][2];
     double Hs[SD_LINPROP_MAX_ORDER][2], Hc[SD_LINPROP_MAX_ORDER][2];
+    double Hy[2]; /* the harmonic part's amplitude in y_0, y_1 */
 } sd_linprop;
 
 /* 1 and P set up from (t0, y0); 0 if the field is outside the cases solved
