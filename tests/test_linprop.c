@@ -283,6 +283,88 @@ int main(void)
         CHECK_CLOSE(w.t_hit, M_PI / 6.0, 1e-12, "the first crossing, pi/6, not a later root of the span");
         sd_solver_free(s);
     }
+    /* 2c. The bounded search against an independent scan, 400 random
+     *     oscillators (under-, over- and undamped, free flight) over one
+     *     span of 12 with a wall just below (a brief excursion, 1e-3 ..
+     *     1e-9 deep) or just above the maximum of x over the span or over
+     *     a random part of it (then x may stay past the wall later): the
+     *     first crossing of a 2e5-point scan of f_exact, refined by
+     *     bisection, is the event's time to 1e-8; no crossing where the
+     *     scan and the maximum say there is none. */
+    {
+        unsigned long long seed = 88172645463325252ULL;
+        int cases = 0, found = 0, missed = 0, spurious = 0, late = 0;
+        double worst = 0.0;
+        for (int trial = 0; trial < 400; ++trial) {
+            double u[7];
+            for (int j = 0; j < 7; ++j) {
+                seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17; /* xorshift64 */
+                u[j] = (double)(seed >> 11) / 9007199254740992.0;
+            }
+            int kind = trial % 4; /* underdamped, overdamped, undamped, free flight */
+            forced o = {kind == 0 ? 0.05 + 0.5 * u[0] : kind == 1 ? 3.0 + u[0] : 0.0,
+                        kind == 3 ? 0.0 : 0.5 + 2.0 * u[1], -0.3 + 0.6 * u[2], 0.2 + 0.8 * u[3],
+                        0.4 + 2.0 * u[4], 0.0, 0, 0, 1};
+            enum { N = 200000 };
+            const double T = 12.0;
+            /* The maximum over [0, t_cut]: with t_cut < T the span may end
+             * past the wall after a brief excursion through it (a bracket
+             * over the span holding three roots). */
+            double xmax = -INFINITY, tmax = 0.0, t_cut = trial % 2 ? T : T * (0.3 + 0.7 * u[6]);
+            for (int j = 0; j <= N && T * j / N <= t_cut; ++j) {
+                double t = T * j / N, x, v;
+                f_exact(&o, 0.3, -0.2, t, &x, &v);
+                if (x > xmax) xmax = x, tmax = t;
+            }
+            if (!(xmax > 0.35) || tmax >= t_cut) continue; /* the start must be clear of the wall */
+            double depth[4] = {1e-3, 1e-6, 1e-9, -1e-6}; /* -: the wall above the maximum */
+            o.wall = xmax - depth[(int)(u[5] * 4.0)];
+            double t_ref = NAN, g_prev = 0.3 - o.wall;
+            for (int j = 1; j <= N && isnan(t_ref); ++j) {
+                double t = T * j / N, x, v;
+                f_exact(&o, 0.3, -0.2, t, &x, &v);
+                if (x - o.wall >= 0.0 && g_prev < 0.0) {
+                    double lo = T * (j - 1) / N, hi = t;
+                    for (int it = 0; it < 80; ++it) {
+                        double m = 0.5 * (lo + hi);
+                        f_exact(&o, 0.3, -0.2, m, &x, &v);
+                        if (x - o.wall >= 0.0) hi = m;
+                        else lo = m;
+                    }
+                    t_ref = hi;
+                }
+                g_prev = x - o.wall;
+            }
+            sd_system sys = {2, f_rhs, 1, f_guards, NULL, f_event, NULL, &o};
+            sd_solver_options opt = sd_solver_options_default();
+            opt.exact_linear = 1;
+            sd_solver *s = sd_solver_alloc(&sys, &opt);
+            sd_solver_set_linear(s, f_linear);
+            double y0[2] = {0.3, -0.2};
+            sd_solver_reset(s, 0.0, y0);
+            CHECK(sd_solver_advance(s, T, NULL) == SD_OK, "random oscillator against a wall");
+            sd_solver_free(s);
+            ++cases;
+            if (!isnan(t_ref)) {
+                ++found;
+                if (o.hits != 1) ++missed;
+                else if (o.t_hit > t_ref + 1e-8) ++late;
+                else worst = fmax(worst, fabs(o.t_hit - t_ref));
+            } else if (o.hits) {
+                /* Only a real crossing the scan stepped over would be fine. */
+                double x, v;
+                f_exact(&o, 0.3, -0.2, o.t_hit, &x, &v);
+                if (!(x - o.wall >= -1e-12)) ++spurious;
+            }
+        }
+        printf("bounded search, random walls: %d cases, %d with a crossing; missed %d, late %d, spurious %d; "
+               "worst time error %.2g\n", cases, found, missed, late, spurious, worst);
+        CHECK(cases >= 200 && found >= 100, "the random cases cover crossings");
+        CHECK(missed == 0, "no crossing missed");
+        CHECK(late == 0, "no later root taken for the first");
+        CHECK(spurious == 0, "no crossing reported where there is none");
+        CHECK(worst < 1e-8, "crossing times to 1e-8 of the scan's");
+    }
     /* 3. Gear model, rectangular stiffness, no impact: Poincaré points of the
      *    closed form and of dop853 at tol 1e-12 agree to 1e-10. */
     {
