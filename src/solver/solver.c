@@ -578,10 +578,11 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 }
 
 /* The root in (0, 1) of the quintic Hermite interpolant of guard i on
- * [a, b] (its value, slope and curvature at both ends; a sign change
- * between them), as a time: Newton on the polynomial, kept in its bracket
- * by bisection. The interpolant is within O(d^6) of the guard, so the root
- * it gives is close enough for one Halley step on the closed form to finish. */
+ * [a, b] (the interpolant of hermite5_at, here in powers of theta; a sign
+ * change between the ends), as a time: Halley steps on the polynomial kept
+ * in its bracket by bisection, to 1e-6 in theta (then within ~1e-18). The
+ * interpolant is within O(d^6) of the guard, so the root it gives is close
+ * enough for one Halley step on the closed form to finish. */
 static double hermite5_root(const guard_pt *a, const guard_pt *b, int i)
 {
     double d = b->t - a->t, g0 = a->g[i], g1 = a->dg[i] * d, g2 = 0.5 * a->ddg[i] * d * d;
@@ -609,13 +610,13 @@ static double hermite5_root(const guard_pt *a, const guard_pt *b, int i)
 }
 
 /* Root of affine guard i on [a, b] (crossing bracketed, b on the crossed
- * side) on the closed form, into *out: Halley steps with the exact slope
- * and curvature (cubic convergence: about three evaluations from the
- * guard points' start; Newton where the curvature term would dominate),
- * kept inside the bracket (a step outside it takes the regula falsi point
- * instead); once a step is below the resolution of t the next probe goes
- * just past the estimate, to close the bracket. Ends like locate(): the
- * crossed side returned within 4 ulp of the root. */
+ * side) on the closed form, into *out: the first probe at hermite5_root,
+ * then Halley steps with the exact slope and curvature (Newton where the
+ * curvature term would dominate; about two evaluations in all), kept inside
+ * the bracket (a step outside it takes the regula falsi point instead);
+ * once a step is below the resolution of t the next probe goes just past
+ * the estimate, to close the bracket. Ends like locate(): the crossed side
+ * returned within 4 ulp of the root. */
 static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, const guard_pt *a,
                           const guard_pt *b, guard_pt *out)
 {
