@@ -339,11 +339,12 @@ static int find_crossing(sd_solver *s, double t0, double t1, double *t_cross, in
 }
 
 /* 1 when no armed guard can cross on the cubic Hermite part of the dop853
- * step just taken, so that find_crossing's detection (samples of the same
- * cubic) would find nothing: the guards declared affine (sd_linear_field,
- * asked once per discrete state), each armed one's Bernstein control
- * values on the clear side by a margin far above the rounding of the
- * samples (the cubic lies in their hull). 0: sample as before. */
+ * step just taken, or on the cubic Hermite dense output of an rk4 step, so
+ * that find_crossing's samples of the same cubic would find nothing: the
+ * guards declared affine (sd_linear_field, asked once per discrete state),
+ * each armed one's Bernstein control values on the clear side by a margin
+ * far above the rounding of the samples (the cubic lies in their hull).
+ * 0: sample as before. */
 static int hermite_clear(sd_solver *s)
 {
     size_t ng = s->sys.nguards;
@@ -357,16 +358,25 @@ static int hermite_clear(sd_solver *s)
     }
     if ((size_t)s->naffine != ng || s->n != 2) return 0;
     double *const *r = s->st.r;
+    int rk4 = s->st.kind == SD_DENSE_HERMITE; /* r: y0, y1, h f0, h f1 */
     for (size_t i = 0; i < ng; ++i) {
         if (!s->dir[i]) continue;
         if (s->g0[i] == 0.0) return 0; /* find_crossing's start on the surface */
         double q0 = s->ge[i], q1 = q0, q2 = q0, q3 = q0, sc = fabs(q0);
         for (int j = 0; j < 2; ++j) {
             double c = s->gc[i][j], a = r[0][j], b = r[1][j], d = r[2][j], e = r[3][j];
-            q0 += c * a;
-            q1 += c * (a + (b + d) / 3.0);
-            q2 += c * ((a + b) - (b - d - e) / 3.0);
-            q3 += c * (a + b);
+            if (c == 0.0) continue;
+            if (rk4) {
+                q0 += c * a;
+                q1 += c * (a + d / 3.0);
+                q2 += c * (b - e / 3.0);
+                q3 += c * b;
+            } else {
+                q0 += c * a;
+                q1 += c * (a + (b + d) / 3.0);
+                q2 += c * ((a + b) - (b - d - e) / 3.0);
+                q3 += c * (a + b);
+            }
             sc += fabs(c) * (fabs(a) + fabs(b) + fabs(d) + fabs(e));
         }
         double margin = 1e-12 * sc;
@@ -897,7 +907,9 @@ int sd_solver_advance(sd_solver *s, double t_end, const sd_observer *obs)
                 which = find_crossing(s, s->t, t1, &tc, 0);
             }
         } else {
-            which = find_crossing(s, s->t, t1, &tc, 0);
+            which = s->st.kind == SD_DENSE_HERMITE && s->linear && hermite_clear(s)
+                        ? -1
+                        : find_crossing(s, s->t, t1, &tc, 0);
         }
         if (which >= 0) {
             if (tc > s->t) {
