@@ -97,8 +97,8 @@ static int sample_run(run_ctx *c, double t_base, double dt, long i0, long n, con
     const sd_sim_sink *k = c->sink;
     int boundary = sd_gear_sim_in_boundary_impact(c->g), in_impact = sd_gear_sim_in_impact(c->g);
     for (long q = 0; q < n && !c->stopped; ++q) {
-        double ts = t_base + (double)(i0 + q) * dt, F = sd_gear_sim_force(c->g, ts, ys + 2 * q);
         const double *y = ys + 2 * q;
+        double ts = t_base + (double)(i0 + q) * dt, F = sd_gear_sim_force(c->g, ts, y);
         track_in(c, y, F, boundary);
         c->x2sum += y[0] * y[0];
         c->nx++;

@@ -247,11 +247,10 @@ static int set_params(sd_gear_model *m, const sd_gear_params *p, char *err, size
     return 0;
 }
 
-/* What follows from the parameters and the cycle's excitation form. */
-/* What follows from the parameters; chi (a root of Crossley's relation,
- * about 30 k instructions) only when `from` (a model m was copied from)
- * has another dissipation law or restitution, as a sweep over the speed
- * has not. */
+/* What follows from the parameters and the cycle's excitation form; chi
+ * (a root of Crossley's relation, about 30 k instructions) only when
+ * `from` (the model m was copied from) has another dissipation law or
+ * restitution, as a sweep over the speed has not. */
 static void derive(sd_gear_model *m, const sd_gear_model *from)
 {
     const sd_gear_params *p = &m->p;

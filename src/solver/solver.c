@@ -572,8 +572,8 @@ static int hermite5_monotone(const guard_pt *a, const guard_pt *b, int i, double
 /* Affine guards declared for every guard, and each one exactly on its
  * surface at the start (just put there by a reset) moving off it to the
  * clear side: its slope proves it clear for a while (hermite5_clear's
- * bound for a guard on its surface). A guard on its surface without that keeps the
- * sampled search, which takes the sign of the departing motion. */
+ * bound for a guard on its surface). A guard on its surface without that
+ * keeps the sampled search, which takes the sign of the departing motion. */
 static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 {
     size_t ng = s->sys.nguards;
@@ -669,9 +669,10 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
 
 /* Earliest crossing of an armed affine guard on the closed form over
  * [s->t, t1] (y1 the state at t1), or -1: intervals are split only where
- * the quintic Hermite bounds cannot rule a crossing out, so a span far from every
- * surface costs one evaluation, and no crossing, however brief, is missed
- * (down to an interval of 1e-12 of the span: a tangency within rounding). */
+ * the quintic Hermite bounds cannot rule a crossing out, so a span far
+ * from every surface costs one evaluation, and no crossing, however brief,
+ * is missed (down to an interval of 1e-12 of the span: a tangency within
+ * rounding). */
 static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, const double *y1, double sn1,
                             double cs1, guard_pt *cross)
 {
