@@ -22,6 +22,7 @@ typedef struct {
     double t_hit;
     int hits;
     int affine; /* declare the guard affine (the solver's bounded search) */
+    int flip;   /* the guard as wall - x, armed the other way (dir -1) */
 } forced;
 
 static int f_rhs(double t, const double *y, double *f, void *p)
@@ -38,8 +39,8 @@ static int f_linear(double t, sd_linear_field *L, void *p)
     sd_linear_field l = {.A = {0.0, 1.0, -o->k, -o->c}, .b = {0.0, o->F0}, .d = {0.0, o->a}, .omega = o->w, .phase = 0.0};
     if (o->affine) {
         l.naffine = 1;
-        l.gc[0][0] = 1.0;
-        l.ge[0] = -o->wall;
+        l.gc[0][0] = o->flip ? -1.0 : 1.0;
+        l.ge[0] = o->flip ? o->wall : -o->wall;
     }
     *L = l;
     return 1;
@@ -47,8 +48,9 @@ static int f_linear(double t, sd_linear_field *L, void *p)
 static void f_guards(double t, const double *y, double *g, int *dir, void *p)
 {
     (void)t;
-    g[0] = y[0] - ((forced *)p)->wall;
-    dir[0] = +1;
+    const forced *o = p;
+    g[0] = o->flip ? o->wall - y[0] : y[0] - o->wall;
+    dir[0] = o->flip ? -1 : +1;
 }
 static int f_event(double t, double *y, int which, void *p)
 {
@@ -202,9 +204,9 @@ int main(void)
     /* 1. Underdamped, overdamped, free flight: closed form to 1e-12 (relative
      *    to the size of the solution), with no rhs evaluation at all. */
     {
-        forced cases[3] = {{0.2, 1.7, 0.14, 0.3, 1.2, INFINITY, 0, 0, 0},
-                           {3.0, 1.0, -0.5, 0.8, 0.7, INFINITY, 0, 0, 0},
-                           {0.0, 0.0, 0.1, 0.2, 1.3, INFINITY, 0, 0, 0}};
+        forced cases[3] = {{0.2, 1.7, 0.14, 0.3, 1.2, INFINITY, 0, 0, 0, 0},
+                           {3.0, 1.0, -0.5, 0.8, 0.7, INFINITY, 0, 0, 0, 0},
+                           {0.0, 0.0, 0.1, 0.2, 1.3, INFINITY, 0, 0, 0, 0}};
         const char *names[3] = {"underdamped", "overdamped", "free flight"};
         for (int i = 0; i < 3; ++i) {
             unsigned long ev;
@@ -225,7 +227,7 @@ int main(void)
      *    x0 = 0.3 reaches x = 2.3 at t = sqrt(2 * 2 / F0) = 2 sqrt 10; with
      *    the sampled search and with the bounded search (affine guard). */
     for (int aff = 0; aff < 2; ++aff) {
-        forced o = {0.0, 0.0, 0.1, 0.0, 1.0, 2.3, 0, 0, aff};
+        forced o = {0.0, 0.0, 0.1, 0.0, 1.0, 2.3, 0, 0, aff, 0};
         sd_system sys = {2, f_rhs, 1, f_guards, NULL, f_event, NULL, &o};
         sd_solver_options opt = sd_solver_options_default();
         opt.exact_linear = 1;
@@ -245,7 +247,7 @@ int main(void)
      *     then an undamped oscillator x = sin t that enters x > 1 - 1e-9
      *     for 9e-5 around t = pi/2. */
     {
-        forced o = {0.0, 0.0, -1.0, 0.0, 1.0, 0.5 - 1e-7, 0, 0, 1};
+        forced o = {0.0, 0.0, -1.0, 0.0, 1.0, 0.5 - 1e-7, 0, 0, 1, 0};
         sd_system sys = {2, f_rhs, 1, f_guards, NULL, f_event, NULL, &o};
         sd_solver_options opt = sd_solver_options_default();
         opt.exact_linear = 1;
@@ -259,7 +261,7 @@ int main(void)
         sd_solver_free(s);
         /* x'' = -x from x = 0, v = 1: x = sin t (the forcing frequency 3 is
          * only there to keep the particular solution away from resonance). */
-        forced u = {0.0, 1.0, 0.0, 0.0, 3.0, 1.0 - 1e-9, 0, 0, 1};
+        forced u = {0.0, 1.0, 0.0, 0.0, 3.0, 1.0 - 1e-9, 0, 0, 1, 0};
         sys.params = &u;
         s = sd_solver_alloc(&sys, &opt);
         sd_solver_set_linear(s, f_linear);
@@ -273,7 +275,7 @@ int main(void)
          * at t = 0 and above at t = 7, with three crossings between (pi/6 up, 5 pi/6 down, 13 pi/6 up): the first
          * upward one, pi/6, is the event, not whichever root the bracket
          * over the whole span converges to. */
-        forced w = {0.0, 1.0, 0.0, 0.0, 3.0, 0.5, 0, 0, 1};
+        forced w = {0.0, 1.0, 0.0, 0.0, 3.0, 0.5, 0, 0, 1, 0};
         sys.params = &w;
         s = sd_solver_alloc(&sys, &opt);
         sd_solver_set_linear(s, f_linear);
@@ -284,7 +286,8 @@ int main(void)
         sd_solver_free(s);
     }
     /* 2c. The bounded search against an independent scan, 400 random
-     *     oscillators (under-, over- and undamped, free flight) over one
+     *     oscillators (under-, over- and undamped, free flight; the guard
+     *     x - wall armed upwards or wall - x armed downwards) over one
      *     span of 12 with a wall just below (a brief excursion, 1e-3 ..
      *     1e-9 deep) or just above the maximum of x over the span or over
      *     a random part of it (then x may stay past the wall later): the
@@ -301,10 +304,10 @@ int main(void)
                 seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17; /* xorshift64 */
                 u[j] = (double)(seed >> 11) / 9007199254740992.0;
             }
-            int kind = trial % 4; /* underdamped, overdamped, undamped, free flight */
+            int kind = trial % 4; /* underdamped, overdamped (c^2 > 4k), undamped, free flight */
             forced o = {kind == 0 ? 0.05 + 0.5 * u[0] : kind == 1 ? 3.0 + u[0] : 0.0,
-                        kind == 3 ? 0.0 : 0.5 + 2.0 * u[1], -0.3 + 0.6 * u[2], 0.2 + 0.8 * u[3],
-                        0.4 + 2.0 * u[4], 0.0, 0, 0, 1};
+                        kind == 3 ? 0.0 : 0.5 + 1.5 * u[1], -0.3 + 0.6 * u[2], 0.2 + 0.8 * u[3],
+                        0.4 + 2.0 * u[4], 0.0, 0, 0, 1, (trial / 4) % 2};
             enum { N = 200000 };
             const double T = 12.0;
             /* The maximum over [0, t_cut]: with t_cut < T the span may end
@@ -340,7 +343,7 @@ int main(void)
             opt.exact_linear = 1;
             sd_solver *s = sd_solver_alloc(&sys, &opt);
             sd_solver_set_linear(s, f_linear);
-            double y0[2] = {0.3, -0.2};
+            double y0[2] = {0.3, -0.2}, wall = o.wall; /* f_event removes the wall */
             sd_solver_reset(s, 0.0, y0);
             CHECK(sd_solver_advance(s, T, NULL) == SD_OK, "random oscillator against a wall");
             sd_solver_free(s);
@@ -354,7 +357,7 @@ int main(void)
                 /* Only a real crossing the scan stepped over would be fine. */
                 double x, v;
                 f_exact(&o, 0.3, -0.2, o.t_hit, &x, &v);
-                if (!(x - o.wall >= -1e-12)) ++spurious;
+                if (!(x - wall >= -1e-12)) ++spurious;
             }
         }
         printf("bounded search, random walls: %d cases, %d with a crossing; missed %d, late %d, spurious %d; "
@@ -417,9 +420,9 @@ int main(void)
      *     on dop853 steps the same values as sd_solver_dense. Underdamped,
      *     overdamped and free flight, as in 1. */
     {
-        forced cases[3] = {{0.2, 1.7, 0.14, 0.3, 1.2, INFINITY, 0, 0, 0},
-                           {3.0, 1.0, -0.5, 0.8, 0.7, INFINITY, 0, 0, 0},
-                           {0.0, 0.0, 0.1, 0.2, 1.3, INFINITY, 0, 0, 0}};
+        forced cases[3] = {{0.2, 1.7, 0.14, 0.3, 1.2, INFINITY, 0, 0, 0, 0},
+                           {3.0, 1.0, -0.5, 0.8, 0.7, INFINITY, 0, 0, 0, 0},
+                           {0.0, 0.0, 0.1, 0.2, 1.3, INFINITY, 0, 0, 0, 0}};
         for (int i = 0; i < 3; ++i)
             for (int exact = 1; exact >= 0; --exact) {
                 grid_check g = {&cases[i], 0.0, 0.0, 0};

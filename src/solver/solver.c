@@ -541,20 +541,20 @@ static inline void hermite5_at(const guard_pt *a, const guard_pt *b, int i, doub
     h->slack = 1e-12 * (fabs(g0) + fabs(g1) + fabs(s0) + fabs(s1) + fabs(c0) + fabs(c1));
 }
 
-/* Clear: p - |g - p| > 0 on [a, b]. A guard exactly on its surface at a
- * (just reset there, B_0 = 0) has p >= theta min_{j>=1} B_j and
- * |g - p| <= theta M6 d^6 max(theta^2 (1-theta)^3) / 6!, so the same
- * test with B_1 .. B_5 and that error holds on all of (a, b]. */
+/* Clear: p - |g - p| > 0 on [a, b]. Or, from a guard on its surface or
+ * on the clear side at a (B_0 >= 0: just reset there, or a hair off it),
+ * p >= theta min_{j>=1} B_j and |g - p| <= theta M6 d^6 max(theta^2
+ * (1-theta)^3) / 6!, so the test with B_1 .. B_5 and that error holds on
+ * all of (a, b] however close to the surface a is. */
 static int hermite5_clear(const guard_pt *a, const guard_pt *b, int i, double sg, double M6)
 {
     hermite5 h;
     hermite5_at(a, b, i, sg, &h);
-    int on_surface = h.B[0] == 0.0;
     double lo = h.B[1];
     for (int j = 2; j < 6; ++j) lo = sd_min2(lo, h.B[j]);
     double d2 = h.d * h.d, d6 = d2 * d2 * d2;
-    if (on_surface) return lo - M6 * d6 * (108.0 / 3125.0 / 720.0) > h.slack;
-    return sd_min2(lo, h.B[0]) - M6 * d6 / (64.0 * 720.0) > h.slack;
+    if (sd_min2(lo, h.B[0]) - M6 * d6 / (64.0 * 720.0) > h.slack) return 1;
+    return h.B[0] >= 0.0 && lo - M6 * d6 * (108.0 / 3125.0 / 720.0) > h.slack;
 }
 
 /* Monotone: p' - |g' - p'| > 0 on [a, b], scaled by d / 5. */
@@ -612,9 +612,9 @@ static double hermite5_root(const guard_pt *a, const guard_pt *b, int i)
             step = fabs(c) < 0.5 ? newton / (1.0 - c) : newton;
         }
         double next = th - step;
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        th = next;
-        if (fabs(step) < 1e-6) break;
+        int halley = next > lo && next < hi;
+        th = halley ? next : 0.5 * (lo + hi);
+        if (halley && fabs(step) < 1e-6) break;
     }
     return a->t + th * d;
 }
@@ -668,7 +668,8 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
 }
 
 /* Earliest crossing of an armed affine guard on the closed form over
- * [s->t, t1] (y1 the state at t1), or -1: intervals are split only where
+ * [s->t, t1] (y1 the state at t1), -1 for none, or -2 when SPLITS
+ * halvings did not resolve the span: intervals are split only where
  * the quintic Hermite bounds cannot rule a crossing out, so a span far
  * from every surface costs one evaluation, and no crossing, however brief,
  * is missed (down to an interval of 1e-12 of the span: a tangency within
@@ -688,11 +689,16 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
         M6[i] = sd_linprop_deriv_bound(P, L->gc[i], 6, yb);
         M7[i] = -1.0; /* only a crossing interval needs it: on first use */
     }
-    enum { DEPTH = 64 };
+    /* SPLITS: a span the proofs cannot clear over a long stretch (a guard
+     * value NaN, a guard along its surface within rounding) would be
+     * halved down to 1e-12 of its length everywhere there: an error
+     * instead of an endless search (the gear's spans need ~1 split). */
+    enum { DEPTH = 64, SPLITS = 100000 };
     guard_pt stack[DEPTH + 1], a;
     guard_point(s, L, s->t, s->y, P->sn0, P->cs0, &a); /* s->t is the t0 of P */
     guard_point(s, L, t1, y1, sn1, cs1, &stack[0]);
     int top = 1;
+    long splits = 0;
     while (top > 0) {
         guard_pt *b = &stack[top - 1];
         /* A crossing is located only where it is the first: its guard
@@ -734,6 +740,7 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             --top;
             continue;
         }
+        if (++splits > SPLITS) return -2;
         double cs, sn = sd_linprop_eval(P, tm, ym, &cs);
         guard_point(s, L, tm, ym, sn, cs, &stack[top++]);
     }
@@ -764,6 +771,7 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
     double tc;
     guard_pt cross;
     int which = bounded ? bounded_crossing(s, L, t1, s->ynew, sn1, cs1, &cross) : find_crossing(s, s->t, t1, &tc, 0);
+    if (which == -2) return SD_ERR_STEP_UNDERFLOW; /* the search could not resolve the span */
     if (which >= 0) {
         if (bounded) {
             tc = cross.t;
