@@ -368,22 +368,29 @@ int main(void)
         CHECK(spurious == 0, "no crossing reported where there is none");
         CHECK(worst < 1e-8, "crossing times to 1e-8 of the scan's");
     }
-    /* 3. Gear model, rectangular stiffness, no impact: Poincaré points of the
-     *    closed form and of dop853 at tol 1e-12 agree to 1e-10. */
-    {
+    /* 3. Gear model, rectangular stiffness: Poincaré points of the closed
+     *    form and of dop853 at tol 1e-12 agree, without impact (to 1e-10,
+     *    no evaluation at all) and with compliant boundary impacts, whose
+     *    Hertz phases the closed form must leave to the integrator (to
+     *    1e-8: the seventh session found it had run them as linear mesh
+     *    contact, 6.4 apart from the fourth period on at this point). */
+    for (int c = 0; c < 2; ++c) {
         size_t n;
         const sd_config_key *schema = sd_schema(&n);
         sd_config *cfg = sd_config_alloc(schema, n);
         char err[512];
-        const char *sets[] = {"stiffness.model=rectangular", "stiffness.ratio=1.6", "friction.model=none",
-                              "impact.enabled=false", "model.omega=1.2", "model.load=0.14", NULL};
-        for (int k = 0; sets[k]; ++k) CHECK(sd_config_set(cfg, sets[k], err, sizeof err) == 0, err);
+        const char *sets[2][8] = {{"stiffness.model=rectangular", "stiffness.ratio=1.6", "friction.model=none",
+                                   "impact.enabled=false", "model.omega=1.2", "model.load=0.14", NULL},
+                                  {"stiffness.model=rectangular", "stiffness.ratio=1.6", "impact.enabled=true",
+                                   "impact.boundary=compliant", "model.omega=1.0", NULL}};
+        const char *name = c ? "compliant impacts" : "no impact";
+        for (int k = 0; sets[c][k]; ++k) CHECK(sd_config_set(cfg, sets[c][k], err, sizeof err) == 0, err);
         sd_pair *p = sd_pair_from_config(cfg, err, sizeof err);
         CHECK(p != NULL, err);
         if (p) {
             const sd_gear_model *m = sd_pair_get_model(p);
             double T = sd_gear_model_mesh_period(m), pts[2][80];
-            unsigned long exact_steps = 0;
+            unsigned long exact_steps = 0, evals[2] = {0, 0};
             for (int ex = 0; ex < 2; ++ex) {
                 sd_gear_sim *g = sd_gear_sim_alloc(m, 0);
                 sd_solver_options o = sd_solver_options_default();
@@ -400,17 +407,18 @@ int main(void)
                     memcpy(pts[ex] + 2 * (q - 1), sd_solver_state(s), 2 * sizeof(double));
                 }
                 if (ex) exact_steps = sd_solver_get_stats(s).exact_steps;
-                CHECK(ex ? sd_solver_get_stats(s).rhs_evals == 0 : sd_solver_get_stats(s).rhs_evals > 1000,
-                      "rhs evaluations only without the closed form");
+                evals[ex] = sd_solver_get_stats(s).rhs_evals;
                 sd_solver_free(s);
                 sd_gear_sim_free(g);
             }
             double d = 0.0;
             for (int i = 0; i < 80; ++i) d = fmax(d, fabs(pts[0][i] - pts[1][i]));
-            printf("gear, rectangular, no impact: closed form vs dop853 1e-12: max |diff| %.3g (%lu exact steps)\n", d,
-                   exact_steps);
-            CHECK(d < 1e-10, "gear Poincaré points: closed form = dop853 to 1e-10");
+            printf("gear, rectangular, %s: closed form vs dop853 1e-12: max |diff| %.3g (%lu exact steps, %lu and "
+                   "%lu evaluations)\n", name, d, exact_steps, evals[1], evals[0]);
+            CHECK(d < (c ? 1e-8 : 1e-10), "gear Poincaré points: closed form = dop853");
             CHECK(exact_steps > 40, "the gear run used the closed form");
+            CHECK(evals[0] > 1000 && (c ? evals[1] > 0 && evals[1] < evals[0] : evals[1] == 0),
+                  "rhs evaluations only without the closed form or in the Hertz phases");
             sd_pair_free(p);
         }
         sd_config_free(cfg);

@@ -1033,6 +1033,9 @@ int sd_gear_sim_linear(double tau, sd_linear_field *L, void *sim)
     L->d[1] = m->ste_amp;
     L->A[1] = 1.0;
     L->b[1] = m->p.load;
+    /* In a compliant boundary impact the Hertz force d^1.5 acts: the guards
+     * stay affine (hermite_clear reads them), the field is not linear. */
+    if (g->bc.active) return 0;
     if (g->contact == SD_CONTACT_NONE) return 1;
     if (!m->seg_const[g->seg]) return 0;
     double mid = 0.5 * (m->breaks[g->seg] + seg_hi(m, g->seg));
