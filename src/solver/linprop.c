@@ -263,9 +263,9 @@ static void decay_bounds(const sd_linprop *P, double T, double *em, double *es)
     }
 }
 
-/* The range of c . y from its parts: cz = c . z0, caz = c . (A - mu I) z0,
- * cb = c . b, cab = c . A b (nilpotent), H the harmonic amplitude and the
- * equilibrium `center`. */
+/* The range of a component of y from its parts: cz of z0, caz of
+ * (A - mu I) z0, cb of b, cab of A b (nilpotent), H the harmonic amplitude
+ * and the equilibrium `center`. */
 static void range_of(const sd_linprop *P, double T, double em, double es, double cz, double caz, double cb,
                      double cab, double H, double center, double *lo, double *hi)
 {
@@ -284,17 +284,6 @@ static void range_of(const sd_linprop *P, double T, double em, double es, double
     *hi = center + phi + H + slack;
 }
 
-void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, double *lo, double *hi)
-{
-    double T = tau_max > 0.0 ? tau_max : 0.0, em = 1.0, es = 0.0;
-    if (!P->nilpotent) decay_bounds(P, T, &em, &es);
-    double cz = c[0] * P->z0[0] + c[1] * P->z0[1];
-    double caz = c[0] * (P->Am[0] * P->z0[0] + P->Am[1] * P->z0[1]) + c[1] * (P->Am[2] * P->z0[0] + P->Am[3] * P->z0[1]);
-    double cps = c[0] * P->ps[0] + c[1] * P->ps[1], cpc = c[0] * P->pc[0] + c[1] * P->pc[1];
-    double cb = c[0] * P->b[0] + c[1] * P->b[1], cab = c[0] * P->Ab[0] + c[1] * P->Ab[1];
-    range_of(P, T, em, es, cz, caz, cb, cab, sqrt(cps * cps + cpc * cpc), c[0] * P->p0[0] + c[1] * P->p0[1], lo, hi);
-}
-
 double sd_linprop_forcing(const sd_linprop *P, double t)
 {
     return P->omega == 0.0 || t == P->t0 ? P->sn0 : sd_sin(P->omega * t + P->phase);
@@ -309,8 +298,8 @@ double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const d
 
 void sd_linprop_abs_bounds(const sd_linprop *P, double tau_max, double *yb)
 {
-    /* sd_linprop_bound for c = e_0, e_1, sharing the decay factors and
-     * (A - mu I) z0; the harmonic amplitudes are the field's (P->Hy). */
+    /* Both components share the decay factors and (A - mu I) z0; the
+     * harmonic amplitudes are the field's (P->Hy). */
     double T = tau_max > 0.0 ? tau_max : 0.0, em = 1.0, es = 0.0, az[2];
     if (!P->nilpotent) decay_bounds(P, T, &em, &es);
     mat2_vec(P->Am, P->z0, az);

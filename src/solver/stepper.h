@@ -57,18 +57,15 @@ void sd_linprop_eval_grid(const sd_linprop *P, double t_first, double dt, size_t
 /* sin(w t + phase), the forcing's sine at t (sin(phase) for w = 0). */
 double sd_linprop_forcing(const sd_linprop *P, double t);
 
-/* Bounds lo <= c . y(t) <= hi for every t in [t0, t0 + tau_max] (t0 that
- * of sd_linprop_init): the equilibrium part exactly, the harmonic part by
- * its amplitude and the decaying part by |e^{mu tau}| |C|, |S| bounded on
- * the interval. A rigorous enclosure (slack for rounding included); it is
- * what lets the driver skip the sampled guard checks of a whole segment. */
-void sd_linprop_bound(const sd_linprop *P, const double *c, double tau_max, double *lo, double *hi);
-
 /* c . y'(t) at t, from the field itself: c . (A y + b + d sn), sn the
  * forcing's sine at t (from sd_linprop_eval or sd_linprop_forcing). */
 double sd_linprop_slope(const sd_linprop *P, const double *c, double sn, const double *y);
 
-/* yb[j] >= |y_j(t)| for every t in [t0, t0 + tau_max] (sd_linprop_bound). */
+/* yb[j] >= |y_j(t)| for every t in [t0, t0 + tau_max] (t0 that of
+ * sd_linprop_init): the equilibrium part exactly, the harmonic part by its
+ * amplitude and the decaying part by |e^{mu tau}| |C|, |S| bounded on the
+ * interval (free flight: its quadratic's range). A rigorous enclosure,
+ * slack for rounding included: the bounded crossing search rests on it. */
 void sd_linprop_abs_bounds(const sd_linprop *P, double tau_max, double *yb);
 
 /* A bound M >= |c . y^(k)(t)|, 1 <= k <= SD_LINPROP_MAX_ORDER, wherever
