@@ -492,8 +492,9 @@ typedef struct {
 } guard_pt;
 
 /* sn, cs: the forcing's sine and cosine at t (sd_linprop_eval). */
-static void guard_point(const sd_solver *s, const sd_linear_field *L, double t, const double *y, double sn,
-                        double cs, guard_pt *p)
+static inline __attribute__((always_inline)) void guard_point(const sd_solver *s, const sd_linear_field *L,
+                                                              double t, const double *y, double sn, double cs,
+                                                              guard_pt *p)
 {
     const sd_linprop *P = s->st.lin;
     /* y' = A y + b + d sn, y'' = A y' + w d cs */
@@ -541,20 +542,24 @@ static inline void hermite5_at(const guard_pt *a, const guard_pt *b, int i, doub
     h->slack = 1e-12 * (fabs(g0) + fabs(g1) + fabs(s0) + fabs(s1) + fabs(c0) + fabs(c1));
 }
 
-/* Clear: p - |g - p| > 0 on [a, b]. Or, from a guard on its surface or
- * on the clear side at a (B_0 >= 0: just reset there, or a hair off it),
- * p >= theta min_{j>=1} B_j and |g - p| <= theta M6 d^6 max(theta^2
- * (1-theta)^3) / 6!, so the test with B_1 .. B_5 and that error holds on
- * all of (a, b] however close to the surface a is. */
-static int hermite5_clear(const guard_pt *a, const guard_pt *b, int i, double sg, double M6)
+/* Clear: p - |g - p| > 0 on [a, b]. Or, with the guard at or beyond its
+ * surface on the clear side at both ends (B_0, B_5 >= 0: just reset onto
+ * it at a, or a located crossing's last clear point at b), from the inner
+ * coefficients m = min B_1..B_4: p >= m (1 - (1-theta)^5 - theta^5) =
+ * 5 m u (1 - u) with u = theta (1-theta), and |g - p| <= u^3 M6 d^6 / 6!,
+ * so g > 0 on (a, b) when m > M6 d^6 max u^2 / (5 (1 - u)) / 6! =
+ * M6 d^6 / (60 * 6!) (u <= 1/4), however close either end is to the
+ * surface. */
+static int hermite5_clear(const guard_pt *a, const guard_pt *b, int i, double sg, double M6, double err)
 {
     hermite5 h;
     hermite5_at(a, b, i, sg, &h);
-    double lo = h.B[1];
-    for (int j = 2; j < 6; ++j) lo = sd_min2(lo, h.B[j]);
+    h.slack += err;
+    double m = h.B[1];
+    for (int j = 2; j < 5; ++j) m = sd_min2(m, h.B[j]);
     double d2 = h.d * h.d, d6 = d2 * d2 * d2;
-    if (sd_min2(lo, h.B[0]) - M6 * d6 / (64.0 * 720.0) > h.slack) return 1;
-    return h.B[0] >= 0.0 && lo - M6 * d6 * (108.0 / 3125.0 / 720.0) > h.slack;
+    if (sd_min2(m, sd_min2(h.B[0], h.B[5])) - M6 * d6 / (64.0 * 720.0) > h.slack) return 1;
+    return h.B[0] >= 0.0 && h.B[5] >= 0.0 && m - M6 * d6 / (60.0 * 720.0) > h.slack;
 }
 
 /* Monotone: p' - |g' - p'| > 0 on [a, b], scaled by d / 5. */
@@ -588,18 +593,19 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 }
 
 /* The root in (0, 1) of the quintic Hermite interpolant of guard i on
- * [a, b] (the interpolant of hermite5_at, here in powers of theta; a sign
- * change between the ends), as a time: Halley steps on the polynomial kept
- * in its bracket by bisection, to 1e-6 in theta (then within ~1e-18). The
- * interpolant is within O(d^6) of the guard, so the root it gives is close
- * enough for one Halley step on the closed form to finish. */
-static double hermite5_root(const guard_pt *a, const guard_pt *b, int i)
+ * [a, b] (the interpolant of hermite5_at, here in powers of theta), as a
+ * time: Halley steps on the polynomial kept in its bracket by bisection,
+ * to 1e-6 in theta (then within ~1e-18). The guard is on the side of sign
+ * neg0 (1: negative) just after a, possibly on its surface at a (just
+ * reset), and across it at b. The interpolant is within O(d^6) of the
+ * guard, so the root it gives is close enough for one Halley step on the
+ * closed form to finish. */
+static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg0)
 {
     double d = b->t - a->t, g0 = a->g[i], g1 = a->dg[i] * d, g2 = 0.5 * a->ddg[i] * d * d;
     double r0 = b->g[i] - (g0 + g1 + g2), r1 = b->dg[i] * d - (g1 + 2.0 * g2), r2 = (b->ddg[i] - a->ddg[i]) * d * d;
     double c3 = 10.0 * r0 - 4.0 * r1 + 0.5 * r2, c4 = -15.0 * r0 + 7.0 * r1 - r2, c5 = 6.0 * r0 - 3.0 * r1 + 0.5 * r2;
-    double lo = 0.0, hi = 1.0, th = g0 / (g0 - b->g[i]);
-    int neg0 = g0 < 0.0;
+    double lo = 0.0, hi = 1.0, th = g0 != 0.0 ? g0 / (g0 - b->g[i]) : 0.5;
     for (int it = 0; it < 8; ++it) {
         double p = g0 + th * (g1 + th * (g2 + th * (c3 + th * (c4 + th * c5))));
         double dp = g1 + th * (2.0 * g2 + th * (3.0 * c3 + th * (4.0 * c4 + th * 5.0 * c5)));
@@ -619,8 +625,10 @@ static double hermite5_root(const guard_pt *a, const guard_pt *b, int i)
     return a->t + th * d;
 }
 
-/* Root of affine guard i on [a, b] (crossing bracketed, b on the crossed
- * side) on the closed form, into *out: the first probe at hermite5_root,
+/* Root of affine guard i on [a, b] (a on the clear side or on the surface
+ * leaving it to the clear side, b on the crossed side) on the closed form,
+ * into *out and the last point found on the clear side into *before (a
+ * itself when none is later): the first probe at hermite5_root,
  * then Halley steps with the exact slope and curvature (Newton where the
  * curvature term would dominate; about two evaluations in all), kept inside
  * the bracket (a step outside it takes the regula falsi point instead);
@@ -628,43 +636,132 @@ static double hermite5_root(const guard_pt *a, const guard_pt *b, int i)
  * the estimate, to close the bracket. Ends like locate(): the crossed side
  * returned within 4 ulp of the root. */
 static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, const guard_pt *a,
-                          const guard_pt *b, guard_pt *out)
+                          const guard_pt *b, guard_pt *out, guard_pt *before)
 {
-    guard_pt lo = *a, hi = *b, cur = fabs(a->g[i]) < fabs(b->g[i]) ? *a : *b;
-    int side = lo.g[i] < 0.0;
+    /* The bracket's ends and the last probe point into a, b or buf (the
+     * probes are written into a buffer neither end holds: no copies). */
+    guard_pt buf[3];
+    const guard_pt *lo = a, *hi = b, *cur = fabs(a->g[i]) < fabs(b->g[i]) ? a : b;
+    int side = s->dir[i] > 0; /* the clear side is negative */
     for (int it = 0; it < 200; ++it) {
-        double tol = 4.0 * DBL_EPSILON * sd_max2(fabs(lo.t), fabs(hi.t));
+        double tol = 4.0 * DBL_EPSILON * sd_max2(fabs(lo->t), fabs(hi->t));
         /* Done when the crossed end is within 4 ulp of the root, by the
          * bracket or by its own Newton step (|g / g'|: the monotone guard's
          * root is that close; without this test a root an ulp from hi left
          * the iteration bisecting towards it from lo). */
-        if (hi.t - lo.t <= tol || fabs(hi.g[i]) <= 0.5 * tol * fabs(hi.dg[i])) break;
-        double tm = NAN, ta = sd_min2(lo.t, hi.t), tb = sd_max2(lo.t, hi.t);
+        if (hi->t - lo->t <= tol || fabs(hi->g[i]) <= 0.5 * tol * fabs(hi->dg[i])) break;
+        double tm = NAN, ta = sd_min2(lo->t, hi->t), tb = sd_max2(lo->t, hi->t);
         if (it == 0) {
-            tm = hermite5_root(a, b, (int)i) + 0.25 * tol;
-        } else if (cur.dg[i] != 0.0) {
+            tm = hermite5_root(a, b, (int)i, side) + 0.25 * tol;
+        } else if (cur->dg[i] != 0.0) {
             /* A quarter of tol past the estimate, towards the crossed end
              * (later times): a converged estimate then lands on the crossed
              * side within tol and ends the iteration, instead of needing a
              * probe across the root after it. */
-            double newton = -cur.g[i] / cur.dg[i], c = 0.5 * newton * cur.ddg[i] / cur.dg[i];
-            tm = cur.t + (fabs(c) < 0.5 ? newton / (1.0 + c) : newton) + 0.25 * tol;
+            double newton = -cur->g[i] / cur->dg[i], c = 0.5 * newton * cur->ddg[i] / cur->dg[i];
+            tm = cur->t + (fabs(c) < 0.5 ? newton / (1.0 + c) : newton) + 0.25 * tol;
         }
-        if (!(tm > ta && tm < tb)) tm = (lo.g[i] * hi.t - hi.g[i] * lo.t) / (lo.g[i] - hi.g[i]);
+        if (!(tm > ta && tm < tb)) tm = (lo->g[i] * hi->t - hi->g[i] * lo->t) / (lo->g[i] - hi->g[i]);
         if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
-        if (fabs(tm - cur.t) < 0.5 * tol) {
+        if (fabs(tm - cur->t) < 0.5 * tol) {
             /* Converged to rounding: probe just across, towards the root. */
-            double dir = tm >= cur.t ? 1.0 : -1.0;
-            tm = cur.t + dir * 0.5 * tol;
+            double dir = tm >= cur->t ? 1.0 : -1.0;
+            tm = cur->t + dir * 0.5 * tol;
             if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
         }
+        guard_pt *next = &buf[0];
+        while (next == lo || next == hi) ++next;
         double y[2], cs, sn = sd_linprop_eval(s->st.lin, tm, y, &cs);
-        guard_point(s, L, tm, y, sn, cs, &cur);
-        if (cur.g[i] == 0.0) break;
-        if ((cur.g[i] < 0.0) == side) lo = cur;
+        guard_point(s, L, tm, y, sn, cs, next);
+        cur = next;
+        if (cur->g[i] == 0.0) break;
+        if ((cur->g[i] < 0.0) == side) lo = cur;
         else hi = cur;
     }
-    *out = cur.g[i] == 0.0 ? cur : hi;
+    *out = cur != a && cur->g[i] == 0.0 ? *cur : *hi;
+    *before = *lo;
+}
+
+/* Where to split [a, b] when guard i could not be proved clear there: at
+ * the sample theta = j/8 where its quintic interpolant is deepest across
+ * the surface, if it is across there (the guard then most likely is too,
+ * and the first part brackets its first crossing for sole_crossing:
+ * halving would take several splits to reach a brief dip near an end),
+ * else at the midpoint. */
+static double split_point(const guard_pt *a, const guard_pt *b, int i, double sg)
+{
+    hermite5 h;
+    hermite5_at(a, b, i, sg, &h);
+    double deepest = 0.0, at = 0.5;
+    for (int j = 1; j < 8; ++j) {
+        double th = j / 8.0, u = 1.0 - th, th2 = th * th, u2 = u * u;
+        double p = u2 * u2 * u * h.B[0] + 5.0 * th * u2 * u2 * h.B[1] + 10.0 * th2 * u2 * u * h.B[2] +
+                   10.0 * th2 * th * u2 * h.B[3] + 5.0 * th2 * th2 * u * h.B[4] + th2 * th2 * th * h.B[5];
+        if (p < deepest) {
+            deepest = p;
+            at = th;
+        }
+    }
+    return a->t + at * h.d;
+}
+
+/* The one armed guard that crosses on [a, b] by its ends: on its clear
+ * side at a (or on its surface at the span's start, leaving it to the
+ * clear side: bounded_search_applies) and on the crossed side at b; -1 for
+ * none or more than one. */
+static int sole_crossing(const sd_solver *s, const guard_pt *a, const guard_pt *b)
+{
+    int k = -1;
+    for (size_t i = 0; i < s->sys.nguards; ++i) {
+        double dir = s->dir[i], ga = dir * a->g[i], gb = dir * b->g[i]; /* crossed side: >= 0 */
+        if (!s->dir[i] || isinf(ga) || !(gb >= 0.0 && (ga < 0.0 || (ga == 0.0 && a->t == s->t)))) continue;
+        if (k >= 0) return -1;
+        k = (int)i;
+    }
+    return k;
+}
+
+/* sole_crossing's guard k located on [a, b] first, into *cross, and the
+ * interval before the crossing proved clear afterwards with the points
+ * the location evaluated: k from a to its last point on the clear side,
+ * every other armed guard up to the crossing (hermite5_clear, whose test
+ * from both ends holds however close the last clear point is to the
+ * surface). This needs no evaluation beyond the location's, where proving
+ * the guard monotone first needs a split wherever it turns (the crossing
+ * spans of the gear: a contact loss after the peak of x, a mesh-in after
+ * the flight's lowest point). A location that ended on the crossed side
+ * by its Newton step (within half the resolution tol of the root) leaves
+ * no clear point near it: the point tol before the crossing then serves,
+ * its guard values by Taylor from the crossing with the span's bound M3
+ * on |g'''| for the remainders (hermite5_clear's err). 0 when a proof
+ * fails: the caller then splits as before. */
+static int locate_then_clear(sd_solver *s, const sd_linear_field *L, int k, const guard_pt *a, const guard_pt *b,
+                             const double *M6, const double *yb, guard_pt *cross)
+{
+    guard_pt before;
+    locate_affine(s, L, (size_t)k, a, b, cross, &before);
+    double tol = 4.0 * DBL_EPSILON * fabs(cross->t), err = 0.0, sg = s->dir[k] < 0 ? 1.0 : -1.0;
+    if (cross->t - before.t > tol) {
+        double dl = tol, d = cross->t - dl - a->t;
+        if (!(d > 0.0)) return 0;
+        double M3 = sd_linprop_deriv_bound(s->st.lin, L->gc[k], 3, yb);
+        double g = cross->g[k], g1 = cross->dg[k], g2 = cross->ddg[k];
+        before.t = cross->t - dl;
+        before.g[k] = g - dl * (g1 - 0.5 * dl * g2);
+        before.dg[k] = g1 - dl * g2;
+        before.ddg[k] = g2;
+        double eg = M3 * dl * dl * dl / 6.0;
+        /* On the clear side for certain, and the remainders in the
+         * Bernstein coefficients (B_2, B_3 carry 0.4 d g' + 0.05 d^2 g''). */
+        if (!(sg * before.g[k] > eg)) return 0;
+        err = eg + 0.4 * d * M3 * dl * dl / 2.0 + 0.05 * d * d * M3 * dl;
+    }
+    for (size_t i = 0; i < s->sys.nguards; ++i) {
+        const guard_pt *end = (int)i == k ? &before : cross;
+        if (!s->dir[i] || end->t == a->t || (isinf(a->g[i]) && a->g[i] == end->g[i])) continue;
+        if (!hermite5_clear(a, end, (int)i, s->dir[i] < 0 ? 1.0 : -1.0, M6[i], (int)i == k ? err : 0.0)) return 0;
+    }
+    return 1;
 }
 
 /* Earliest crossing of an armed affine guard on the closed form over
@@ -697,14 +794,20 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
     guard_pt stack[DEPTH + 1], a;
     guard_point(s, L, s->t, s->y, P->sn0, P->cs0, &a); /* s->t is the t0 of P */
     guard_point(s, L, t1, y1, sn1, cs1, &stack[0]);
-    int top = 1;
+    int top = 1, located = 0;
     long splits = 0;
     while (top > 0) {
         guard_pt *b = &stack[top - 1];
+        /* Once per span: a crossing evident from the ends located first. */
+        int k = located ? -1 : sole_crossing(s, &a, b);
+        if (k >= 0) {
+            located = 1;
+            if (locate_then_clear(s, L, k, &a, b, M6, yb, cross)) return k;
+        }
         /* A crossing is located only where it is the first: its guard
          * provably monotone on [a, b] (one root) and every other armed
          * guard provably clear (hermite5_*); otherwise the interval is split. */
-        int crossing = 0, clear = 1;
+        int crossing = 0, clear = 1, unclear = -1;
         double d = b->t - a.t;
         for (size_t i = 0; i < ng; ++i) {
             if (!s->dir[i]) continue;
@@ -715,19 +818,23 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             if (cr) {
                 if (M7[i] < 0.0) M7[i] = sd_linprop_deriv_bound(P, L->gc[i], 7, yb);
                 if (hermite5_monotone(&a, b, (int)i, s->dir[i] > 0 ? 1.0 : -1.0, M6[i], M7[i])) continue;
-            } else if (hermite5_clear(&a, b, (int)i, s->dir[i] < 0 ? 1.0 : -1.0, M6[i])) {
+            } else if (hermite5_clear(&a, b, (int)i, s->dir[i] < 0 ? 1.0 : -1.0, M6[i], 0.0)) {
                 continue;
+            } else if (unclear < 0) {
+                unclear = (int)i;
             }
             clear = 0;
         }
-        double tm = 0.5 * (a.t + b->t), ym[2];
+        double tm = unclear >= 0 && !crossing ? split_point(&a, b, unclear, s->dir[unclear] < 0 ? 1.0 : -1.0)
+                                              : 0.5 * (a.t + b->t),
+               ym[2];
         int resolved = clear || d <= 1e-12 * span || top == DEPTH || !(tm > a.t && tm < b->t);
         if (crossing && resolved) {
             int best = -1;
             for (size_t i = 0; i < ng; ++i) {
                 if (!s->dir[i] || !crosses(s->dir[i], a.g[i], b->g[i])) continue;
-                guard_pt c;
-                locate_affine(s, L, i, &a, b, &c);
+                guard_pt c, before;
+                locate_affine(s, L, i, &a, b, &c, &before);
                 if (best < 0 || c.t < cross->t) {
                     best = (int)i;
                     *cross = c;
