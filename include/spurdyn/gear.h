@@ -184,6 +184,14 @@ int sd_gear_sim_in_impact(const sd_gear_sim *g);
 sd_mesh_state sd_gear_sim_state(const sd_gear_sim *g, double tau);
 /* Dynamic force F(x, tau) of Eq 40 (0 when disengaged). */
 double sd_gear_sim_force(const sd_gear_sim *g, double tau, const double *y);
+/* The forces F[q] = sd_gear_sim_force(g, tau_q, ys + 2 q) of n samples at
+ * tau_q = tau_base + (i0 + q) dtau, all inside the step just taken (the
+ * discrete state of that step holds at each), with what is constant over
+ * the step read once. Returns their meshing state, the same for all, or
+ * -1 when it may differ between them (the paper's fixed steps, which do
+ * not end at the switching points: sd_gear_sim_state for each then). */
+int sd_gear_sim_forces(const sd_gear_sim *g, double tau_base, double dtau, long i0, size_t n, const double *ys,
+                       double *F);
 /* Event counters since start (indexed by sd_gear_event), the number of
  * switching-impact intervals started and how many of them had to be
  * shortened to end before the next switching point. */

@@ -70,7 +70,7 @@ static void track_force(run_ctx *c, double F, int from_impact)
     if (from_impact && fabs(F) > s->F_impact_max) s->F_impact_max = fabs(F);
 }
 
-static void track_in(run_ctx *c, const double *y, double F, int boundary)
+static inline void track_in(run_ctx *c, const double *y, double F, int boundary)
 {
     sd_sim_summary *s = c->sum;
     track_force(c, F, boundary);
@@ -86,33 +86,39 @@ static void track_in(run_ctx *c, const double *y, double F, int boundary)
 /* A state of the window and its force into the summary's extremes. */
 static void track(run_ctx *c, const double *y, double F) { track_in(c, y, F, sd_gear_sim_in_boundary_impact(c->g)); }
 
-/* Samples at t_base + (i0 + q) dt, q < n, their states in ys, all within
- * one step (the impact flags hold throughout): into the summary and the
- * sums (F too with with_F: F_mean's samples leave out the window's end),
- * the spectrum's ring with to_ring, and to the sink; 1 when the sink asks
- * to stop. */
+/* Samples at t_base + (i0 + q) dt, q < n <= SAMPLE_RUN, their states in
+ * ys, all within one step (the impact flags and, outside the paper's
+ * steps, the meshing state hold throughout: sd_gear_sim_forces): into the
+ * summary and the sums (F too with with_F: F_mean's samples leave out the
+ * window's end), the spectrum's ring with to_ring, and to the sink; 1 when
+ * the sink asks to stop. */
+enum { SAMPLE_RUN = 64 };
 static int sample_run(run_ctx *c, double t_base, double dt, long i0, long n, const double *ys, int with_F,
                       int to_ring)
 {
     const sd_sim_sink *k = c->sink;
     int boundary = sd_gear_sim_in_boundary_impact(c->g), in_impact = sd_gear_sim_in_impact(c->g);
+    double F[SAMPLE_RUN];
+    int state = sd_gear_sim_forces(c->g, t_base, dt, i0, (size_t)n, ys, F);
     for (long q = 0; q < n && !c->stopped; ++q) {
         const double *y = ys + 2 * q;
-        double ts = t_base + (double)(i0 + q) * dt, F = sd_gear_sim_force(c->g, ts, y);
-        track_in(c, y, F, boundary);
+        track_in(c, y, F[q], boundary);
         c->x2sum += y[0] * y[0];
         c->nx++;
         if (with_F) {
-            c->Fsum += F;
+            c->Fsum += F[q];
             c->nF++;
         }
         if (to_ring && c->ring_n) {
             c->ring_x[c->ring_len % c->ring_n] = y[0];
-            c->ring_F[c->ring_len % c->ring_n] = F;
+            c->ring_F[c->ring_len % c->ring_n] = F[q];
             c->ring_len++;
         }
-        if (k && k->on_sample && k->on_sample(k->ctx, ts, y, F, sd_gear_sim_state(c->g, ts), in_impact))
-            c->stopped = 1;
+        if (k && k->on_sample) {
+            double ts = t_base + (double)(i0 + q) * dt;
+            if (k->on_sample(k->ctx, ts, y, F[q], state >= 0 ? state : (int)sd_gear_sim_state(c->g, ts), in_impact))
+                c->stopped = 1;
+        }
     }
     return c->stopped;
 }
@@ -141,7 +147,6 @@ static int on_step(void *ctx, const sd_solver *sv, double t0, double t1)
         /* Uniform samples in (t0, t1], read in runs of up to SAMPLE_RUN
          * (sd_solver_dense_grid); the last is t_stop itself, whatever the
          * rounding. */
-        enum { SAMPLE_RUN = 64 };
         double run[2 * SAMPLE_RUN];
         while (c->dt_sample > 0.0 && c->next_sample <= c->last_sample) {
             long i = c->next_sample, j = i;

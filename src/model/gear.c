@@ -1079,6 +1079,26 @@ double sd_gear_sim_force(const sd_gear_sim *g, double tau, const double *y)
     return k * backlash_fn(m, g->contact, y[0]) + m->p.damping * y[1];
 }
 
+int sd_gear_sim_forces(const sd_gear_sim *g, double tau_base, double dtau, long i0, size_t n, const double *ys,
+                       double *F)
+{
+    const sd_gear_model *m = g->m;
+    /* Outside the paper's mode the segment and the impact flags are the
+     * step's (segment_at, impact_on): a constant segment's force is
+     * linear in the state. */
+    int steady = !g->paper && !g->bc.active && !g->imp.active;
+    if (steady && g->contact == SD_CONTACT_NONE) {
+        for (size_t q = 0; q < n; ++q) F[q] = 0.0;
+    } else if (steady && m->seg_const[g->seg]) {
+        double k = m->seg_val[3 * g->seg + MEMO_STIFFNESS];
+        for (size_t q = 0; q < n; ++q)
+            F[q] = k * backlash_fn(m, g->contact, ys[2 * q]) + m->p.damping * ys[2 * q + 1];
+    } else {
+        for (size_t q = 0; q < n; ++q) F[q] = sd_gear_sim_force(g, tau_base + (double)(i0 + (long)q) * dtau, ys + 2 * q);
+    }
+    return g->paper ? -1 : (int)sd_gear_sim_state(g, tau_base);
+}
+
 void sd_gear_sim_counts(const sd_gear_sim *g, unsigned long *counts, unsigned long *impacts,
                         unsigned long *truncated)
 {
