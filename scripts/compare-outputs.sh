@@ -19,7 +19,8 @@
 # the solver.method = auto default (dop853), the TLE continuing the
 # classified trajectory, dop853's event state off its dense output, and the pair's tables (scales.csv, stiffness.csv)
 # beside every config.ini with the sweep's length_um column; the inline sine of the excitation and dop853's
-# eighth root (docs/MODEL.md §9.2b).
+# eighth root (docs/MODEL.md §9.2b); x_rms without the window's last sample (which repeats its first's phase:
+# summary.json and the sweep tables' x_rms, x_rms_um columns only).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 B=$1

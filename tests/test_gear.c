@@ -92,6 +92,21 @@ static int catch_event(void *ctx, double t, int kind, const double *yb, const do
     return 0;
 }
 
+typedef struct {
+    long n;
+    double x2, last;
+} sample_sums;
+
+static int sum_samples(void *ctx, double tau, const double *y, double force, int state, int in_impact)
+{
+    (void)tau, (void)force, (void)state, (void)in_impact;
+    sample_sums *s = ctx;
+    s->n++;
+    s->x2 += y[0] * y[0];
+    s->last = y[0];
+    return 0;
+}
+
 int main(void)
 {
     char err[256];
@@ -228,6 +243,36 @@ int main(void)
         CHECK(sum[0].impacts == 0, "no impact intervals with impacts off");
         CHECK(sum[1].impacts > 0, "switching impacts occur with impacts on");
         CHECK(sum[1].impacts_truncated <= sum[1].impacts, "truncation count consistent");
+    }
+    /* 4b. The window's means: x_rms over the samples of the window less
+     *     its last (which repeats the first's phase), so on a period-1
+     *     orbit it does not depend on the window's length, and it equals
+     *     the RMS of the samples the sink received, last one left out. */
+    {
+        double rms[2];
+        for (int w = 0; w < 2; ++w) {
+            sd_gear_params p = base_params();
+            p.load = 1.0;
+            p.damping = 0.3;
+            p.ste = 0.3;
+            sd_mesh_cycle cyc = {1.6, stepped_k, NULL, NULL, NULL, NULL, 0, 1, NULL};
+            sd_gear_model *m = sd_gear_model_alloc(&p, &cyc, err, sizeof err);
+            sd_sim_options so = sd_sim_options_default();
+            so.transient_periods = 200;
+            so.record_periods = w ? 1 : 7;
+            so.samples_per_period = 50;
+            so.x0 = 2.0;
+            sample_sums ss = {0, 0.0, 0.0};
+            sd_sim_sink sink = {.on_sample = sum_samples, .ctx = &ss};
+            sd_sim_summary sum;
+            CHECK(sd_simulate(m, &so, &sink, &sum) == SD_OK && sum.period == 1, "period-1 run for the means");
+            CHECK(ss.n == so.record_periods * so.samples_per_period + 1, "samples of the window, both ends");
+            double own = sqrt((ss.x2 - ss.last * ss.last) / (double)(ss.n - 1));
+            CHECK_REL(sum.x_rms, own, 1e-14, "x_rms = RMS of the samples, the window's last left out");
+            rms[w] = sum.x_rms;
+            sd_gear_model_free(m);
+        }
+        CHECK_REL(rms[1], rms[0], 1e-12, "x_rms of a period-1 orbit: the same over 1 and 7 periods");
     }
     /* 5. Zeno: with a negative load the gap force pushes onto the back
      *    flank and the critical contact-in force is 0, so every back-side

@@ -63,7 +63,9 @@ typedef struct {
     double tau_end, y_end[2];    /* where the run ended */
     int period;                  /* detected period in model periods (cycles mesh periods each), 0 if none */
     int cycles;                  /* mesh periods per model period: 1, or the faulty gear's teeth */
-    double x_min, x_max, x_rms, v_min, v_max;
+    double x_min, x_max, v_min, v_max;
+    double x_rms;                /* RMS of x over the window's samples, the last left out (it
+                                    repeats the first's phase), as F_mean */
     double F_min, F_max;         /* dynamic force extremes at samples and events, boundary-impact
                                     peaks included (sd_gear_sim_event_impact) */
     int F_min_impact, F_max_impact; /* that extreme is a boundary impact's peak */

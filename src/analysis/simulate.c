@@ -89,11 +89,12 @@ static void track(run_ctx *c, const double *y, double F) { track_in(c, y, F, sd_
 /* Samples at t_base + (i0 + q) dt, q < n <= SAMPLE_RUN, their states in
  * ys, all within one step (the impact flags and, outside the paper's
  * steps, the meshing state hold throughout: sd_gear_sim_forces): into the
- * summary and the sums (F too with with_F: F_mean's samples leave out the
- * window's end), the spectrum's ring with to_ring, and to the sink; 1 when
- * the sink asks to stop. */
+ * summary's extremes, into the sums of the means with in_mean (x_rms and
+ * F_mean leave out the window's end, which repeats its start's phase), the
+ * spectrum's ring with to_ring, and to the sink; 1 when the sink asks to
+ * stop. */
 enum { SAMPLE_RUN = 64 };
-static int sample_run(run_ctx *c, double t_base, double dt, long i0, long n, const double *ys, int with_F,
+static int sample_run(run_ctx *c, double t_base, double dt, long i0, long n, const double *ys, int in_mean,
                       int to_ring)
 {
     const sd_sim_sink *k = c->sink;
@@ -103,9 +104,9 @@ static int sample_run(run_ctx *c, double t_base, double dt, long i0, long n, con
     for (long q = 0; q < n && !c->stopped; ++q) {
         const double *y = ys + 2 * q;
         track_in(c, y, F[q], boundary);
-        c->x2sum += y[0] * y[0];
-        c->nx++;
-        if (with_F) {
+        if (in_mean) {
+            c->x2sum += y[0] * y[0];
+            c->nx++;
             c->Fsum += F[q];
             c->nF++;
         }
