@@ -9,6 +9,8 @@
 #     cycles, to within two samples;
 #   - crack depth 0 gives the healthy curve bit for bit, and a deeper crack
 #     a deeper dip;
+#   - a pit (fault.pit_*) builds, only removes stiffness, and acts while the
+#     pitted tooth is in mesh;
 #   - the figure is drawn.
 #
 #   bash tests/cli_fault_stiffness.sh path/to/spurdyn
@@ -46,6 +48,15 @@ check "crack depth 0: columns identical" \
     "awk -F, -v f=$cf -v h=$ch '!/^#/ && \$1 == \"revolution\" && \$f != \$h {bad = 1} END {exit bad}' \"$T/q0/revolution.csv\""
 read -r _ _ _ _ dip1 _ <<<"$(stats "$T/q1/revolution.csv")"
 check "a deeper crack, a deeper dip (1 mm: $dip1, 2 mm: $dip2 N/um)" "awk -v a=$dip1 -v b=$dip2 'BEGIN {exit !(a > 0 && b > a)}'"
+# A pit: the pair's stiffness jumps at the pit's edges (contact width
+# lost), which the revolution table must break at to be built at all.
+"$B" simulate -q $S --set fault.pit_length=2 --set fault.pit_width=10 --set fault.pit_depth=0.5 -o "$T/pit" 2>"$T/ep"
+rc=$?
+check "simulate with a pit exits 0" '[ $rc -eq 0 ] && [ -s "$T/pit/revolution.csv" ]' "$(tail -n 1 "$T/ep")"
+read -r n above lo hi dipp _ <<<"$(stats "$T/pit/revolution.csv")"
+check "a pit only removes stiffness ($n phases)" '[ "$above" -eq 0 ]'
+check "a pit: a dip ($dipp N/um) while the pitted tooth is in mesh ([$lo, $hi], eps = $eps)" \
+    "awk -v lo=$lo -v hi=$hi -v e=$eps -v m=$dipp -v st=$step 'BEGIN {exit !(lo != \"none\" && m > 0 && hi - lo <= e + 2 * st)}'"
 "$B" plot stiffness "$T/q2" -o "$T/k.png" >/dev/null 2>"$T/pe"
 check "plot stiffness draws the revolution figure" '[ -s "$T/k.png" ]' "$(tail -n 1 "$T/pe")"
 echo "cli_fault_stiffness: $pass passed, $fail failed"

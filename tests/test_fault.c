@@ -643,8 +643,95 @@ static void test_configured_crack(void)
     sd_config_free(c);
 }
 
+/* k_total of the pair at eta, with the fault f (NULL: healthy). */
+static double pair_k(const sd_geometry *g, const sd_pe_options *pe, const sd_tooth_fault *f, double eta)
+{
+    sd_pair_stiffness pr;
+    return sd_stiffness_pair_faulty(g, pe, f, eta, &pr) ? NAN : pr.k_total;
+}
+
+/* The mesh stiffness in cycle 0 (the faulty pair f the new one) or 1 (f
+ * the older one) at in-cycle phase u, from the directly integrated pairs. */
+static double mesh_k(const sd_geometry *g, const sd_pe_options *pe, const sd_tooth_fault *f, int cyc, double u)
+{
+    double eta = g->eta_A[SD_FLANK_DRIVE] + u;
+    return pair_k(g, pe, cyc == 0 ? f : NULL, eta) +
+           (u < g->contact_ratio - 1.0 ? pair_k(g, pe, cyc == 1 ? f : NULL, eta + 1.0) : 0.0);
+}
+
+/* A configured pit (fault.pit_*) on either gear: the pair stiffness jumps
+ * where the contact enters and leaves it (the contact width loses
+ * pit_width), so the revolution table breaks there
+ * (sd_tooth_fault_jumps). Its cycles 0 (the pitted pair new) and 1 (the
+ * pitted pair the older one) against the directly integrated pairs, at 97
+ * phases and 1e-7 either side of every jump; the jumps themselves as the
+ * direct pairs give them, and lower inside the pit. */
+static void test_configured_pit(void)
+{
+    size_t n;
+    const sd_config_key *schema = sd_schema(&n);
+    char err[512];
+    for (int gear = 0; gear < 2; ++gear) {
+        sd_config *c = sd_config_alloc(schema, n);
+        const char *sets[] = {gear ? "fault.gear=gear" : "fault.gear=pinion", "fault.pit_length=2",
+                              "fault.pit_width=10", "fault.pit_depth=0.5"};
+        for (int i = 0; i < 4; ++i) CHECK(!sd_config_set(c, sets[i], err, sizeof err), err);
+        sd_pair *p = sd_pair_from_config(c, err, sizeof err);
+        CHECK(p != NULL, err);
+        if (!p) {
+            sd_config_free(c);
+            continue;
+        }
+        const sd_revolution *rev = sd_pair_get_revolution(p);
+        const sd_geometry *g = sd_pair_get_geometry(p);
+        double kmean = sd_stiffness_mean(sd_pair_get_stiffness(p)), eps = g->contact_ratio, eA = g->eta_A[SD_FLANK_DRIVE];
+        sd_pe_options pe = sd_pe_options_from_config(c);
+        sd_tooth_fault f;
+        CHECK(!sd_fault_from_config(c, g, &pe, gear ? SD_GEAR : SD_PINION, &f, err, sizeof err), err);
+        double jumps[2];
+        CHECK(sd_tooth_fault_jumps(g, &f, jumps) == 2 && jumps[0] < jumps[1], "a pit has two edges");
+#define PAIR(pitted, eta) pair_k(g, &pe, (pitted) ? &f : NULL, (eta))
+        double worst = 0.0, jump_err = 0.0;
+        int in_edge = 0, lower = 1;
+        for (int cyc = 0; cyc < 2; ++cyc) {
+            double us[97 + 8];
+            int nu = 0;
+            for (int j = 0; j < 97; ++j) us[nu++] = (j + 0.41) / 97.0;
+            for (int e = 0; e < 2; ++e) {
+                double u = jumps[e] - eA - (double)cyc; /* the pitted pair's edge in this cycle */
+                if (u - 1e-7 > 0.0 && u + 1e-7 < (cyc ? eps - 1.0 : 1.0)) {
+                    us[nu++] = u - 1e-7;
+                    us[nu++] = u + 1e-7;
+                    ++in_edge;
+                    double step = sd_revolution_eval(rev, cyc + u + 1e-7) - sd_revolution_eval(rev, cyc + u - 1e-7);
+                    double direct = (mesh_k(g, &pe, &f, cyc, u + 1e-7) - mesh_k(g, &pe, &f, cyc, u - 1e-7)) / kmean;
+                    jump_err = fmax(jump_err, fabs(step - direct) / fabs(direct));
+                    /* inside the pit: between the edges */
+                    double inside = e == 0 ? PAIR(1, jumps[0] + 1e-7) : PAIR(1, jumps[1] - 1e-7);
+                    double healthy = e == 0 ? PAIR(0, jumps[0] + 1e-7) : PAIR(0, jumps[1] - 1e-7);
+                    if (!(inside < healthy)) lower = 0;
+                }
+            }
+            for (int j = 0; j < nu; ++j) {
+                double expect = mesh_k(g, &pe, &f, cyc, us[j]);
+                worst = fmax(worst, fabs(sd_revolution_eval(rev, cyc + us[j]) * kmean - expect) / expect);
+            }
+        }
+#undef PAIR
+        printf("pit on the %s: %d edges in cycles 0-1, table vs direct pairs %.2g, jumps %.2g\n",
+               gear ? "gear" : "pinion", in_edge, worst, jump_err);
+        CHECK(in_edge >= 2, "the pit's edges fall inside cycles 0 and 1");
+        CHECK_CLOSE(worst, 0.0, 1e-8, "cycles 0, 1 = the pitted pair + its healthy partner, both sides of each edge");
+        CHECK_CLOSE(jump_err, 0.0, 1e-9, "the table's jumps at the pit's edges = the direct pairs'");
+        CHECK(lower, "inside the pit the pair is less stiff than the healthy one");
+        sd_pair_free(p);
+        sd_config_free(c);
+    }
+}
+
 int main(void)
 {
+    test_configured_pit();
     test_configured_crack();
     test_revolution();
     test_sidebands_and_period();

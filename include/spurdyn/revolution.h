@@ -45,6 +45,8 @@ extern "C" {
  * the contact's ends and safe to call from several threads at once. */
 typedef double (*sd_pair_stiffness_fn)(double eta, void *ctx);
 
+#define SD_REVOLUTION_MAX_JUMPS 4
+
 typedef struct {
     int cycles;                 /* N >= 1: teeth of the faulty gear (<= SD_MESH_MAX_CYCLES) */
     double eta_A;               /* contact position at point A [base pitches] (geometry eta_A[drive]) */
@@ -53,6 +55,9 @@ typedef struct {
     void *healthy_ctx;
     sd_pair_stiffness_fn faulty;    /* pair 0; NULL: healthy too (no fault) */
     void *faulty_ctx;
+    const double *faulty_jumps; /* nfaulty_jumps roll positions eta [base pitches] where the
+                                   faulty pair jumps (a pit's edges: sd_tooth_fault_jumps) */
+    int nfaulty_jumps;          /* 0 .. SD_REVOLUTION_MAX_JUMPS */
     double tol;                 /* tabulation tolerance relative to max k; <= 0: 1e-12 */
 } sd_revolution_spec;
 

@@ -179,6 +179,13 @@ int sd_stiffness_pair_faulty(const sd_geometry *g, const sd_pe_options *opt, con
 const char *sd_tooth_fault_check(const sd_geometry *g, const sd_pe_options *opt, const sd_tooth_fault *fault,
                                  char *why, size_t whylen);
 
+/* The roll positions eta [base pitches, drive flank] at which the contact
+ * point on the faulty tooth reaches the edges of its pit, where the pair
+ * stiffness jumps (the contact width is L - pit_width in between): into
+ * eta[0], eta[1] ascending; returns 2, or 0 without a pit. A table of the
+ * faulty pair needs breakpoints there. */
+int sd_tooth_fault_jumps(const sd_geometry *g, const sd_tooth_fault *fault, double *eta);
+
 /* Hertzian contact stiffness of two materials over contact width L [N/m]:
  * pi L / (2 [(1 - nu1^2)/E1 + (1 - nu2^2)/E2]). */
 double sd_stiffness_hertz(double E1, double nu1, double E2, double nu2, double L);

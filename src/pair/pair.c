@@ -362,13 +362,16 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
             return NULL;
         }
         p->fault_ctx = (sd_revolution_pe_ctx){&p->geom, &p->pe, &p->fault};
+        double jumps[2];
         sd_revolution_spec rs = {.cycles = p->geom.design.gear[fault_gear == 1 ? SD_PINION : SD_GEAR].teeth,
                                  .eta_A = p->geom.eta_A[SD_FLANK_DRIVE],
                                  .contact_ratio = p->geom.contact_ratio,
                                  .healthy = sd_revolution_pe_pair,
                                  .healthy_ctx = &p->pe_ctx,
                                  .faulty = sd_revolution_pe_pair,
-                                 .faulty_ctx = &p->fault_ctx};
+                                 .faulty_ctx = &p->fault_ctx,
+                                 .faulty_jumps = jumps,
+                                 .nfaulty_jumps = sd_tooth_fault_jumps(&p->geom, &p->fault, jumps)};
         if (rs.cycles > SD_MESH_MAX_CYCLES)
             FAIL_KEY("fault.gear", "the faulty gear has %d teeth (allowed: at most %d)", rs.cycles, SD_MESH_MAX_CYCLES);
         p->rev = sd_revolution_alloc(&rs, why, sizeof why);

@@ -124,6 +124,23 @@ static void pit_span(const sd_geometry *g, const sd_tooth_fault *f, double *lo, 
     *hi = sc + 0.5 * f->pit_length;
 }
 
+int sd_tooth_fault_jumps(const sd_geometry *g, const sd_tooth_fault *f, double *eta)
+{
+    if (!pit_active(f)) return 0;
+    /* Inverse of sk = arm^2 / (2 r_b) (sd_stiffness_pair_faulty) with the
+     * drive-flank arm eta p_b (pinion) or L_loa - eta p_b (gear). */
+    double lo, hi, rb = g->r_base[f->gear], pb = g->base_pitch;
+    pit_span(g, f, &lo, &hi);
+    double a[2] = {sqrt(2.0 * rb * fmax(lo, 0.0)), sqrt(2.0 * rb * fmax(hi, 0.0))};
+    for (int j = 0; j < 2; ++j) eta[j] = f->gear == SD_PINION ? a[j] / pb : (g->loa_length - a[j]) / pb;
+    if (eta[0] > eta[1]) {
+        double t = eta[0];
+        eta[0] = eta[1];
+        eta[1] = t;
+    }
+    return 2;
+}
+
 static int fault_active(const sd_tooth_fault *f)
 {
     return f && (f->crack_depth > 0.0 || pit_active(f));

@@ -70,6 +70,31 @@ static int kind_of(int c, int n, int faulty)
     return kind;
 }
 
+/* The breakpoints of a cycle of kind `kind` in [0, 1), ascending: the
+ * switching points 0 and eps - 1, and the phases where a faulty pair in it
+ * jumps (the new pair at eta_A + u, the older one at eta_A + u + 1 while
+ * u < eps - 1); jumps within 1e-12 of another breakpoint merge with it. */
+static size_t cycle_breaks(const sd_revolution_spec *sp, int kind, double *breaks)
+{
+    size_t n = 0;
+    double e1 = sp->contact_ratio - 1.0, cand[2 + 2 * SD_REVOLUTION_MAX_JUMPS] = {0.0, e1};
+    size_t nc = 2;
+    for (int j = 0; sp->faulty && j < sp->nfaulty_jumps; ++j) {
+        double u = sp->faulty_jumps[j] - sp->eta_A;
+        if ((kind & KIND_NEW_FAULTY) && u > 0.0 && u < 1.0) cand[nc++] = u;
+        if ((kind & KIND_OLD_FAULTY) && u - 1.0 > 0.0 && u - 1.0 < e1) cand[nc++] = u - 1.0;
+    }
+    for (size_t i = 1; i < nc; ++i) /* insertion sort: at most 10 */
+        for (size_t j = i; j > 0 && cand[j] < cand[j - 1]; --j) {
+            double t = cand[j];
+            cand[j] = cand[j - 1];
+            cand[j - 1] = t;
+        }
+    for (size_t i = 0; i < nc; ++i)
+        if (n == 0 || cand[i] - breaks[n - 1] > 1e-12) breaks[n++] = cand[i];
+    return n;
+}
+
 #define FAIL(...) do { if (err && errlen) snprintf(err, errlen, __VA_ARGS__); sd_revolution_free(r); return NULL; } while (0)
 
 sd_revolution *sd_revolution_alloc(const sd_revolution_spec *spec, char *err, size_t errlen)
@@ -87,7 +112,9 @@ sd_revolution *sd_revolution_alloc(const sd_revolution_spec *spec, char *err, si
     int faulty = spec->faulty != NULL;
     r->kind0 = kind_of(0, r->cycles, faulty);
     r->kind1 = kind_of(r->cycles > 1 ? 1 : 0, r->cycles, faulty);
-    double breaks[2] = {0.0, spec->contact_ratio - 1.0};
+    if (spec->nfaulty_jumps < 0 || spec->nfaulty_jumps > SD_REVOLUTION_MAX_JUMPS)
+        FAIL("revolution stiffness: %d jumps of the faulty pair (allowed: 0 .. %d)", spec->nfaulty_jumps,
+             SD_REVOLUTION_MAX_JUMPS);
     double tol = spec->tol > 0.0 ? spec->tol : 1e-12;
     /* The healthy table always: it fixes k_mean, and cycles 2 .. N-1 use it. */
     int need[KIND_COUNT] = {1, 0, 0, 0};
@@ -95,15 +122,17 @@ sd_revolution *sd_revolution_alloc(const sd_revolution_spec *spec, char *err, si
     for (int k = 0; k < KIND_COUNT; ++k) {
         if (!need[k]) continue;
         cycle_fn_ctx c = {spec, k, 0};
+        double breaks[2 + 2 * SD_REVOLUTION_MAX_JUMPS];
+        size_t nb = cycle_breaks(spec, k, breaks);
         char cerr[160] = "";
-        r->tab[k] = sd_cycle_table_alloc(cycle_fn, &c, breaks, 2, tol, cerr, sizeof cerr);
+        r->tab[k] = sd_cycle_table_alloc(cycle_fn, &c, breaks, nb, tol, cerr, sizeof cerr);
         /* The cracked or pitted pair comes from adaptive quadratures split
          * where the cut begins: smooth, but only to about 1e-10, which a
          * 1e-12 fit cannot pass. Its cycles take the first of 1e-10, 1e-9
          * that converges (the healthy table keeps tol). */
         for (double t2 = 1e-10; !r->tab[k] && k != KIND_HEALTHY && !c.bad && t2 <= 1.1e-9; t2 *= 10.0) {
             cerr[0] = '\0';
-            r->tab[k] = sd_cycle_table_alloc(cycle_fn, &c, breaks, 2, fmax(tol, t2), cerr, sizeof cerr);
+            r->tab[k] = sd_cycle_table_alloc(cycle_fn, &c, breaks, nb, fmax(tol, t2), cerr, sizeof cerr);
         }
         const char *which = k == KIND_HEALTHY ? "healthy" : "faulty";
         if (c.bad) FAIL("revolution stiffness: the %s pair stiffness is not positive and finite over the contact", which);
