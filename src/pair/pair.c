@@ -218,8 +218,12 @@ static sd_pair *transmission_error(sd_pair *p, const sd_config *c, const sd_stif
     p->relief.length = sd_config_get_double(c, "modification.relief_length") * 1e-3;
     p->relief.shape = (sd_relief_shape)sd_config_get_enum(c, "modification.shape");
     p->relief.gear = (sd_relief_gear)sd_config_get_enum(c, "modification.gear");
-    if (sd_tip_relief_check(&p->geom, &p->relief, why, sizeof why)) FAIL_KEY("modification.relief_length", "%s", why);
     p->ste_model = (sd_ste_model)sd_config_get_enum(c, "ste.model");
+    /* The missing contact analysis first: without it no relief length helps. */
+    if (p->relief.amount > 0.0 && p->ste_model != SD_STE_LOADED)
+        FAIL_KEY("modification.tip_relief", "a tip relief needs ste.model = loaded, the contact analysis that carries it "
+                "into the model (allowed: 0, or ste.model = loaded)");
+    if (sd_tip_relief_check(&p->geom, &p->relief, why, sizeof why)) FAIL_KEY("modification.relief_length", "%s", why);
     p->ste_cycles = 1;
     long harmonics = sd_config_get_int(c, "ste.harmonics");
     int period = (int)sd_config_get_enum(c, "ste.table_period"); /* 0 mesh, 1 pinion, 2 gear */
@@ -244,9 +248,6 @@ static sd_pair *transmission_error(sd_pair *p, const sd_config *c, const sd_stif
     p->inv_k_mean = 1.0 / sd_stiffness_mean(p->stiff);
     /* A relief acts through the loaded contact only; under the other
      * excitations it would be ignored without a word. */
-    if (p->relief.amount > 0.0 && p->ste_model != SD_STE_LOADED)
-        FAIL_KEY("modification.tip_relief", "a tip relief needs ste.model = loaded, the contact analysis that carries it "
-                "into the model (allowed: 0, or ste.model = loaded)");
     if (p->ste_model == SD_STE_LOADED) {
         if (ks->model != SD_STIFFNESS_PE)
             FAIL_KEY("ste.model", "loaded needs stiffness.model = potential-energy: the contact analysis shares the load "
@@ -484,7 +485,7 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
      * rk4-paper step-end reclassification cannot resolve it. */
     if (gp.boundary == SD_BOUNDARY_COMPLIANT && sd_config_get_enum(c, "solver.method") == SD_METHOD_RK4_PAPER)
         FAIL_KEY("impact.boundary", "compliant boundary impacts need an event-locating solver.method (allowed: "
-                                    "instantaneous with rk4-paper, or compliant with dopri5 or rk4)");
+                                    "instantaneous with rk4-paper, or compliant with auto, dop853, dopri5 or rk4)");
 
     /* Each source writes at most its cap and returns its full count.
      * friction none: h = 1 exactly, the model's own unit factor (no table
