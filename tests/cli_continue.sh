@@ -21,6 +21,9 @@
 #     unbounded run: 200 points, periods 16 and 20);
 #   - Fig. 8e's pair without impact: the two folds bounding the hysteresis
 #     loop of an up/down sweep each within one grid step of its jump;
+#   - the section on a switching point (the default mesh phase, switching
+#     impacts on): the orbit is simulate's Poincaré point and ln|mu|/T the
+#     sweep's TLE;
 #   - bad input: exit 2 and one line.
 #
 #   bash tests/cli_continue.sh path/to/spurdyn
@@ -167,6 +170,22 @@ rc=$?
 read -r n10 m10 pm <<<"$(awk -F, '!/^#/ && $1 != "branch" {n[$1]++; per[$1] = $3} END {for (k in n) {if (per[k] == 10) {c++; if (n[k] > m) m = n[k]}; if (per[k] > pm) pm = per[k]}; print c + 0, m + 0, pm + 0}' "$T/band/branch.csv" 2>/dev/null)"
 check "band start sweep: $n10 period-10 branches of at most 20 points (largest $m10), largest period $pm <= 16" \
   '{ [ $rc -eq 0 ] || [ $rc -eq 3 ]; } && [ "$n10" -ge 1 ] && [ "$m10" -eq 20 ] && [ "$pm" -le 16 ]' "rc=$rc $(tail -1 "$T/band.err")"
+# The section on a switching point (the defaults: mesh_phase 0, switching
+# impacts on, one starting at every section point): the map is the one a
+# simulation's Poincaré points follow, so the orbit is simulate's last
+# Poincaré point (1e-8) and ln|mu_max| / T is the sweep's TLE (within 4 of
+# its standard errors). Before the section's event was fired in the map the
+# orbit was 2.6e-3 off and ln|mu|/T -0.1024 against the TLE's -0.0987.
+"$B" simulate -q -o "$T/sw" --set solver.periods=40 2>"$T/sw.err"
+"$B" continue -q --param model.omega --from 1.2 --to 1.201 --max-points 2 -o "$T/cw" 2>"$T/cw.err"
+"$B" sweep -q --param model.omega --from 1.2 --to 1.201 --points 2 --tle --set solver.periods=2000 -o "$T/tw" 2>"$T/tw.err"
+read -r px pv <<<"$(grep -v '^#' "$T/sw/poincare.csv" | tail -1 | awk -F, '{print $3, $4}')"
+read -r cx cv mu <<<"$(awk -F, '!/^#/ && $1 == 0 && $2 == 1.2 {print $4, $5, $7; exit}' "$T/cw/branch.csv")"
+read -r tle tle_err <<<"$(awk -F, '!/^#/ && $1 != "value" {for (i = 1; i <= NF; ++i) if (h[i] == "tle") t = $i; else if (h[i] == "tle_error") e = $i; print t, e; exit} /^value/ {for (i = 1; i <= NF; ++i) h[i] = $i}' "$T/tw/sweep.csv")"
+check "section on a switching point: continue's orbit ($cx, $cv) = simulate's Poincaré point ($px, $pv) to 1e-8" \
+  "awk -v a=$cx -v b=$px -v c=$cv -v d=$pv 'BEGIN {x = a - b; y = c - d; if (x < 0) x = -x; if (y < 0) y = -y; exit !(a != \"\" && x < 1e-8 && y < 1e-8)}'"
+check "section on a switching point: ln|mu_max| / T (|mu| = $mu) = the sweep's TLE $tle +- 4 x $tle_err" \
+  "awk -v m=$mu -v t=$tle -v e=$tle_err 'BEGIN {l = log(m) * 1.2 / (2 * 3.141592653589793); d = l - t; if (d < 0) d = -d; exit !(m > 0 && e > 0 && d < 4 * e)}'"
 # Plot.
 "$B" plot continuation "$T/c" "$T/w" -o "$T/cont.png" 2>"$T/p.err"
 check "plot continuation over the sweep draws a PNG" '[ -s "$T/cont.png" ]' "$(cat "$T/p.err")"

@@ -167,6 +167,13 @@ void sd_gear_sim_free(sd_gear_sim *g);
 /* Put the discrete state in line with (tau, x, v): contact side from x
  * (x >= D drive, x <= -D back), mesh segment from the phase, no impact. */
 void sd_gear_sim_start(sd_gear_sim *g, double tau, const double *y);
+/* The same, but with tau on (within rounding of) a mesh breakpoint the
+ * discrete state is the one arriving there: the segment ending at tau, so
+ * that the solver's first step fires the breakpoint's event (a switching
+ * impact starting with the state y, as in a run that reaches tau). The
+ * stroboscopic map of a section on a switching point is then the one a
+ * simulation's Poincaré points follow (sd_gear_family's make()). */
+void sd_gear_sim_start_arriving(sd_gear_sim *g, double tau, const double *y);
 
 /* The system to hand to sd_solver_alloc (valid while g lives). */
 const sd_system *sd_gear_sim_system(const sd_gear_sim *g);

@@ -45,14 +45,15 @@ typedef struct {
     double cmin, cmax, min_speed;
     size_t events;
     unsigned long long code;
+    double t_end;                /* the map's end: its events belong to the next period */
 } trace;
 
-static void trace_init(trace *tr, const sd_system *sys, const sd_orbit_options *o, double *buf)
+static void trace_init(trace *tr, const sd_system *sys, const sd_orbit_options *o, double *buf, double t_end)
 {
     *tr = (trace){.sys = sys, .dim = sys->dim, .ng = sys->nguards < MAX_GUARDS ? sys->nguards : MAX_GUARDS,
                   .coord = o->coord, .checks = o->dense_checks, .buf = buf,
                   .cmin = INFINITY, .cmax = -INFINITY, .min_speed = INFINITY,
-                  .code = 1469598103934665603ULL}; /* FNV-1a offset basis */
+                  .code = 1469598103934665603ULL, .t_end = t_end}; /* FNV-1a offset basis */
     for (size_t i = 0; i < MAX_GUARDS; ++i) tr->approach[i] = -INFINITY;
 }
 
@@ -121,6 +122,9 @@ static int trace_event(void *ctx, double t, int which, int kind, const double *y
     trace *tr = ctx;
     see_state(tr, yb);
     see_state(tr, ya);
+    /* A time event at the map's end (a switching point on the section)
+     * starts the next period, which counts it at its start. */
+    if (which < 0 && t >= tr->t_end) return 0;
     ++tr->events;
     unsigned long long c = tr->code;
     c = (c ^ (unsigned long long)(which + 2)) * 1099511628211ULL;
@@ -246,7 +250,7 @@ int sd_orbit_map_(const sd_family *f, const double *param, const double *u, cons
     double t1 = (double)o->period * it.in.period, y1[SD_ORBIT_MAX_DIM];
     double *buf = malloc(n * (1 + n) * sizeof *buf);
     trace tr;
-    trace_init(&tr, sys, o, buf);
+    trace_init(&tr, sys, o, buf, t1);
     sd_observer obs = {trace_step, trace_event, &tr};
     if (!buf) rc = SD_ERR_NOMEM;
     else if (M) {

@@ -9,6 +9,7 @@
  */
 #include "spurdyn/gear.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1011,6 +1012,16 @@ void sd_gear_sim_start(sd_gear_sim *g, double tau, const double *y)
     memset(&g->bc, 0, sizeof g->bc);
     g->ev_peak = g->ev_impulse = 0.0;
     sd_gear_sim_clear_counts(g);
+}
+
+void sd_gear_sim_start_arriving(sd_gear_sim *g, double tau, const double *y)
+{
+    sd_gear_sim_start(g, tau, y);
+    const sd_gear_model *m = g->m;
+    double t_start = time_of(m, g->seg_cycle + m->breaks[g->seg]);
+    if (!(fabs(t_start - tau) <= 16.0 * DBL_EPSILON * fmax(1.0, fabs(tau)))) return;
+    if (g->seg == 0) set_segment(g, m->nbreaks - 1, g->seg_cycle - m->span);
+    else set_segment(g, g->seg - 1, g->seg_cycle);
 }
 
 const sd_system *sd_gear_sim_system(const sd_gear_sim *g) { return &g->sys; }

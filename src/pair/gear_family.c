@@ -263,7 +263,10 @@ static int make(void *ctx, const double *param, const double *y0, void *storage,
         release(NULL, s);
         return snprintf(err, errlen, "out of memory"), 1;
     }
-    sd_gear_sim_start(s->sim, 0.0, y0);
+    /* The section (tau = 0) on a switching point fires its event as a run
+     * reaching it does: the map is the one of the simulation's Poincaré
+     * points. */
+    sd_gear_sim_start_arriving(s->sim, 0.0, y0);
     in->sys = *sd_gear_sim_system(s->sim);
     in->tan = sd_gear_sim_tangent();
     in->period = sd_gear_model_mesh_period(m);
