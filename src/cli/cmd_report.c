@@ -9,8 +9,9 @@
 
 static const char *help =
     "usage: spurdyn report DIR [-q]\n"
-    "Writes DIR/report.html for any spurdyn result directory; the page needs no\n"
-    "other file (figures are embedded PNG data URIs). By what DIR holds:\n"
+    "Writes DIR/report.html for a result directory of simulate, sweep, response,\n"
+    "map, basins or paper; the page needs no other file (figures are embedded PNG\n"
+    "data URIs). By what DIR holds:\n"
     "  simulate  (summary.json)  summary and event counts; phase portrait, Poincare\n"
     "                            section, force, spectrum, mesh cycle\n"
     "  sweep     (sweep.csv)     classification by segment and value range, counts;\n"
