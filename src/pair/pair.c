@@ -483,6 +483,11 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
     gp.dissipation = (sd_dissipation_law)sd_config_get_enum(c, "impact.dissipation");
     /* A contact of finite duration needs its entry and exit located; the
      * rk4-paper step-end reclassification cannot resolve it. */
+    /* The closed form replaces the located steps; the paper's fixed steps
+     * have none to replace (it was silently ignored there). */
+    if (sd_config_get_bool(c, "solver.exact_linear") && sd_config_get_enum(c, "solver.method") == SD_METHOD_RK4_PAPER)
+        FAIL_KEY("solver.exact_linear", "the closed form replaces event-located steps, which rk4-paper does not take "
+                                        "(allowed: false with rk4-paper, or true with auto, dop853, dopri5 or rk4)");
     if (gp.boundary == SD_BOUNDARY_COMPLIANT && sd_config_get_enum(c, "solver.method") == SD_METHOD_RK4_PAPER)
         FAIL_KEY("impact.boundary", "compliant boundary impacts need an event-locating solver.method (allowed: "
                                     "instantaneous with rk4-paper, or compliant with auto, dop853, dopri5 or rk4)");
