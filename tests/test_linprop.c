@@ -86,6 +86,71 @@ static void f_exact(const forced *o, double x0, double v0, double t, double *x, 
     *v = vpt + creal(A * r1 * cexp(r1 * t) + B * r2 * cexp(r2 * t));
 }
 
+/* x'' + c x' + k x = F0 + a sin(w t + phi) with the guard x0 - x armed
+ * downwards from x = x0 (a reset onto the surface), leaving it to the
+ * clear side: an independent review's reproducer of a spurious event at the
+ * closed form's rounding noise just after the start. */
+typedef struct {
+    double c, k, F0, a, w, phi, x0, t_hit;
+    int hits;
+} phased;
+static int p_rhs(double t, const double *y, double *f, void *pp)
+{
+    const phased *p = pp;
+    f[0] = y[1];
+    f[1] = p->F0 + p->a * sin(p->w * t + p->phi) - p->c * y[1] - p->k * y[0];
+    return 0;
+}
+static int p_linear(double t, sd_linear_field *L, void *pp)
+{
+    const phased *p = pp;
+    (void)t;
+    sd_linear_field l = {.A = {0.0, 1.0, -p->k, -p->c}, .b = {0.0, p->F0}, .d = {0.0, p->a}, .omega = p->w,
+                         .phase = p->phi, .naffine = 1};
+    l.gc[0][0] = -1.0;
+    l.ge[0] = p->x0;
+    *L = l;
+    return 1;
+}
+static void p_guards(double t, const double *y, double *g, int *dir, void *pp)
+{
+    (void)t;
+    g[0] = ((const phased *)pp)->x0 - y[0];
+    dir[0] = -1;
+}
+static int p_event(double t, double *y, int which, void *pp)
+{
+    phased *p = pp;
+    (void)y, (void)which;
+    if (!p->hits++) p->t_hit = t;
+    return 1;
+}
+static int stop_at_event(void *ctx, double t, int which, int kind, const double *yb, const double *ya)
+{
+    (void)ctx, (void)t, (void)which, (void)kind, (void)yb, (void)ya;
+    return 1;
+}
+static double phased_first(int exact)
+{
+    phased p = {3.6182318872757704, 0.96421358440215688, 0.17735125447558642, 1.0289734907774521,
+                2.6843331312623731, 0.11405962929518713, 0.049241566067182219, NAN, 0};
+    double t0 = 83.908499705189271, y0[2] = {0.049241566067182219, -0.046126402489247487};
+    sd_system sys = {2, p_rhs, 1, p_guards, NULL, p_event, NULL, &p};
+    sd_solver_options o = sd_solver_options_default();
+    o.exact_linear = exact;
+    if (!exact) {
+        o.method = SD_METHOD_DOP853;
+        o.rtol = o.atol = 1e-13;
+    }
+    sd_solver *s = sd_solver_alloc(&sys, &o);
+    sd_solver_set_linear(s, p_linear);
+    sd_solver_reset(s, t0, y0);
+    sd_observer stop = {NULL, stop_at_event, NULL}; /* the guard stays armed: stop at its first event */
+    CHECK(sd_solver_advance(s, t0 + 233.16181283591106, &stop) == SD_OK, "reset start: the run completes");
+    sd_solver_free(s);
+    return p.t_hit - t0;
+}
+
 static double run(forced o, double t_end, int exact, unsigned long *evals, double *t_hit)
 {
     sd_system sys = {2, f_rhs, 1, f_guards, NULL, f_event, NULL, &o};
@@ -284,6 +349,16 @@ int main(void)
         CHECK(w.hits == 1, "one event (the wall is removed at the first)");
         CHECK_CLOSE(w.t_hit, M_PI / 6.0, 1e-12, "the first crossing, pi/6, not a later root of the span");
         sd_solver_free(s);
+    }
+    /* 2d. From a guard reset onto its surface over a long span (233): the
+     *     first event is the real crossing (dop853 at 1e-13), not a root at
+     *     the closed form's rounding noise one ulp after the start, which
+     *     the search located first and took as a crossing within the
+     *     resolution of the start. */
+    {
+        double te = phased_first(1), td = phased_first(0);
+        printf("reset start: first crossing %.15g after the start, dop853 %.15g\n", te, td);
+        CHECK_CLOSE(te, td, 1e-9, "reset start: the first crossing, not the start's rounding noise");
     }
     /* 2c. The bounded search against an independent scan, 400 random
      *     oscillators (under-, over- and undamped, free flight; the guard

@@ -543,8 +543,9 @@ static inline void hermite5_at(const guard_pt *a, const guard_pt *b, int i, doub
 }
 
 /* Clear: p - |g - p| > 0 on [a, b]. Or, with the guard at or beyond its
- * surface on the clear side at both ends (B_0, B_5 >= 0: just reset onto
- * it at a, or a located crossing's last clear point at b), from the inner
+ * surface on the clear side at a (B_0 >= 0: just reset onto it) and beyond
+ * it at b (B_5 > 0: a located crossing's last clear point; an exact touch
+ * g(b) = 0 is not clear), from the inner
  * coefficients m = min B_1..B_4: p >= m (1 - (1-theta)^5 - theta^5) =
  * 5 m u (1 - u) with u = theta (1-theta), and |g - p| <= u^3 M6 d^6 / 6!,
  * so g > 0 on (a, b) when m > M6 d^6 max u^2 / (5 (1 - u)) / 6! =
@@ -559,7 +560,7 @@ static int hermite5_clear(const guard_pt *a, const guard_pt *b, int i, double sg
     for (int j = 2; j < 5; ++j) m = sd_min2(m, h.B[j]);
     double d2 = h.d * h.d, d6 = d2 * d2 * d2;
     if (sd_min2(m, sd_min2(h.B[0], h.B[5])) - M6 * d6 / (64.0 * 720.0) > h.slack) return 1;
-    return h.B[0] >= 0.0 && h.B[5] >= 0.0 && m - M6 * d6 / (60.0 * 720.0) > h.slack;
+    return h.B[0] >= 0.0 && h.B[5] > 0.0 && m - M6 * d6 / (60.0 * 720.0) > h.slack;
 }
 
 /* Monotone: p' - |g' - p'| > 0 on [a, b], scaled by d / 5. */
@@ -741,12 +742,16 @@ static int locate_then_clear(sd_solver *s, const sd_linear_field *L, int k, cons
     guard_pt before;
     locate_affine(s, L, (size_t)k, a, b, cross, &before);
     double tol = 4.0 * DBL_EPSILON * fabs(cross->t), err = 0.0, sg = s->dir[k] < 0 ? 1.0 : -1.0;
+    /* From a guard just reset onto its surface the closed form's rounding
+     * noise can make a "root" within a few ulps of the start: the surface
+     * point itself, not a crossing (the split search below decides). */
+    if (a->g[k] == 0.0 && cross->t - a->t <= 64.0 * tol) return 0;
     if (cross->t - before.t > tol) {
-        double dl = tol, d = cross->t - dl - a->t;
+        before.t = cross->t - tol;
+        double dl = cross->t - before.t, d = before.t - a->t; /* dl exact: the Taylor step is the points' */
         if (!(d > 0.0)) return 0;
         double M3 = sd_linprop_deriv_bound(s->st.lin, L->gc[k], 3, yb);
         double g = cross->g[k], g1 = cross->dg[k], g2 = cross->ddg[k];
-        before.t = cross->t - dl;
         before.g[k] = g - dl * (g1 - 0.5 * dl * g2);
         before.dg[k] = g1 - dl * g2;
         before.ddg[k] = g2;
@@ -790,7 +795,7 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
      * value NaN, a guard along its surface within rounding) would be
      * halved down to 1e-12 of its length everywhere there: an error
      * instead of an endless search (the gear's spans need ~1 split). */
-    enum { DEPTH = 64, SPLITS = 100000 };
+    enum { DEPTH = 64, SPLITS = 100000, SMART = 8 };
     guard_pt stack[DEPTH + 1], a;
     guard_point(s, L, s->t, s->y, P->sn0, P->cs0, &a); /* s->t is the t0 of P */
     guard_point(s, L, t1, y1, sn1, cs1, &stack[0]);
@@ -825,8 +830,13 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             }
             clear = 0;
         }
-        double tm = unclear >= 0 && !crossing ? split_point(&a, b, unclear, s->dir[unclear] < 0 ? 1.0 : -1.0)
-                                              : 0.5 * (a.t + b->t),
+        /* split_point's split may shrink the interval to only 7/8: at most
+         * SMART levels of it, then halving, so that 1e-12 of the span is
+         * reached well before DEPTH (which would take an unresolved
+         * interval as clear). */
+        double tm = unclear >= 0 && !crossing && top <= SMART
+                        ? split_point(&a, b, unclear, s->dir[unclear] < 0 ? 1.0 : -1.0)
+                        : 0.5 * (a.t + b->t),
                ym[2];
         int resolved = clear || d <= 1e-12 * span || top == DEPTH || !(tm > a.t && tm < b->t);
         if (crossing && resolved) {
