@@ -690,7 +690,6 @@ static void test_configured_pit(void)
         CHECK(!sd_fault_from_config(c, g, &pe, gear ? SD_GEAR : SD_PINION, &f, err, sizeof err), err);
         double jumps[2];
         CHECK(sd_tooth_fault_jumps(g, &f, jumps) == 2 && jumps[0] < jumps[1], "a pit has two edges");
-#define PAIR(pitted, eta) pair_k(g, &pe, (pitted) ? &f : NULL, (eta))
         double worst = 0.0, jump_err = 0.0;
         int in_edge = 0, lower = 1;
         for (int cyc = 0; cyc < 2; ++cyc) {
@@ -707,9 +706,8 @@ static void test_configured_pit(void)
                     double direct = (mesh_k(g, &pe, &f, cyc, u + 1e-7) - mesh_k(g, &pe, &f, cyc, u - 1e-7)) / kmean;
                     jump_err = fmax(jump_err, fabs(step - direct) / fabs(direct));
                     /* inside the pit: between the edges */
-                    double inside = e == 0 ? PAIR(1, jumps[0] + 1e-7) : PAIR(1, jumps[1] - 1e-7);
-                    double healthy = e == 0 ? PAIR(0, jumps[0] + 1e-7) : PAIR(0, jumps[1] - 1e-7);
-                    if (!(inside < healthy)) lower = 0;
+                    double eta_in = e == 0 ? jumps[0] + 1e-7 : jumps[1] - 1e-7;
+                    if (!(pair_k(g, &pe, &f, eta_in) < pair_k(g, &pe, NULL, eta_in))) lower = 0;
                 }
             }
             for (int j = 0; j < nu; ++j) {
@@ -717,7 +715,6 @@ static void test_configured_pit(void)
                 worst = fmax(worst, fabs(sd_revolution_eval(rev, cyc + us[j]) * kmean - expect) / expect);
             }
         }
-#undef PAIR
         printf("pit on the %s: %d edges in cycles 0-1, table vs direct pairs %.2g, jumps %.2g\n",
                gear ? "gear" : "pinion", in_edge, worst, jump_err);
         CHECK(in_edge >= 2, "the pit's edges fall inside cycles 0 and 1");

@@ -629,7 +629,7 @@ static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg
 /* Root of affine guard i on [a, b] (a on the clear side or on the surface
  * leaving it to the clear side, b on the crossed side) on the closed form,
  * into *out and the last point found on the clear side into *before (a
- * itself when none is later): the first probe at hermite5_root,
+ * itself when none is later; before may be NULL): the first probe at hermite5_root,
  * then Halley steps with the exact slope and curvature (Newton where the
  * curvature term would dominate; about two evaluations in all), kept inside
  * the bracket (a step outside it takes the regula falsi point instead);
@@ -680,7 +680,7 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
         else hi = cur;
     }
     *out = cur != a && cur->g[i] == 0.0 ? *cur : *hi;
-    *before = *lo;
+    if (before) *before = *lo;
 }
 
 /* Where to split [a, b] when guard i could not be proved clear there: at
@@ -771,7 +771,9 @@ static int locate_then_clear(sd_solver *s, const sd_linear_field *L, int k, cons
 
 /* Earliest crossing of an armed affine guard on the closed form over
  * [s->t, t1] (y1 the state at t1), -1 for none, or -2 when SPLITS
- * halvings did not resolve the span: intervals are split only where
+ * halvings did not resolve the span: a crossing evident from the ends is
+ * located first and the stretch before it proved clear afterwards
+ * (locate_then_clear, once a span); intervals are split only where
  * the quintic Hermite bounds cannot rule a crossing out, so a span far
  * from every surface costs one evaluation, and no crossing, however brief,
  * is missed (down to an interval of 1e-12 of the span: a tangency within
@@ -843,8 +845,8 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             int best = -1;
             for (size_t i = 0; i < ng; ++i) {
                 if (!s->dir[i] || !crosses(s->dir[i], a.g[i], b->g[i])) continue;
-                guard_pt c, before;
-                locate_affine(s, L, i, &a, b, &c, &before);
+                guard_pt c;
+                locate_affine(s, L, i, &a, b, &c, NULL);
                 if (best < 0 || c.t < cross->t) {
                     best = (int)i;
                     *cross = c;
