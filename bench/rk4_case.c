@@ -4,13 +4,15 @@
  * process start, checks and output files, as the peer's own timing covers
  * its sweep loop only (bench/peers/rk4_rect.c).
  *
- * Usage: rk4_case FROM TO POINTS [SET ...]
- *   SET: section.key=value settings. Prints one line "value x v" per
+ * Usage: rk4_case FROM TO POINTS [SET ...] [--points-only]
+ *   SET: section.key=value settings; --points-only as the sweep's
+ *   (sd_sweep_options.points_only: no uniform samples). Prints one line "value x v" per
  *   Poincaré point in row order (as bifurcation.csv) and, on stderr, the
  *   CPU seconds of sd_sweep_run. callgrind counts the sweep alone with
  *   --toggle-collect=sd_sweep_run. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "spurdyn/schema.h"
@@ -26,15 +28,18 @@ static double cpu_now(void)
 int main(int argc, char **argv)
 {
     if (argc < 4) {
-        fprintf(stderr, "usage: rk4_case FROM TO POINTS [SET ...]\n");
+        fprintf(stderr, "usage: rk4_case FROM TO POINTS [SET ...] [--points-only]\n");
         return 2;
     }
     size_t n;
     const sd_config_key *schema = sd_schema(&n);
     sd_config *cfg = sd_config_alloc(schema, n);
     char err[512];
+    int points_only = 0;
     for (int i = 4; i < argc; ++i)
-        if (sd_config_set(cfg, argv[i], err, sizeof err)) {
+        if (!strcmp(argv[i], "--points-only")) {
+            points_only = 1;
+        } else if (sd_config_set(cfg, argv[i], err, sizeof err)) {
             fprintf(stderr, "%s\n", err);
             return 2;
         }
@@ -46,6 +51,7 @@ int main(int argc, char **argv)
     o.directions = SD_SWEEP_UP;
     o.impact = SD_SWEEP_IMPACT_OFF;
     o.threads = 1;
+    o.points_only = points_only;
     sd_sweep_result *r = NULL;
     double c0 = cpu_now();
     int rc = sd_sweep_run(cfg, &o, &r, err, sizeof err);

@@ -21,6 +21,10 @@ bench/rk4_case.c (no process start, checks or output files; its CPU
 seconds, callgrind --toggle-collect=sd_sweep_run), as the SciPy comparison
 does (bench/scipy_compare.py).
 
+spurdyn runs with and without --points-only: the peer computes the
+Poincare points only, the sweep without it also the extremes and RMS of
+x and F from 64 uniform samples a period.
+
 Usage: rk4_compare.py SPURDYN PEER_BINARY [RK4_CASE]  -> Markdown tables and
 the ratios at equal accuracy."""
 import os
@@ -45,7 +49,7 @@ def spurdyn_cmd(d, extra):
     args = [BIN, "sweep", "-q", "--param", "model.omega", "--from", str(W0), "--to", str(W1), "--points",
             str(POINTS), "--impact", "off", "--threads", "1", "-o", d]
     for s in SETS + extra:
-        args += ["--set", s]
+        args += [s] if s.startswith("--") else ["--set", s]
     return args
 
 
@@ -126,11 +130,15 @@ def err(a, b):
 SPURDYN_RUNS = [[f"solver.method={m}", f"solver.tol={tol}"]
                 for m, tol in (("dopri5", "1e-8"), ("dopri5", "1e-10"), ("dop853", "1e-8"), ("dop853", "1e-10"))]
 SPURDYN_RUNS.append(["solver.exact_linear=true"])
+# The peer computes the Poincare points only; --points-only drops the
+# sweep's uniform samples (x_min, x_max, x_rms, F_max), the same points.
+SPURDYN_RUNS.append(["solver.exact_linear=true", "--points-only"])
 
 
 def name_of(extra):
-    return "exact_linear" if extra == ["solver.exact_linear=true"] else \
-        f"{extra[0].split('=')[1]} tol {extra[1].split('=')[1]}"
+    if extra[0] == "solver.exact_linear=true":
+        return "exact_linear" + (" --points-only" if "--points-only" in extra else "")
+    return f"{extra[0].split('=')[1]} tol {extra[1].split('=')[1]}"
 
 
 def table(run_peer, run_spurdyn, what):

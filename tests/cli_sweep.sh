@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tests/cli_sweep.sh — `spurdyn sweep` end to end: help, the three output
 # files (provenance, CSV headers and shapes, empty tle column without --tle,
-# numeric with it), byte-identical output for --threads 1 and 2, the
+# numeric with it), --points-only (the same points and rows, the sampled
+# columns empty), byte-identical output for --threads 1 and 2, the
 # config.ini round trip, -q, the progress bar on a terminal, one-line exit-2
 # errors for bad arguments, and exit 3 with '# INCOMPLETE' and the partial
 # rows on a numerical fault.
@@ -108,6 +109,28 @@ if [ $rc -eq 0 ] && [ $same = 1 ]; then ok "--threads 1 and 2: byte-identical fi
 same=1
 for f in sweep.csv bifurcation.csv config.ini; do cmp -s "$T/a/$f" "$T/c/$f" || same=0; done
 if [ $rc -eq 0 ] && [ $same = 1 ]; then ok "default --threads: byte-identical files"; else bad "default --threads: byte-identical files" "rc=$rc"; fi
+
+# --points-only: the same Poincare points and the same rows but for the
+# sampled columns (x_min, x_max, x_rms, F_max and their um/N copies), which
+# are empty; the flag is in the provenance (a checkpoint's identity).
+"$B" "${SWEEP[@]}" --points-only -o "$T/po" -q; rc=$?
+po=$(paste -d'|' <(grep -v '^#' "$T/a/sweep.csv") <(grep -v '^#' "$T/po/sweep.csv") | tail -n +2 | awk -F'|' '
+  { split($1, a, ","); n = split($2, b, ",")
+    if (n != 20) { print "fields " n; exit }
+    for (j = 1; j <= 20; ++j) {
+      sampled = (j >= 6 && j <= 9) || (j >= 16 && j <= 19)
+      if (sampled && b[j] != "") { print "row " NR " column " j " not empty: " b[j]; exit }
+      if (sampled && a[j] == "") { print "row " NR " column " j " empty without --points-only"; exit }
+      if (!sampled && a[j] != b[j]) { print "row " NR " column " j ": " a[j] " vs " b[j]; exit }
+    }
+    rows++ }
+  END { print rows }')
+if [ $rc -eq 0 ] && [ "$po" = 16 ] && cmp -s <(grep -v '^#' "$T/a/bifurcation.csv") <(grep -v '^#' "$T/po/bifurcation.csv"); then
+  ok "--points-only: the same Poincare points and rows, the sampled columns empty"
+else
+  bad "--points-only: the same Poincare points and rows, the sampled columns empty" "rc=$rc $po"
+fi
+if head -1 "$T/po/sweep.csv" | grep -q -- '--impact both --points-only$'; then ok "--points-only in the provenance"; else bad "--points-only in the provenance" "$(head -1 "$T/po/sweep.csv")"; fi
 
 # config.ini reads back to the same sweep.
 "$B" sweep --param model.omega --from 1 --to 1.6 --points 4 --direction both --impact both -c "$T/a/config.ini" -o "$T/d" -q; rc=$?

@@ -100,6 +100,9 @@ static void test_sweep(void)
           "off-grid values are bad input");
     CHECK(!r && strstr(err, "values[1] = 1.05"), err);
     const double grid[3] = {1.0, 1.15, 1.3};
+    CHECK(sd_embed_sweep(c, "model.omega", grid, 3, NULL, NULL, 4, 1, &r, err, sizeof err) == SD_EMBED_ERR_INPUT &&
+              !r && strstr(err, "flags = 4"),
+          "unknown flag bits are bad input naming them");
     CHECK(sd_embed_sweep(c, "model.omega", grid, 3, "both", "off", 1, 2, &r, err, sizeof err) == SD_EMBED_OK, err);
     size_t rows = r ? sd_embed_table_find(r, "rows") : SD_EMBED_NONE;
     CHECK(rows != SD_EMBED_NONE && sd_embed_table_rows(r, rows) == 6, "2 directions x 3 values");

@@ -4,7 +4,8 @@
  * up/down agreement where the motion is unique), the known permanent-
  * contact period-1 motion at a large load without impact, the shape of the
  * result (rows, Poincaré points per value), progress on the caller's
- * thread, faults (partial rows, the value named) and the TLE column. */
+ * thread, faults (partial rows, the value named), the TLE column and
+ * points_only (the same points and rows without the sampled columns). */
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -388,6 +389,58 @@ static void test_tle(void)
     sd_config_free(c);
 }
 
+/* points_only (spurdyn/sweep.h): the samples feed nothing back, so every
+ * row's period, motion, TLE, disengaged fraction, back contact and final
+ * state and every Poincaré point are those of the sweep with samples, bit
+ * for bit, and only x_min, x_max, x_rms, F_max become NaN; on an impacting
+ * integrated sweep (both directions and impact settings, with TLE) and on
+ * the closed form's impact-free rectangular one. */
+static void test_points_only(void)
+{
+    static const char *const integrated[] = {"solver.transient=40", "solver.periods=30", NULL};
+    static const char *const closed[] = {"solver.transient=40", "solver.periods=30", "stiffness.model=rectangular",
+                                         "friction.model=none", "impact.enabled=false", "solver.exact_linear=true",
+                                         NULL};
+    const char *const *cases[2] = {integrated, closed};
+    for (int k = 0; k < 2; ++k) {
+        sd_config *c = config(cases[k]);
+        sd_sweep_options o = sd_sweep_options_default();
+        o.param = "model.omega";
+        o.from = 0.8;
+        o.to = 1.6;
+        o.points = 5;
+        o.directions = k ? SD_SWEEP_UP : SD_SWEEP_UP | SD_SWEEP_DOWN;
+        o.impact = k ? 0 : SD_SWEEP_IMPACT_ON | SD_SWEEP_IMPACT_OFF;
+        o.tle = !k;
+        sd_sweep_result *full = NULL, *pts = NULL;
+        char err[512];
+        CHECK(sd_sweep_run(c, &o, &full, err, sizeof err) == SD_SWEEP_OK, err);
+        o.points_only = 1;
+        CHECK(sd_sweep_run(c, &o, &pts, err, sizeof err) == SD_SWEEP_OK, err);
+        if (full && pts) {
+            int nan_cols = 1, sampled = 1, impacts = 0;
+            CHECK(full->nrows == pts->nrows && full->nrows == (k ? 5u : 20u), "points_only: the same rows");
+            for (size_t i = 0; i < full->nrows && i < pts->nrows; ++i) {
+                sd_sweep_row a = full->rows[i], b = pts->rows[i];
+                nan_cols &= isnan(b.x_min) && isnan(b.x_max) && isnan(b.x_rms) && isnan(b.F_max);
+                sampled &= isfinite(a.x_min) && a.x_max > a.x_min && a.x_rms > 0.0 && isfinite(a.F_max);
+                impacts += a.x_min < 1.0; /* contact lost: the impacting branch was reached */
+                b.x_min = a.x_min, b.x_max = a.x_max, b.x_rms = a.x_rms, b.F_max = a.F_max;
+                CHECK(same_row(&a, &b), "points_only: every other column bit-identical");
+            }
+            CHECK(nan_cols, "points_only: x_min, x_max, x_rms, F_max NaN");
+            CHECK(sampled, "without points_only: the sampled columns are computed");
+            CHECK(k || impacts > 0, "the integrated case loses contact somewhere (it exercises the events)");
+            CHECK(full->npoincare == pts->npoincare &&
+                      !memcmp(full->poincare, pts->poincare, 2 * full->npoincare * sizeof(double)),
+                  "points_only: the Poincare points bit-identical");
+        }
+        sd_sweep_result_free(full);
+        sd_sweep_result_free(pts);
+        sd_config_free(c);
+    }
+}
+
 /* Chunks (spurdyn/sweep.h): where the attractor is unique the chunked
  * sweep finds the same steady states as the unchained one (to the
  * transient's decay); its layout is the unchunked one; it is bit-identical
@@ -515,5 +568,6 @@ int main(void)
     test_permanent_contact();
     test_faults();
     test_tle();
+    test_points_only();
     return check_report("test_sweep");
 }

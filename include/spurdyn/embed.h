@@ -96,7 +96,9 @@ int sd_embed_simulate(const sd_config *c, sd_embed_result **out, char *err, size
  * sweep continues the state along it, so any other list would be a
  * different computation; a value off the grid by more than 1e-12 of the
  * step is an input error naming it. direction: "up", "down" or "both"
- * (NULL: up); impact: "on", "off" or "both" (NULL: as configured); threads
+ * (NULL: up); impact: "on", "off" or "both" (NULL: as configured); flags:
+ * SD_EMBED_SWEEP_TLE (--tle) and SD_EMBED_SWEEP_POINTS_ONLY (--points-only:
+ * x_min, x_max, x_rms, F_max NaN); threads
  * 0: all cores (the result does not depend on it). JSON: {"param",
  * "segments", "values_total", "complete", "fault", "config"}. Tables:
  *   "rows"        value, direction*, impact*, period, tle, x_min, x_max,
@@ -106,8 +108,9 @@ int sd_embed_simulate(const sd_config *c, sd_embed_result **out, char *err, size
  *   "bifurcation" value, direction*, impact*, x, v    (bifurcation.csv)
  * On SD_EMBED_ERR_NUMERICAL the rows up to the failed value (sweep.h:
  * "Faults"); err as the CLI prints it. */
+enum { SD_EMBED_SWEEP_TLE = 1, SD_EMBED_SWEEP_POINTS_ONLY = 2 };
 int sd_embed_sweep(const sd_config *c, const char *param, const double *values, size_t n, const char *direction,
-                   const char *impact, int tle, int threads, sd_embed_result **out, char *err,
+                   const char *impact, int flags, int threads, sd_embed_result **out, char *err,
                    size_t errlen);
 
 /* `spurdyn continue --param PARAM --from from --to to --period PERIOD

@@ -121,6 +121,14 @@ typedef struct {
     int directions;      /* SD_SWEEP_UP | SD_SWEEP_DOWN (nonzero) */
     int impact;          /* SD_SWEEP_IMPACT_ON | SD_SWEEP_IMPACT_OFF, or 0 */
     int tle;             /* compute the top Lyapunov exponent per value */
+    /* The bifurcation diagram alone: no uniform samples of the recorded
+     * window, so the rows' x_min, x_max, x_rms and F_max are NaN (not
+     * computed); the Poincaré points, the period, the motion, the TLE,
+     * disengaged_fraction and back_contact (from the events and the time in
+     * each state) are the same as without it, bit for bit. The samples are
+     * about a sixth of an impact-free closed-form sweep's work
+     * (bench/RESULTS.md section 2b). */
+    int points_only;
     int threads;         /* worker threads; 0: number of online cores */
     /* Chunks (see "Parallelism" above): 0 or 1: none, each segment one
      * chain; K > 1: each segment's values in K consecutive chunks run
@@ -160,7 +168,7 @@ typedef struct {
     const struct sd_work_source_ *source;
 } sd_sweep_options;
 
-/* points 0, directions UP, impact 0, tle 0, threads 0, no chunks, no
+/* points 0, directions UP, impact 0, tle 0, points_only 0, threads 0, no chunks, no
  * progress, no resume or hooks. */
 sd_sweep_options sd_sweep_options_default(void);
 
@@ -174,8 +182,9 @@ typedef struct sd_sweep_row_ {
     double tle_error;            /* its standard error (spurdyn/lyapunov.h top_error); NaN without TLE */
     int motion;                  /* sd_motion (spurdyn/classify.h, default options) from period, TLE and the
                                   * row's Poincaré points: without TLE periodic or unresolved */
-    double x_min, x_max, x_rms;  /* over the recorded window */
-    double F_max;                /* largest dynamic mesh force, boundary-impact peaks included */
+    double x_min, x_max, x_rms;  /* over the recorded window; NaN with points_only */
+    double F_max;                /* largest dynamic mesh force, boundary-impact peaks included; NaN with
+                                    points_only */
     double disengaged_fraction;  /* time fraction in the disengaged state */
     int back_contact;            /* 1: x reached -D (back-side contact) */
     double x_end, v_end;         /* final state (the next value's start) */

@@ -206,14 +206,18 @@ def _impact_text(impact):
     return str(impact).encode()
 
 
-def sweep(param, values, sets=None, impact=None, tle=False, direction="up", threads=0, config=None):
+def sweep(param, values, sets=None, impact=None, tle=False, direction="up", threads=0, config=None,
+          points_only=False):
     """`spurdyn sweep` in memory: param (a real-valued "section.key") over
     values, which must be the CLI's evenly spaced grid (numpy.linspace(A, B,
     N)): each value starts from the previous one's final state.
 
     impact: None (as configured), "on"/True, "off"/False or "both";
     direction: "up", "down" or "both"; tle: also the top Lyapunov exponent
-    per value; threads: 0 = all cores (the result does not depend on it).
+    per value; threads: 0 = all cores (the result does not depend on it);
+    points_only: the bifurcation diagram alone (`--points-only`): no uniform
+    samples, so x_min, x_max, x_rms and F_max are NaN, everything else the
+    same bit for bit, at about 1/6 less work on an impact-free closed form.
 
     Returns a dict of arrays, one entry per row (value, direction, impact)
     with sweep.csv's columns (value, direction, impact, period, tle, x_min,
@@ -232,8 +236,8 @@ def sweep(param, values, sets=None, impact=None, tle=False, direction="up", thre
 
     with _Config(sets, config) as c:
         return _call(_lib.lib.sd_embed_sweep, make, c, str(param).encode(), cvals, vals.size,
-                     None if direction is None else str(direction).encode(), _impact_text(impact), int(bool(tle)),
-                     int(threads))
+                     None if direction is None else str(direction).encode(), _impact_text(impact),
+                     (1 if tle else 0) | (2 if points_only else 0), int(threads))
 
 
 def lyapunov(sets=None, method="variational", nexp=2, config=None):

@@ -22,7 +22,8 @@
 
 static const char *help =
     "usage: spurdyn sweep --param KEY --from A --to B --points N [--direction up|down|both]\n"
-    "                     [--impact on|off|both] [--tle] [--threads N] [--chunks K [--overlap W]]\n"
+    "                     [--impact on|off|both] [--tle] [--points-only] [--threads N]\n"
+    "                     [--chunks K [--overlap W]]\n"
     "                     [-c FILE]\n"
     "                     [--set section.key=value ...] [-o DIR] [--plot] [--resume] [-q]\n"
     "Steps the real-valued configuration key KEY over N values from A to B\n"
@@ -32,6 +33,8 @@ static const char *help =
     "  --direction  up: A to B, down: B to A, both: two independent sweeps (default up)\n"
     "  --impact     on/off overrides impact.enabled, both runs each (default: as configured)\n"
     "  --tle        top Lyapunov exponent per value (solver.periods periods from the final state)\n"
+    "  --points-only  no uniform samples: x_min, x_max, x_rms, F_max (and in um, N)\n"
+    "               empty, the rest bit-identical; less work (bench/RESULTS.md 2b)\n"
     "  --threads N  worker threads (default: number of cores; 1 per rank under mpirun);\n"
     "               the (direction, impact) segments run in parallel, so at most 4\n"
     "               threads (or MPI ranks, docs/CLUSTER.md) are used unless --chunks;\n"
@@ -45,8 +48,9 @@ static const char *help =
     "Writes to DIR (default out/):\n"
     "  sweep.csv         value,direction,impact,period,tle,x_min,x_max,x_rms,F_max,\n"
     "                    disengaged_fraction,back_contact,tle_error,motion (tle and its\n"
-    "                    standard error empty without --tle; period 0: none up to\n"
-    "                    output.max_period; back_contact 1: x reached -D; motion:\n"
+    "                    standard error empty without --tle, the x and F columns with\n"
+    "                    --points-only; period 0: none up to output.max_period;\n"
+    "                    back_contact 1: x reached -D; motion:\n"
     "                    periodic, quasi-periodic, chaotic or unresolved, from the period,\n"
     "                    the TLE against 3 standard errors and the Poincare set, docs/MODEL.md)\n"
     "  bifurcation.csv   value,direction,impact,x,v for every recorded Poincare point\n"
@@ -136,11 +140,20 @@ static void write_rows(FILE *f, const void *ctx)
         }
         double ph[4];
         sd_row_scales_at(&rs, &w->value, ph);
-        fprintf(f, "%s,%s,%s,%d,%s,%.12g,%.12g,%.12g,%.12g,%.12g,%d,%s,%s,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.17g\n",
+        /* x_min, x_max, x_rms, F_max (dimensionless, then in um and N):
+         * empty when not computed (--points-only) */
+        char xb[4][40] = {"", "", "", ""}, pb[4][40] = {"", "", "", ""};
+        if (!sj->o->points_only) {
+            const double v[4] = {w->x_min, w->x_max, w->x_rms, w->F_max};
+            for (int j = 0; j < 4; ++j) {
+                snprintf(xb[j], sizeof xb[j], "%.12g", v[j]);
+                snprintf(pb[j], sizeof pb[j], "%.12g", v[j] * (j < 3 ? ph[1] * 1e6 : ph[0]));
+            }
+        }
+        fprintf(f, "%s,%s,%s,%d,%s,%s,%s,%s,%s,%.12g,%d,%s,%s,%.12g,%.12g,%s,%s,%s,%s,%.17g\n",
                 sd_sweep_format(w->value, vb, sizeof vb), direction_name(w->direction), impact_name(w->impact),
-                w->period, tb, w->x_min, w->x_max, w->x_rms, w->F_max, w->disengaged_fraction, w->back_contact, eb,
-                sd_motion_name((sd_motion)w->motion), ph[2], ph[3], w->x_min * ph[1] * 1e6, w->x_max * ph[1] * 1e6,
-                w->x_rms * ph[1] * 1e6, w->F_max * ph[0], ph[1] * 1e6);
+                w->period, tb, xb[0], xb[1], xb[2], xb[3], w->disengaged_fraction, w->back_contact, eb,
+                sd_motion_name((sd_motion)w->motion), ph[2], ph[3], pb[0], pb[1], pb[2], pb[3], ph[1] * 1e6);
     }
 }
 
@@ -170,6 +183,7 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
     /* Sweep options first; the rest goes to the common parser. */
     sd_sweep_options so = sd_sweep_options_default();
     so.tle = cli_take_flag(&argc, argv, "--tle");
+    so.points_only = cli_take_flag(&argc, argv, "--points-only");
     cli_param_range_text rt = {0};
     const char *chunks = NULL, *overlap = NULL;
     const cli_value_option opts[] = {CLI_PARAM_RANGE_OPTIONS(rt),
@@ -207,8 +221,9 @@ int cmd_sweep(int argc, char **argv, cli_dist *d)
      * shapes the output, but not --threads (the output does not depend on
      * it, and must stay byte-identical across thread counts). */
     char args[512];
-    cli_param_range_args(&rt, &pr, args, sizeof args - 80);
+    cli_param_range_args(&rt, &pr, args, sizeof args - 100); /* room for the flags below */
     if (so.tle) strcat(args, " --tle");
+    if (so.points_only) strcat(args, " --points-only");
     if (so.chunks > 1) /* part of the result's identity (spurdyn/sweep.h) */
         snprintf(args + strlen(args), 80, " --chunks %ld --overlap %ld", so.chunks, so.overlap);
     cfg = sd_config_text(c, 0);

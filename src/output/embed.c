@@ -273,7 +273,7 @@ static int add_sweep_tables(sd_embed_result *r, const sd_sweep_result *s)
 }
 
 int sd_embed_sweep(const sd_config *c, const char *param, const double *values, size_t n, const char *direction,
-                   const char *impact, int tle, int threads, sd_embed_result **out, char *err, size_t errlen)
+                   const char *impact, int flags, int threads, sd_embed_result **out, char *err, size_t errlen)
 {
     *out = NULL;
     say(err, errlen, "%s", "");
@@ -290,7 +290,12 @@ int sd_embed_sweep(const sd_config *c, const char *param, const double *values, 
     o.from = values[0];
     o.to = values[n - 1];
     o.points = (long)n;
-    o.tle = tle != 0;
+    if (flags & ~(SD_EMBED_SWEEP_TLE | SD_EMBED_SWEEP_POINTS_ONLY)) {
+        say(err, errlen, "flags = %d: unknown bits (allowed: SD_EMBED_SWEEP_TLE | SD_EMBED_SWEEP_POINTS_ONLY)", flags);
+        return SD_EMBED_ERR_INPUT;
+    }
+    o.tle = (flags & SD_EMBED_SWEEP_TLE) != 0;
+    o.points_only = (flags & SD_EMBED_SWEEP_POINTS_ONLY) != 0;
     o.threads = threads;
     if (sd_sweep_check(c, &o, err, errlen)) return SD_EMBED_ERR_INPUT;
     sd_sweep_result *s = NULL;

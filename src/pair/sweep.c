@@ -141,9 +141,10 @@ void sd_sweep_result_free(sd_sweep_result *r)
     free(r);
 }
 
-static void gear_row(const sd_family_row *w, const double *end, sd_sweep_row *r)
+static void gear_row(const sd_family_row *w, const double *end, int points_only, sd_sweep_row *r)
 {
     const double *e = w->r.extra;
+    double sampled = points_only ? NAN : 1.0; /* the columns the uniform samples give */
     *r = (sd_sweep_row){.value = w->value,
                         .direction = w->direction,
                         .impact = e[SD_GEAR_COL_IMPACT] != 0.0,
@@ -151,10 +152,10 @@ static void gear_row(const sd_family_row *w, const double *end, sd_sweep_row *r)
                         .tle = w->r.tle,
                         .tle_error = w->r.tle_error,
                         .motion = (int)w->r.motion,
-                        .x_min = w->r.coord_min,
-                        .x_max = w->r.coord_max,
-                        .x_rms = e[SD_GEAR_COL_X_RMS],
-                        .F_max = e[SD_GEAR_COL_F_MAX],
+                        .x_min = sampled * w->r.coord_min,
+                        .x_max = sampled * w->r.coord_max,
+                        .x_rms = sampled * e[SD_GEAR_COL_X_RMS],
+                        .F_max = sampled * e[SD_GEAR_COL_F_MAX],
                         .disengaged_fraction = e[SD_GEAR_COL_DISENGAGED],
                         .back_contact = e[SD_GEAR_COL_BACK_CONTACT] != 0.0,
                         .x_end = end[0],
@@ -191,7 +192,7 @@ static int hook_value(void *ctx, size_t unit, size_t k, const sd_family_row *w, 
 {
     const sd_sweep_options *o = ctx;
     sd_sweep_row r;
-    gear_row(w, end, &r);
+    gear_row(w, end, o->points_only, &r);
     return o->on_value(o->hook_ctx, unit, k, &r, poincare);
 }
 
@@ -259,6 +260,7 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
         fo.y0 = y0;
         fo.run = sd_gear_run_options(c);
         fo.run.tle = o->tle ? 1 : 0;
+        if (o->points_only) fo.run.dense_checks = 0; /* sd_gear_family: no uniform samples */
         fo.threads = o->threads;
         fo.on_progress = o->on_progress;
         fo.ctx = o->ctx;
@@ -282,7 +284,7 @@ int sd_sweep_run(const sd_config *c, const sd_sweep_options *o, sd_sweep_result 
             rc = SD_SWEEP_ERR_NOMEM;
             snprintf(err, errlen, "out of memory");
         } else {
-            for (size_t j = 0; j < fr->nrows; ++j) gear_row(&fr->rows[j], fr->end + 2 * j, &r->rows[j]);
+            for (size_t j = 0; j < fr->nrows; ++j) gear_row(&fr->rows[j], fr->end + 2 * j, o->points_only, &r->rows[j]);
             r->nrows = fr->nrows;
             r->poincare = fr->poincare; /* dim 2: (x, v) interleaved, the layout of sd_sweep_result */
             fr->poincare = NULL;

@@ -1,6 +1,7 @@
 """spurdyn.sweep against `spurdyn sweep` with the same arguments: the same
 rows (sweep.csv, %.12g) and Poincare points (bifurcation.csv, %.15g), both
-directions and impact settings, with the TLE."""
+directions and impact settings, with the TLE; points_only drops only the
+sampled columns."""
 import os
 
 import numpy as np
@@ -61,3 +62,19 @@ def test_without_tle_the_exponent_is_nan():
     sw = spurdyn.sweep("model.omega", VALUES[:2], QUICK)
     assert np.isnan(sw["tle"]).all() and np.isnan(sw["tle_error"]).all()
     assert list(sw["direction"]) == ["up", "up"]
+
+
+def test_points_only_same_points_without_the_sampled_columns(both):
+    """points_only (`--points-only`): the samples feed nothing back, so the
+    Poincare points and the unsampled columns are the full sweep's bit for
+    bit, and x_min, x_max, x_rms, F_max are NaN."""
+    py, _, _ = both
+    po = spurdyn.sweep("model.omega", VALUES, QUICK, impact="both", tle=True, direction="both", threads=2,
+                       points_only=True)
+    for k in ("x_min", "x_max", "x_rms", "F_max"):
+        assert np.isnan(po[k]).all() and np.isfinite(py[k]).all(), k
+    for k in ("value", "direction", "impact", "period", "motion", "back_contact", "tle", "tle_error",
+              "disengaged_fraction", "x_end", "v_end"):
+        np.testing.assert_array_equal(po[k], py[k], err_msg=k)
+    for k in ("value", "x", "v"):
+        np.testing.assert_array_equal(po["bifurcation"][k], py["bifurcation"][k], err_msg=k)
