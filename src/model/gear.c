@@ -720,7 +720,9 @@ static double stiffness_rate_left(const sd_gear_model *m, double t)
 
 /* A switching point is passed at time t while in contact: start the Hertz
  * impact interval if the impact force exceeds the meshing force (Eq 17-23). */
-static void start_switching_impact(sd_gear_sim *g, double t, const double *y, double k_before)
+/* seg_before: the segment that ended at t (its stiffness's left limit
+ * there is the impact's start). */
+static void start_switching_impact(sd_gear_sim *g, double t, const double *y, size_t seg_before)
 {
     const sd_gear_model *m = g->m;
     const sd_gear_params *p = &m->p;
@@ -732,6 +734,7 @@ static void start_switching_impact(sd_gear_sim *g, double t, const double *y, do
      * the teeth close in on each other (the deflection sign x - D grows). */
     if (p->switching_start == SD_SWITCHING_START_APPROACH && !(sign * y[1] > 0.0)) return;
     double fx = backlash_fn(m, g->contact, y[0]);
+    double k_before = eval_seg(m, m->cycle.stiffness, seg_before, seg_hi(m, seg_before));
     double f_start = sign * (k_before * fx + p->damping * y[1]);
     double f_peak = sd_hertz_peak_force(p->hertz_ratio, v0);
     double ts = m->hertz_c * pow(p->hertz_ratio, -0.4) * pow(v0, -0.2);
@@ -773,12 +776,12 @@ static void start_switching_impact(sd_gear_sim *g, double t, const double *y, do
  * another breakpoint. */
 static int pass_breakpoint(sd_gear_sim *g, double t, const double *y)
 {
-    double k_before = eval_seg(g->m, g->m->cycle.stiffness, g->seg, seg_hi(g->m, g->seg));
+    size_t before = g->seg;
     next_segment(g);
     int sw = g->m->switching[g->seg];
     if (!sw) return SD_EV_NONE;
     if (g->contact == SD_CONTACT_NONE || g->bc.active) return SD_EV_SWITCH_FREE;
-    start_switching_impact(g, t, y, k_before);
+    start_switching_impact(g, t, y, before);
     return sw > 0 ? SD_EV_SWITCH_SINGLE_TO_DOUBLE : SD_EV_SWITCH_DOUBLE_TO_SINGLE;
 }
 
@@ -1049,9 +1052,8 @@ int sd_gear_sim_linear(double tau, sd_linear_field *L, void *sim)
     if (g->bc.active) return 0;
     if (g->contact == SD_CONTACT_NONE) return 1;
     if (!m->seg_const[g->seg]) return 0;
-    double mid = 0.5 * (m->breaks[g->seg] + seg_hi(m, g->seg));
-    double k = eval_seg(m, m->cycle.stiffness, g->seg, mid);
-    double h = eval_seg(m, g->contact == SD_CONTACT_DRIVE ? m->cycle.friction_drive : m->cycle.friction_back, g->seg, mid);
+    const double *c = m->seg_val + 3 * g->seg; /* the constant segment's values */
+    double k = c[MEMO_STIFFNESS], h = c[g->contact == SD_CONTACT_DRIVE ? MEMO_FRICTION_DRIVE : MEMO_FRICTION_BACK];
     L->A[2] = -h * k;
     L->A[3] = -h * m->p.damping;
     L->b[1] = m->p.load + h * k * (g->contact == SD_CONTACT_DRIVE ? m->p.backlash : -m->p.backlash);

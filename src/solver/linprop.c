@@ -17,6 +17,7 @@
  * undamped resonance) are refused, and the driver integrates as usual.
  */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "stepper.h"
@@ -64,11 +65,26 @@ static void start_at(sd_linprop *P, double t0, const double *y0)
     P->z0[1] = y0[1] - P->p0[1] - (P->ps[1] * P->sn0 + P->pc[1] * P->cs0);
 }
 
+/* Bitwise equality of two keys (as memcmp, which a call made the cost of
+ * a span's look-up), from the entries that tell a gear's fields apart:
+ * A[2] (the stiffness, 0 in flight), b[1], A[3]. */
+static int same_key(const double *a, const double *b)
+{
+    static const int order[10] = {2, 5, 3, 0, 1, 4, 6, 7, 8, 9};
+    for (int i = 0; i < 10; ++i) {
+        uint64_t u, v;
+        memcpy(&u, a + order[i], sizeof u);
+        memcpy(&v, b + order[i], sizeof v);
+        if (u != v) return 0;
+    }
+    return 1;
+}
+
 sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F, double t0, const double *y0)
 {
     double key[10] = {F->A[0], F->A[1], F->A[2], F->A[3], F->b[0], F->b[1], F->d[0], F->d[1], F->omega, F->phase};
     for (int i = 0; i < C->n; ++i)
-        if (!memcmp(C->key[i], key, sizeof key)) {
+        if (same_key(C->key[i], key)) {
             start_at(&C->p[i], t0, y0);
             return &C->p[i];
         }
