@@ -15,6 +15,7 @@
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct {
@@ -560,12 +561,35 @@ int main(void)
             F.omega = q[4];
             F.phase = 0.4;
             double y0[2] = {q[5], q[6]}, c[2] = {q[7], q[8]}, T = 5.0, t0 = 0.3;
+            /* The field's guards: c and, as a second, c turned by 90 degrees. */
+            F.naffine = 2;
+            F.gc[0][0] = c[0], F.gc[0][1] = c[1], F.gc[1][0] = -c[1], F.gc[1][1] = c[0];
             sd_linprop P;
             CHECK(sd_linprop_init(&P, &F, t0, y0), "field solved in closed form");
             double yb[2], Mk[SD_LINPROP_MAX_ORDER + 1] = {0}, seen[SD_LINPROP_MAX_ORDER + 1] = {0}, ybs[2] = {0, 0};
             double fd_err = 0.0;
             sd_linprop_abs_bounds(&P, T, yb);
             for (int k = 1; k <= SD_LINPROP_MAX_ORDER; ++k) Mk[k] = sd_linprop_deriv_bound(&P, c, k, yb);
+            /* The tabulated bound of a field's guard is sd_linprop_deriv_bound
+             * bit for bit, also from a cache entry whose guards changed
+             * since it was made (the same coefficients, other guards). */
+            sd_linprop_cache *cache = calloc(1, sizeof *cache);
+            sd_linear_field F2 = F;
+            F2.naffine = 1;
+            F2.gc[0][0] = 0.5, F2.gc[0][1] = -2.0;
+            const sd_linprop *P1 = cache ? sd_linprop_init_cached(cache, &F, t0, y0) : NULL;
+            int tab_same = P1 != NULL;
+            for (int k = 1; P1 && k <= SD_LINPROP_MAX_ORDER; ++k)
+                for (int i = 0; i < 2; ++i) {
+                    double want = sd_linprop_deriv_bound(&P, F.gc[i], k, yb);
+                    tab_same &= sd_linprop_guard_bound(&P, i, k, yb) == want && sd_linprop_guard_bound(P1, i, k, yb) == want;
+                }
+            const sd_linprop *P2 = cache ? sd_linprop_init_cached(cache, &F2, t0, y0) : NULL;
+            CHECK(P2 == P1, "the same coefficients: the same cache entry");
+            for (int k = 1; P2 && k <= SD_LINPROP_MAX_ORDER; ++k)
+                tab_same &= sd_linprop_guard_bound(P2, 0, k, yb) == sd_linprop_deriv_bound(&P, F2.gc[0], k, yb);
+            CHECK(tab_same, "sd_linprop_guard_bound = sd_linprop_deriv_bound of the guard, bit for bit (also cached)");
+            free(cache);
             for (int j = 0; j <= 4000; ++j) {
                 double t = t0 + T * j / 4000.0, y[SD_LINPROP_MAX_ORDER + 1][2], th = F.omega * t + F.phase;
                 sd_linprop_eval(&P, t, y[0], NULL);

@@ -68,15 +68,47 @@ static void start_at(sd_linprop *P, double t0, const double *y0)
 /* Bitwise equality of two keys (as memcmp, which a call made the cost of
  * a span's look-up), from the entries that tell a gear's fields apart:
  * A[2] (the stiffness, 0 in flight), b[1], A[3]. */
+static inline int same_bits(const double *a, const double *b, int i)
+{
+    uint64_t u, v;
+    memcpy(&u, a + i, sizeof u);
+    memcpy(&v, b + i, sizeof v);
+    return u == v;
+}
+
 static int same_key(const double *a, const double *b)
 {
     static const int order[10] = {2, 5, 3, 0, 1, 4, 6, 7, 8, 9};
-    for (int i = 0; i < 10; ++i) {
-        uint64_t u, v;
-        memcpy(&u, a + order[i], sizeof u);
-        memcpy(&v, b + order[i], sizeof v);
-        if (u != v) return 0;
-    }
+    for (int i = 0; i < 10; ++i)
+        if (!same_bits(a, b, order[i])) return 0;
+    return 1;
+}
+
+/* sd_linprop_deriv_bound's parts for the field's affine guards
+ * (sd_linprop_guard_bound), and their c to tell whether a later field
+ * with the same coefficients has the same guards. */
+static void guard_table(sd_linprop *P, const sd_linear_field *F)
+{
+    P->naffine = F->naffine > 0 && F->naffine <= SD_LINEAR_MAX_GUARDS ? F->naffine : 0;
+    memcpy(P->gc, F->gc, sizeof P->gc);
+    for (int i = 0; i < P->naffine; ++i)
+        for (int j = 0; j < SD_LINPROP_MAX_ORDER; ++j) {
+            const double *c = F->gc[i], *Ak = P->Ak[j], *bk = P->Akb[j], *hs = P->Hs[j], *hc = P->Hc[j];
+            double *t = P->gbound[i][j], S = c[0] * hs[0] + c[1] * hs[1], C = c[0] * hc[0] + c[1] * hc[1];
+            t[0] = fabs(c[0] * Ak[0] + c[1] * Ak[2]);
+            t[1] = fabs(c[0] * Ak[1] + c[1] * Ak[3]);
+            t[2] = c[0] * bk[0] + c[1] * bk[1];
+            t[3] = S;
+            if (F->omega != 0.0) t[2] = fabs(t[2]) + sqrt(S * S + C * C);
+        }
+}
+
+static int same_guards(const sd_linprop *P, const sd_linear_field *F)
+{
+    int n = F->naffine > 0 && F->naffine <= SD_LINEAR_MAX_GUARDS ? F->naffine : 0;
+    if (n != P->naffine) return 0;
+    for (int i = 0; i < n; ++i)
+        if (!same_bits(P->gc[i], F->gc[i], 0) || !same_bits(P->gc[i], F->gc[i], 1)) return 0;
     return 1;
 }
 
@@ -85,6 +117,7 @@ sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F
     double key[10] = {F->A[0], F->A[1], F->A[2], F->A[3], F->b[0], F->b[1], F->d[0], F->d[1], F->omega, F->phase};
     for (int i = 0; i < C->n; ++i)
         if (same_key(C->key[i], key)) {
+            if (!same_guards(&C->p[i], F)) guard_table(&C->p[i], F);
             start_at(&C->p[i], t0, y0);
             return &C->p[i];
         }
@@ -167,6 +200,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
             h[1] += sign * wi * Ad[j - i][1];
         }
     }
+    guard_table(P, F);
     P->Hy[0] = sqrt(P->ps[0] * P->ps[0] + P->pc[0] * P->pc[0]);
     P->Hy[1] = sqrt(P->ps[1] * P->ps[1] + P->pc[1] * P->pc[1]);
     /* Rate scale: the fastest of the free motion and the forcing. */
@@ -339,5 +373,13 @@ double sd_linprop_deriv_bound(const sd_linprop *P, const double *c, int k, const
         double C = c[0] * hc[0] + c[1] * hc[1];
         M += fabs(rb) + sqrt(S * S + C * C);
     }
+    return M * (1.0 + 1e-12);
+}
+
+double sd_linprop_guard_bound(const sd_linprop *P, int i, int k, const double *yb)
+{
+    const double *t = P->gbound[i][k - 1];
+    double M = t[0] * yb[0] + t[1] * yb[1];
+    M += P->omega == 0.0 ? fabs(t[2] + t[3] * P->sn0) : t[2];
     return M * (1.0 + 1e-12);
 }

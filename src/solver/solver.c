@@ -20,6 +20,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -81,6 +82,7 @@ sd_solver *sd_solver_alloc(const sd_system *sys, const sd_solver_options *opt)
     int adaptive = sd_method_is_adaptive(opt->method);
     if (!adaptive && !(opt->h_fixed > 0.0)) return NULL;
     if (adaptive && !(opt->rtol > 0.0 && opt->atol > 0.0)) return NULL;
+    if (opt->max_events > SIZE_MAX / sizeof(double)) return NULL;
     sd_solver *s = calloc(1, sizeof *s);
     if (!s) return NULL;
     s->sys = *sys;
@@ -89,7 +91,7 @@ sd_solver *sd_solver_alloc(const sd_system *sys, const sd_solver_options *opt)
     size_t n = s->n = sys->dim, ng = sys->nguards ? sys->nguards : 1;
     s->y = calloc(6 * n + 3 * ng, sizeof(double));
     s->dir = calloc(ng, sizeof(int));
-    s->ring = opt->max_events ? calloc(opt->max_events, sizeof(double)) : NULL;
+    s->ring = opt->max_events ? malloc(opt->max_events * sizeof(double)) : NULL; /* read only once full */
     if (!s->y || !s->dir || (opt->max_events && !s->ring) || sd_stepper_init(&s->st, n) != 0) {
         sd_solver_free(s);
         return NULL;
@@ -750,7 +752,7 @@ static int locate_then_clear(sd_solver *s, const sd_linear_field *L, int k, cons
         before.t = cross->t - tol;
         double dl = cross->t - before.t, d = before.t - a->t; /* dl exact: the Taylor step is the points' */
         if (!(d > 0.0)) return 0;
-        double M3 = sd_linprop_deriv_bound(s->st.lin, L->gc[k], 3, yb);
+        double M3 = sd_linprop_guard_bound(s->st.lin, k, 3, yb);
         double g = cross->g[k], g1 = cross->dg[k], g2 = cross->ddg[k];
         before.g[k] = g - dl * (g1 - 0.5 * dl * g2);
         before.dg[k] = g1 - dl * g2;
@@ -790,7 +792,7 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
     for (size_t i = 0; i < ng; ++i) {
         M6[i] = M7[i] = 0.0;
         if (!s->dir[i]) continue;
-        M6[i] = sd_linprop_deriv_bound(P, L->gc[i], 6, yb);
+        M6[i] = sd_linprop_guard_bound(P, (int)i, 6, yb);
         M7[i] = -1.0; /* only a crossing interval needs it: on first use */
     }
     /* SPLITS: a span the proofs cannot clear over a long stretch (a guard
@@ -823,7 +825,7 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             /* A surface at infinity (a disarmed wall): no crossing. */
             if ((!cr && !clear) || (isinf(a.g[i]) && a.g[i] == b->g[i])) continue;
             if (cr) {
-                if (M7[i] < 0.0) M7[i] = sd_linprop_deriv_bound(P, L->gc[i], 7, yb);
+                if (M7[i] < 0.0) M7[i] = sd_linprop_guard_bound(P, (int)i, 7, yb);
                 if (hermite5_monotone(&a, b, (int)i, s->dir[i] > 0 ? 1.0 : -1.0, M6[i], M7[i])) continue;
             } else if (hermite5_clear(&a, b, (int)i, s->dir[i] < 0 ? 1.0 : -1.0, M6[i], 0.0)) {
                 continue;

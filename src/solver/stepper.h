@@ -30,6 +30,13 @@ typedef struct {
     double Ak[SD_LINPROP_MAX_ORDER][4], Akb[SD_LINPROP_MAX_ORDER][2];
     double Hs[SD_LINPROP_MAX_ORDER][2], Hc[SD_LINPROP_MAX_ORDER][2];
     double Hy[2]; /* the harmonic part's amplitude in y_0, y_1 */
+    /* sd_linprop_guard_bound's table for the field's affine guards i <
+     * naffine (their c = F->gc[i]), order k = j + 1: |(c A^k)_0|,
+     * |(c A^k)_1|, and the forcing's part (omega != 0: its bound; omega = 0:
+     * c A^(k-1) b, with c A^(k-1) d in [3]). */
+    int naffine;
+    double gc[SD_LINEAR_MAX_GUARDS][2];
+    double gbound[SD_LINEAR_MAX_GUARDS][SD_LINPROP_MAX_ORDER][4];
 } sd_linprop;
 
 /* 1 and P set up from (t0, y0); 0 if the field is outside the cases solved
@@ -42,7 +49,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
  * call), or NULL as sd_linprop_init's 0. C zeroed before first use. */
 typedef struct {
     sd_linprop p[4];
-    double key[4][10]; /* A, b, d, omega, phase */
+    double key[4][10]; /* A, b, d, omega, phase (the guards' table is checked apart) */
     int n, next;
 } sd_linprop_cache;
 sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F, double t0, const double *y0);
@@ -73,6 +80,10 @@ void sd_linprop_abs_bounds(const sd_linprop *P, double tau_max, double *yb);
  * sum_i w^i A^(k-1-i) d sin(w t + phase + i pi / 2), the harmonic terms
  * by their combined amplitude. */
 double sd_linprop_deriv_bound(const sd_linprop *P, const double *c, int k, const double *yb);
+/* The same for c = the field's affine guard i (i < F->naffine of
+ * sd_linprop_init), bit for bit, from the table the set-up made: the
+ * bounded crossing search takes these every span. */
+double sd_linprop_guard_bound(const sd_linprop *P, int i, int k, const double *yb);
 
 typedef struct {
     size_t n;
