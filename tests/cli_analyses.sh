@@ -66,6 +66,15 @@ check "map: period 1, no disengagement, no back contact, tle empty, periodic (la
 check "map --threads 1 and 2: byte-identical files" '[ $rc -eq 0 ] && cmp -s "$T/m1/map.csv" "$T/m2/map.csv" && cmp -s "$T/m1/config.ini" "$T/m2/config.ini"'
 "$B" map --x model.omega:1.3:1.7:5 --y model.load:0.5:0.8:3 --impact off -c "$T/m1/config.ini" -o "$T/m3" -q; rc=$?
 check "map: config.ini round trip gives the same map.csv" '[ $rc -eq 0 ] && cmp -s "$T/m1/map.csv" "$T/m3/map.csv"'
+# --points-only: x_min, x_max and their um copies empty, every other field the same.
+"$B" "${MAP[@]}" --points-only -o "$T/m4" -q; rc=$?
+po=$(paste -d'|' <(data "$T/m1/map.csv") <(data "$T/m4/map.csv") | awk -F'|' '
+  { split($1, a, ","); n = split($2, b, ",")
+    for (j = 1; j <= n; ++j) { s = j == 5 || j == 6 || j == 13 || j == 14
+      if ((s && (b[j] != "" || a[j] == "")) || (!s && a[j] != b[j])) { print "row " NR " column " j; exit } }
+    rows++ }
+  END { print rows }')
+check "map --points-only: x columns empty, the rest identical, in the provenance" '[ $rc -eq 0 ] && [ "$po" = 15 ] && head -1 "$T/m4/map.csv" | grep -q -- "--impact off --points-only$"' "rc=$rc $po"
 out=$("$B" map --x model.omega:1.3:1.5:2 --y model.load:0.5:0.5:1 --impact off --tle "${FAST[@]}" -o "$T/m4" -q 2>&1); rc=$?
 tle=$(data "$T/m4/map.csv" | awk -F, '!($4 < 0) { print "row " NR ": " $4 } END { print NR }')
 check "map --tle: negative TLE in every row; -q silent" '[ $rc -eq 0 ] && [ -z "$out" ] && [ "$tle" = 2 ]' "rc=$rc $tle $out"

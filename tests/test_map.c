@@ -414,9 +414,45 @@ static void test_chaotic_point(void)
     sd_config_free(c);
 }
 
+/* points_only (spurdyn/map.h): x_min, x_max NaN, every other column of
+ * every point that of the map with samples, bit for bit (the samples feed
+ * nothing back), with the TLE, on an impacting grid with varied motions. */
+static void test_points_only(void)
+{
+    static const char *const sets[] = {"solver.transient=60", "solver.periods=30", NULL};
+    sd_config *c = config(sets);
+    sd_map_options o = sd_map_options_default();
+    o.x = (sd_map_axis){"model.omega", 0.6, 2.2, 5};
+    o.y = (sd_map_axis){"model.load", 0.05, 0.3, 3};
+    o.tle = 1;
+    sd_map_result *full = NULL, *pts = NULL;
+    char err[512];
+    CHECK(sd_map_run(c, &o, &full, err, sizeof err) == SD_MAP_OK, err);
+    o.points_only = 1;
+    CHECK(sd_map_run(c, &o, &pts, err, sizeof err) == SD_MAP_OK, err);
+    if (full && pts && full->npoints == pts->npoints) {
+        int nan_x = 1, finite_x = 1, lost = 0;
+        for (size_t i = 0; i < pts->npoints; ++i) {
+            nan_x &= isnan(pts->points[i].x_min) && isnan(pts->points[i].x_max);
+            finite_x &= full->points[i].x_min < full->points[i].x_max;
+            lost += full->points[i].x_min < 1.0; /* contact lost somewhere: events exercised */
+            pts->points[i].x_min = full->points[i].x_min;
+            pts->points[i].x_max = full->points[i].x_max;
+        }
+        CHECK(nan_x && finite_x && lost > 0, "points_only: x_min, x_max NaN (computed without it)");
+        CHECK(same_map(full, pts), "points_only: every other column bit-identical");
+    } else {
+        CHECK(0, "points_only: both maps ran with the same points");
+    }
+    sd_map_result_free(full);
+    sd_map_result_free(pts);
+    sd_config_free(c);
+}
+
 int main(void)
 {
     main_thread = pthread_self();
+    test_points_only();
     test_pool();
     test_pool_source();
     test_chaotic_point();

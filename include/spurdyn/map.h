@@ -81,6 +81,8 @@ typedef struct {
     sd_map_axis x, y;    /* y is the outer (slow) index; x.key != y.key */
     int impact;          /* -1: impact.enabled as configured, 0: off, 1: on */
     int tle;             /* compute the top Lyapunov exponent per point */
+    int points_only;     /* no uniform samples: x_min, x_max NaN, every other column the same bit for
+                            bit (as sd_sweep_options.points_only) */
     int threads;         /* worker threads; 0: number of online cores */
     void (*on_progress)(void *ctx, double fraction); /* caller's thread only; NULL: none */
     void *ctx;
@@ -120,7 +122,7 @@ typedef struct sd_map_point_ {
     double tle;                  /* NaN when not requested */
     double tle_error;            /* its standard error; NaN without TLE */
     int motion;                  /* sd_motion (spurdyn/classify.h) from period, TLE and Poincaré points */
-    double x_min, x_max;         /* over the recorded window */
+    double x_min, x_max;         /* over the recorded window; NaN with points_only */
     double disengaged_fraction;  /* time fraction in the disengaged state */
     int back_contact;            /* 1: x reached -D */
     int impact;                  /* impact.enabled of the run */

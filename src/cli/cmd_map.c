@@ -20,7 +20,8 @@
 #include "spurdyn/version.h"
 
 static const char *help =
-    "usage: spurdyn map --x KEY:A:B:N --y KEY:A:B:M [--tle] [--impact on|off] [--threads N]\n"
+    "usage: spurdyn map --x KEY:A:B:N --y KEY:A:B:M [--tle] [--points-only] [--impact on|off]\n"
+    "                   [--threads N]\n"
     "                   [-c FILE] [--set section.key=value ...] [-o DIR] [--plot] [--resume] [-q]\n"
     "A grid of N x M values of two real-valued configuration keys (e.g.\n"
     "--x model.omega:0.5:2:31 --y model.load:0.05:0.5:10; N = 1 needs A = B).\n"
@@ -28,6 +29,7 @@ static const char *help =
     "solver.periods mesh periods from initial.x, initial.v (no continuation:\n"
     "where attractors coexist a point shows the one reached from that state).\n"
     "  --tle        top Lyapunov exponent per point (solver.periods periods from the final state)\n"
+    "  --points-only  no uniform samples: x_min, x_max (and in um) empty, the rest bit-identical\n"
     "  --impact     on/off overrides impact.enabled (default: as configured)\n"
     "  --threads N  worker threads (default: number of cores; 1 per rank under mpirun);\n"
     "               points are handed out dynamically, the output does not depend on N\n"
@@ -35,7 +37,8 @@ static const char *help =
     "Writes to DIR (default out/):\n"
     "  map.csv      x_value,y_value,period,tle,x_min,x_max,disengaged_fraction,back_contact,\n"
     "               tle_error,motion, row-major, y outer (tle and its standard error empty\n"
-    "               without --tle; period 0: none up to output.max_period; back_contact 1:\n"
+    "               without --tle, x_min, x_max with --points-only; period 0: none up to\n"
+    "               output.max_period; back_contact 1:\n"
     "               x reached -D; motion: periodic, quasi-periodic, chaotic or unresolved)\n"
     "  config.ini   the full effective configuration\n"
     "  scales.csv   the pair's scales, stiffness.csv its mesh cycle\n"
@@ -132,10 +135,17 @@ static void write_rows(FILE *f, const void *ctx)
         }
         double v[2] = {p->x_value, p->y_value}, ph[4];
         sd_row_scales_at(&rs, v, ph);
-        fprintf(f, "%s,%s,%d,%s,%.12g,%.12g,%.12g,%d,%s,%s,%.12g,%.12g,%.12g,%.12g\n", sd_sweep_format(p->x_value, xb, sizeof xb),
-                sd_sweep_format(p->y_value, yb, sizeof yb), p->period, tb, p->x_min, p->x_max,
-                p->disengaged_fraction, p->back_contact, eb, sd_motion_name((sd_motion)p->motion), ph[2], ph[3],
-                p->x_min * ph[1] * 1e6, p->x_max * ph[1] * 1e6);
+        /* x_min, x_max (dimensionless, then in um): empty when not computed */
+        char nb[2][40] = {"", ""}, ub[2][40] = {"", ""};
+        if (!m->o->points_only)
+            for (int j = 0; j < 2; ++j) {
+                double x = j ? p->x_max : p->x_min;
+                snprintf(nb[j], sizeof nb[j], "%.12g", x);
+                snprintf(ub[j], sizeof ub[j], "%.12g", x * ph[1] * 1e6);
+            }
+        fprintf(f, "%s,%s,%d,%s,%s,%s,%.12g,%d,%s,%s,%.12g,%.12g,%s,%s\n", sd_sweep_format(p->x_value, xb, sizeof xb),
+                sd_sweep_format(p->y_value, yb, sizeof yb), p->period, tb, nb[0], nb[1], p->disengaged_fraction,
+                p->back_contact, eb, sd_motion_name((sd_motion)p->motion), ph[2], ph[3], ub[0], ub[1]);
     }
 }
 
@@ -145,6 +155,7 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     int plot = cli_take_flag(&argc, argv, "--plot");
     sd_map_options mo = sd_map_options_default();
     mo.tle = cli_take_flag(&argc, argv, "--tle");
+    mo.points_only = cli_take_flag(&argc, argv, "--points-only");
     const char *xs = NULL, *ys = NULL, *impact = NULL, *threads = NULL;
     const cli_value_option opts[] = {{"--x", "KEY:A:B:N", &xs},
                                      {"--y", "KEY:A:B:N", &ys},
@@ -180,10 +191,11 @@ int cmd_map(int argc, char **argv, cli_dist *d)
     if ((rc = cli_ready(&o, "map", c, bad, &dir)) != CLI_GO_ON) goto done;
     /* Everything that shapes the output, but not --threads. */
     char args[600], b[4][40];
-    snprintf(args, sizeof args, "--x %s:%s:%s:%ld --y %s:%s:%s:%ld --impact %s%s", mo.x.key,
+    snprintf(args, sizeof args, "--x %s:%s:%s:%ld --y %s:%s:%s:%ld --impact %s%s%s", mo.x.key,
              sd_sweep_format(mo.x.from, b[0], sizeof b[0]), sd_sweep_format(mo.x.to, b[1], sizeof b[1]), mo.x.points,
              mo.y.key, sd_sweep_format(mo.y.from, b[2], sizeof b[2]), sd_sweep_format(mo.y.to, b[3], sizeof b[3]),
-             mo.y.points, impact ? impact : "as-configured", mo.tle ? " --tle" : "");
+             mo.y.points, impact ? impact : "as-configured", mo.tle ? " --tle" : "",
+             mo.points_only ? " --points-only" : "");
     cfg = sd_config_text(c, 0);
 
     /* Checkpoint, --resume and MPI: the shared skeleton (job.c). */

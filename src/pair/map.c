@@ -92,17 +92,18 @@ int sd_map_check(const sd_config *c, const sd_map_options *o, char *err, size_t 
 
 /* ----- the map over the family engine ------------------------------------------ */
 
-static void gear_point(const sd_family_map_point *q, sd_map_point *r)
+static void gear_point(const sd_family_map_point *q, int points_only, sd_map_point *r)
 {
     const double *e = q->r.extra;
+    double sampled = points_only ? NAN : 1.0; /* the columns the uniform samples give */
     *r = (sd_map_point){.x_value = q->x_value,
                         .y_value = q->y_value,
                         .period = q->r.period,
                         .tle = q->r.tle,
                         .tle_error = q->r.tle_error,
                         .motion = (int)q->r.motion,
-                        .x_min = q->r.coord_min,
-                        .x_max = q->r.coord_max,
+                        .x_min = sampled * q->r.coord_min,
+                        .x_max = sampled * q->r.coord_max,
                         .disengaged_fraction = e[SD_GEAR_COL_DISENGAGED],
                         .back_contact = e[SD_GEAR_COL_BACK_CONTACT] != 0.0,
                         .impact = e[SD_GEAR_COL_IMPACT] != 0.0};
@@ -127,7 +128,7 @@ static int hook_point(void *ctx, size_t i, const sd_family_map_point *q)
 {
     const sd_map_options *o = ctx;
     sd_map_point r;
-    gear_point(q, &r);
+    gear_point(q, o->points_only, &r);
     return o->on_point(o->hook_ctx, i, &r);
 }
 
@@ -170,6 +171,7 @@ int sd_map_run(const sd_config *c, const sd_map_options *o, sd_map_result **out,
         fo.y0 = y0;
         fo.run = sd_gear_run_options(c);
         fo.run.tle = o->tle ? 1 : 0;
+        if (o->points_only) fo.run.dense_checks = 0; /* sd_gear_family: no uniform samples */
         fo.threads = o->threads;
         fo.on_progress = o->on_progress;
         fo.ctx = o->ctx;
@@ -190,7 +192,7 @@ int sd_map_run(const sd_config *c, const sd_map_options *o, sd_map_result **out,
             rc = SD_MAP_ERR_NOMEM;
             snprintf(err, errlen, "out of memory");
         } else {
-            for (size_t i = 0; i < fr->npoints; ++i) gear_point(&fr->points[i], &r->points[i]);
+            for (size_t i = 0; i < fr->npoints; ++i) gear_point(&fr->points[i], o->points_only, &r->points[i]);
             r->npoints = fr->npoints;
             r->nx = fr->nx;
             r->ny = fr->ny;
