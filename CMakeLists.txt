@@ -1,6 +1,6 @@
 # spurdyn — build of the library, the CLI and the tests.
 cmake_minimum_required(VERSION 3.18)
-project(spurdyn VERSION 0.1.0 LANGUAGES C)
+project(spurdyn VERSION 0.2.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -38,8 +38,15 @@ target_link_libraries(spurdyn_obj PUBLIC PkgConfig::INIH PkgConfig::GSL Threads:
 add_library(spurdyn_static STATIC $<TARGET_OBJECTS:spurdyn_obj>)
 set_target_properties(spurdyn_static PROPERTIES OUTPUT_NAME spurdyn)
 add_library(spurdyn_shared SHARED $<TARGET_OBJECTS:spurdyn_obj>)
+# The soname names the interface: the major version, and in 0.x, where a
+# minor version may change the interface, the minor too (libspurdyn.so.0.2).
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(SPURDYN_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(SPURDYN_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
 set_target_properties(spurdyn_shared PROPERTIES OUTPUT_NAME spurdyn
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  VERSION ${PROJECT_VERSION} SOVERSION ${SPURDYN_SOVERSION})
 # The installed targets (the install block below) name the headers by the
 # install tree's include directory, the build's by the source tree's.
 include(GNUInstallDirs)
@@ -226,7 +233,7 @@ set(SPURDYN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/spurdyn)
 install(EXPORT spurdynTargets NAMESPACE spurdyn:: DESTINATION ${SPURDYN_CMAKE_DIR})
 configure_package_config_file(cmake/spurdynConfig.cmake.in ${CMAKE_BINARY_DIR}/spurdynConfig.cmake
   INSTALL_DESTINATION ${SPURDYN_CMAKE_DIR})
-# 0.x: a minor version may change the interface (SOVERSION is the major).
+# 0.x: a minor version may change the interface (so the soname carries it).
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/spurdynConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/spurdynConfig.cmake ${CMAKE_BINARY_DIR}/spurdynConfigVersion.cmake

@@ -6,7 +6,7 @@
 #               library; -lm for the examples' own cos and sqrt)
 #   pc-static   the same with pkg-config --static and libspurdyn.a, so
 #               Requires.private/Libs.private are enough to link it
-#   cmake       a CMake project with find_package(spurdyn 0.1) and spurdyn::spurdyn
+#   cmake       a CMake project with find_package(spurdyn MAJOR.MINOR) and spurdyn::spurdyn
 #   cmake-static  the same project's spurdyn::spurdyn_static
 # Each executable must exit 0 and print byte for byte what the build tree's
 # example_NAME prints (the examples check their own numbers against
@@ -69,9 +69,13 @@ check "static library and versioned shared library" \
   '[ -f "$LIBDIR/libspurdyn.a" ] && [ -L "$LIBDIR/libspurdyn.so" ] && [ -f "$(readlink -f "$LIBDIR/libspurdyn.so")" ]'
 if command -v objdump >/dev/null 2>&1; then
   soname=$(objdump -p "$LIBDIR/libspurdyn.so" | awk '$1 == "SONAME" {print $2}')
-  major=$("$B" --version | sed 's/^spurdyn \([0-9]*\)\..*/\1/')
-  check "soname libspurdyn.so.$major, a link of that name" \
-    '[ "$soname" = "libspurdyn.so.$major" ] && [ -e "$LIBDIR/$soname" ]' 'echo "soname=$soname"'
+  # the major version, and in 0.x the minor too (an interface per 0.x minor)
+  major=$("$B" --version | sed 's/^spurdyn \([0-9]*\)\.\([0-9]*\)\..*/\1/')
+  minor=$("$B" --version | sed 's/^spurdyn \([0-9]*\)\.\([0-9]*\)\..*/\2/')
+  sov=$major
+  [ "$major" = 0 ] && sov=$major.$minor
+  check "soname libspurdyn.so.$sov, a link of that name" \
+    '[ "$soname" = "libspurdyn.so.$sov" ] && [ -e "$LIBDIR/$soname" ]' 'echo "soname=$soname"'
 fi
 missing=""
 for h in "$SRC"/include/spurdyn/*.h "$BUILD"/include/spurdyn/version.h; do
@@ -101,15 +105,15 @@ for src in "${examples[@]}"; do
        ${static_libs/-lspurdyn/-l:libspurdyn.a} -lm 2>"$T/cc.log"' 'head -5 "$T/cc.log"'
 done
 if command -v objdump >/dev/null 2>&1; then
-  check "the pkg-config builds: shared links libspurdyn.so.$major, static does not" \
-    'objdump -p "$T/pc/${names[0]}" | grep -q "NEEDED *libspurdyn.so.$major" &&
+  check "the pkg-config builds: shared links libspurdyn.so.$sov, static does not" \
+    'objdump -p "$T/pc/${names[0]}" | grep -q "NEEDED *libspurdyn.so.$sov\$" &&
      ! objdump -p "$T/pc-static/${names[0]}" | grep -q "NEEDED *libspurdyn"'
 fi
 
 cat >"$T/proj/CMakeLists.txt" <<EOF
 cmake_minimum_required(VERSION 3.18)
 project(use_spurdyn LANGUAGES C)
-find_package(spurdyn 0.1 REQUIRED)
+find_package(spurdyn $(pkg-config --modversion spurdyn | cut -d. -f1,2) REQUIRED)
 message(STATUS "spurdyn_VERSION=\${spurdyn_VERSION}")
 foreach(src \${EXAMPLES})
   get_filename_component(n \${src} NAME_WE)

@@ -393,22 +393,30 @@ static void test_tle(void)
  * row's period, motion, TLE, disengaged fraction, back contact and final
  * state and every Poincaré point are those of the sweep with samples, bit
  * for bit, and only x_min, x_max, x_rms, F_max become NaN; on an impacting
- * integrated sweep (both directions and impact settings, with TLE) and on
- * the closed form's impact-free rectangular one. */
+ * integrated sweep (both directions and impact settings, with TLE), on
+ * the closed form's impact-free rectangular one and on rk4-paper's coarse
+ * steps. */
 static void test_points_only(void)
 {
     static const char *const integrated[] = {"solver.transient=40", "solver.periods=30", NULL};
     static const char *const closed[] = {"solver.transient=40", "solver.periods=30", "stiffness.model=rectangular",
                                          "friction.model=none", "impact.enabled=false", "solver.exact_linear=true",
                                          NULL};
-    const char *const *cases[2] = {integrated, closed};
-    for (int k = 0; k < 2; ++k) {
+    /* rk4-paper decides contact at step ends only: an interpolated sample
+     * below -D between two of them is no back contact (an independent
+     * review's reproducer: at omega = 1.061 x_min = -1.00488, and
+     * back_contact followed the samples). */
+    static const char *const paper[] = {"solver.transient=60", "solver.periods=30", "model.load=0.03",
+                                        "model.damping=0.1", "solver.method=rk4-paper",
+                                        "solver.steps_per_period=16", "impact.enabled=false", NULL};
+    const char *const *cases[3] = {integrated, closed, paper};
+    for (int k = 0; k < 3; ++k) {
         sd_config *c = config(cases[k]);
         sd_sweep_options o = sd_sweep_options_default();
         o.param = "model.omega";
-        o.from = 0.8;
-        o.to = 1.6;
-        o.points = 5;
+        o.from = k == 2 ? 0.4 : 0.8;
+        o.to = k == 2 ? 3.0 : 1.6;
+        o.points = k == 2 ? 60 : 5;
         o.directions = k ? SD_SWEEP_UP : SD_SWEEP_UP | SD_SWEEP_DOWN;
         o.impact = k ? 0 : SD_SWEEP_IMPACT_ON | SD_SWEEP_IMPACT_OFF;
         o.tle = !k;
@@ -419,7 +427,7 @@ static void test_points_only(void)
         CHECK(sd_sweep_run(c, &o, &pts, err, sizeof err) == SD_SWEEP_OK, err);
         if (full && pts) {
             int nan_cols = 1, sampled = 1, impacts = 0;
-            CHECK(full->nrows == pts->nrows && full->nrows == (k ? 5u : 20u), "points_only: the same rows");
+            CHECK(full->nrows == pts->nrows && full->nrows == (k == 2 ? 60u : k ? 5u : 20u), "points_only: the same rows");
             for (size_t i = 0; i < full->nrows && i < pts->nrows; ++i) {
                 sd_sweep_row a = full->rows[i], b = pts->rows[i];
                 nan_cols &= isnan(b.x_min) && isnan(b.x_max) && isnan(b.x_rms) && isnan(b.F_max);

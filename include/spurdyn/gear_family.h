@@ -73,7 +73,7 @@ enum {
     SD_GEAR_COL_X_RMS,        /* rms of x over the uniform samples of the window */
     SD_GEAR_COL_F_MAX,        /* largest dynamic mesh force, boundary-impact peaks included */
     SD_GEAR_COL_DISENGAGED,   /* time fraction disengaged */
-    SD_GEAR_COL_BACK_CONTACT, /* 1: x reached -D */
+    SD_GEAR_COL_BACK_CONTACT, /* 1: the back flank reached (sd_sim_summary.reaches_back) */
     SD_GEAR_COL_IMPACT,       /* impact.enabled of the model: 0 or 1 */
     SD_GEAR_COL_IMPACTS,      /* meshing impacts in the window */
     SD_GEAR_COL_EVENTS,       /* events of any kind in the window */

@@ -124,7 +124,7 @@ typedef struct sd_map_point_ {
     int motion;                  /* sd_motion (spurdyn/classify.h) from period, TLE and Poincaré points */
     double x_min, x_max;         /* over the recorded window; NaN with points_only */
     double disengaged_fraction;  /* time fraction in the disengaged state */
-    int back_contact;            /* 1: x reached -D */
+    int back_contact;            /* 1: the back flank reached (sd_sim_summary.reaches_back) */
     int impact;                  /* impact.enabled of the run */
 } sd_map_point;
 

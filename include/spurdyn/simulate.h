@@ -78,7 +78,9 @@ typedef struct {
     double time_fraction[SD_STATE_COUNT];
     unsigned long events[SD_EV_KIND_COUNT];
     unsigned long impacts, impacts_truncated;
-    int reaches_back;            /* x <= -D at some time of the window */
+    int reaches_back;            /* the back flank reached in the window: time in back contact, or an
+                                    event's state at x <= -D (a back impact); from the model's states
+                                    and events, not from the uniform samples */
     int disengages;              /* time in disengagement > 0 */
     double min_gap_drive;        /* min over the window of |x - D| (grazing indicator) */
     sd_solver_stats stats;

@@ -186,7 +186,7 @@ typedef struct sd_sweep_row_ {
     double F_max;                /* largest dynamic mesh force, boundary-impact peaks included; NaN with
                                     points_only */
     double disengaged_fraction;  /* time fraction in the disengaged state */
-    int back_contact;            /* 1: x reached -D (back-side contact) */
+    int back_contact;            /* 1: the back flank reached (sd_sim_summary.reaches_back) */
     double x_end, v_end;         /* final state (the next value's start) */
     size_t poincare_first;       /* this value's Poincaré points: */
     size_t poincare_count;       /*   poincare[2 first .. 2 (first + count)) */

@@ -20,7 +20,7 @@ except ImportError:  # the source tree, not a configured copy
     _location = None
 
 VERSION = getattr(_location, "VERSION", None)
-_SONAME = getattr(_location, "SONAME", "libspurdyn.so.0")
+_SONAME = getattr(_location, "SONAME", "libspurdyn.so.0.2")
 
 
 def _candidates():

@@ -78,13 +78,19 @@ static inline void track_in(run_ctx *c, const double *y, double F, int boundary)
     if (y[0] > s->x_max) s->x_max = y[0];
     if (y[1] < s->v_min) s->v_min = y[1];
     if (y[1] > s->v_max) s->v_max = y[1];
-    if (y[0] <= -c->D) s->reaches_back = 1;
     double gap = fabs(y[0] - c->D);
     if (gap < s->min_gap_drive) s->min_gap_drive = gap;
 }
 
-/* A state of the window and its force into the summary's extremes. */
-static void track(run_ctx *c, const double *y, double F) { track_in(c, y, F, sd_gear_sim_in_boundary_impact(c->g)); }
+/* An event's state and its force into the summary's extremes; x <= -D
+ * there: the back flank reached (the samples do not decide that: under
+ * rk4-paper the interpolant between step ends can dip below -D where the
+ * model, deciding at step ends, does not switch). */
+static void track(run_ctx *c, const double *y, double F)
+{
+    track_in(c, y, F, sd_gear_sim_in_boundary_impact(c->g));
+    if (y[0] <= -c->D) c->sum->reaches_back = 1;
+}
 
 /* Samples at t_base + (i0 + q) dt, q < n <= SAMPLE_RUN, their states in
  * ys, all within one step (the impact flags and, outside the paper's
@@ -297,6 +303,8 @@ int sd_simulate(const sd_gear_model *m, const sd_sim_options *opt, const sd_sim_
     if (window > 0.0)
         for (int i = 0; i < SD_STATE_COUNT; ++i) s->time_fraction[i] /= window;
     s->disengages = s->time_fraction[SD_STATE_DISENGAGED] > 0.0;
+    if (s->time_fraction[SD_STATE_BACK_SINGLE] > 0.0 || s->time_fraction[SD_STATE_BACK_DOUBLE] > 0.0)
+        s->reaches_back = 1; /* in back contact for a while (also from the window's start, with no event) */
     s->x_rms = c->nx ? sqrt(c->x2sum / c->nx) : 0.0;
     s->F_mean = c->nF && window > 0.0 ? c->Fsum / (double)c->nF + s->F_impulse / window : NAN;
 
