@@ -20,7 +20,9 @@
 # classified trajectory, dop853's event state off its dense output, and the pair's tables (scales.csv, stiffness.csv)
 # beside every config.ini with the sweep's length_um column; the inline sine of the excitation and dop853's
 # eighth root (docs/MODEL.md §9.2b); x_rms without the window's last sample (which repeats its first's phase:
-# summary.json and the sweep tables' x_rms, x_rms_um columns only).
+# summary.json and the sweep tables' x_rms, x_rms_um columns only); the stiffness.mean key (0.2.0), which every
+# embedded configuration now lists (config.ini, the provenance headers, summary.json's config, the HDF5
+# attributes; checked against the previous binary: no data column moved).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 B=$1

@@ -339,6 +339,20 @@ static void test_rectangular_fourier(void)
     /* Two quadratures of the same PE stiffness: the table's Chebyshev fit
      * (tol 1e-12) and rectangular's Gauss-Legendre mean (observed 1e-16). */
     CHECK_REL(sd_stiffness_mean(k), sd_stiffness_mean(kp), 1e-12, "physical scale is the PE mean");
+    /* A given mean (stiffness.mean) sets the physical scale alone: the
+     * dimensionless curve is the same, bit for bit. */
+    sd_stiffness_spec given = spec;
+    given.mean = 5e8;
+    sd_stiffness *kg = sd_stiffness_alloc(&given, &g, err, sizeof err);
+    CHECK(kg && sd_stiffness_mean(kg) == 5e8, "stiffness.mean: k_mean as given");
+    int same_curve = kg != NULL;
+    for (int i = 0; kg && i <= 100; ++i) same_curve &= sd_stiffness_eval(kg, i / 100.0) == sd_stiffness_eval(k, i / 100.0);
+    CHECK(same_curve, "stiffness.mean: the dimensionless rectangular curve unchanged");
+    sd_stiffness_free(kg);
+    given.mean = -1.0;
+    kg = sd_stiffness_alloc(&given, &g, err, sizeof err);
+    CHECK(!kg && strstr(err, "must be positive"), "stiffness.mean < 0: an error");
+    sd_stiffness_free(kg);
     double mn, mx, b[2];
     sd_stiffness_range(k, &mn, &mx, NULL, NULL);
     CHECK(mn == sd_stiffness_eval(k, 0.8) && mx == sd_stiffness_eval(k, 0.1), "range");

@@ -243,6 +243,10 @@ typedef struct {
     sd_stiffness_norm norm;
     /* RECTANGULAR: k_double / k_single >= 1. */
     double ratio;
+    /* RECTANGULAR, FOURIER: the mean mesh stiffness k_mean [N/m] that sets
+     * the physical scale (a measured or published k_m); 0: the PE model's
+     * mean for the geometry. */
+    double mean;
     /* FOURIER: n harmonics (1..8), amplitudes k_j and phases phi_j [rad];
      * sum |k_j| must be < 1 so that k stays positive. */
     size_t nharmonics;

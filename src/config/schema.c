@@ -58,6 +58,7 @@ static const sd_config_key schema[] = {
     /* [stiffness] */
     {"stiffness", "model", SD_CFG_ENUM, "potential-energy", .choices = "potential-energy|rectangular|fourier|table", .doc = "time-varying mesh stiffness model"},
     {"stiffness", "ratio", SD_CFG_DOUBLE, "1.6", .min = 1, .flags = SD_CFG_MIN, .doc = "rectangular: double-pair / single-pair stiffness"},
+    {"stiffness", "mean", SD_CFG_DOUBLE, "0", .min = 0, .flags = NONNEG, .unit = "N/m", .doc = "rectangular, fourier: the mean mesh stiffness k_mean that sets the physical scales (omega_n, force, kappa), e.g. a measured or published k_m; 0: the potential-energy mean of this geometry"},
     {"stiffness", "harmonics", SD_CFG_STRING, "0.2, 0.1, 0.05", .doc = "fourier: amplitudes k_j of k = 1 - sum k_j cos(2 pi j s + phi_j), comma separated"},
     {"stiffness", "harmonic_phases", SD_CFG_STRING, "", .unit = "rad", .doc = "fourier: phases phi_j (empty: all 0)"},
     {"stiffness", "table", SD_CFG_STRING, "", .flags = SD_CFG_PATH, .doc = "table: CSV file of phase s in [0, 1] and k in N/m"},

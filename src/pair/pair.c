@@ -314,6 +314,10 @@ sd_pair *sd_pair_from_config(const sd_config *c, char *err, size_t errlen)
     ks.model = (sd_stiffness_model)sd_config_get_enum(c, "stiffness.model");
     ks.pe = sd_pe_options_from_config(c);
     ks.ratio = sd_config_get_double(c, "stiffness.ratio");
+    ks.mean = sd_config_get_double(c, "stiffness.mean");
+    if (ks.mean != 0.0 && ks.model != SD_STIFFNESS_RECTANGULAR && ks.model != SD_STIFFNESS_FOURIER)
+        FAIL_KEY("stiffness.mean", "%g N/m given, but potential-energy and table stiffness define their own mean "
+                 "(allowed: 0, or stiffness.model = rectangular or fourier)", ks.mean);
     ks.tol = sd_config_get_double(c, "stiffness.table_tol");
     ks.norm = (sd_stiffness_norm)sd_config_get_enum(c, "stiffness.normalisation");
     if (ks.norm != SD_STIFFNESS_NORM_MEAN && ks.model != SD_STIFFNESS_PE)

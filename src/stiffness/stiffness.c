@@ -99,9 +99,10 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
     return set_breaks(k, breaks[1], err, errlen);
 }
 
-/* The PE mesh stiffness's mean over the cycle by Gauss-Legendre on each
- * contact zone (the function is smooth inside a zone): the only thing the
- * rectangular and Fourier models take from it, the physical scale, without
+/* The physical scale of the rectangular and Fourier models: the given
+ * mean (spec->mean), else the PE mesh stiffness's mean over the cycle by
+ * Gauss-Legendre on each contact zone (the function is smooth inside a
+ * zone): the only thing those models take from it, without
  * tabulating the whole cycle (24 tooth-pair energies instead of ~1100).
  * Against the table's mean: <= 4e-16 relative on the Table 1 pair and three
  * variants (pressure angle 25, base-circle beam, profile shift 0.4); 8
@@ -110,6 +111,14 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
 static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
                         size_t errlen)
 {
+    if (spec->mean != 0.0) {
+        /* Given (stiffness.mean): no PE integral. */
+        if (!(isfinite(spec->mean) && spec->mean > 0.0))
+            return sd_err(err, errlen, "mean stiffness %g N/m must be positive and finite", spec->mean);
+        k->inv_pe_mean = 1.0 / spec->mean;
+        k->k_mean = spec->mean;
+        return 0;
+    }
     if (pe_undefined(spec, g, err, errlen)) return 1;
     gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(PE_MEAN_NODES);
     if (!t) return sd_err(err, errlen, "out of memory");
