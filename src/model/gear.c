@@ -719,8 +719,8 @@ static double stiffness_rate_left(const sd_gear_model *m, double t)
 }
 
 /* A switching point is passed at time t while in contact: start the Hertz
- * impact interval if the impact force exceeds the meshing force (Eq 17-23). */
-/* seg_before: the segment that ended at t (its stiffness's left limit
+ * impact interval if the impact force exceeds the meshing force (Eq 17-23).
+ * seg_before: the segment that ended at t (its stiffness's left limit
  * there is the impact's start). */
 static void start_switching_impact(sd_gear_sim *g, double t, const double *y, size_t seg_before)
 {

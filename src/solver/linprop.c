@@ -65,9 +65,7 @@ static void start_at(sd_linprop *P, double t0, const double *y0)
     P->z0[1] = y0[1] - P->p0[1] - (P->ps[1] * P->sn0 + P->pc[1] * P->cs0);
 }
 
-/* Bitwise equality of two keys (as memcmp, which a call made the cost of
- * a span's look-up), from the entries that tell a gear's fields apart:
- * A[2] (the stiffness, 0 in flight), b[1], A[3]. */
+/* Entry i of a and b the same bits. */
 static inline int same_bits(const double *a, const double *b, int i)
 {
     uint64_t u, v;
@@ -76,6 +74,9 @@ static inline int same_bits(const double *a, const double *b, int i)
     return u == v;
 }
 
+/* Bitwise equality of two keys (as memcmp, whose call made most of a
+ * span's look-up), first the entries that tell a gear's fields apart:
+ * A[2] (the stiffness, 0 in flight), b[1], A[3]. */
 static int same_key(const double *a, const double *b)
 {
     static const int order[10] = {2, 5, 3, 0, 1, 4, 6, 7, 8, 9};
