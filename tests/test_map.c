@@ -224,14 +224,21 @@ static void on_progress(void *ctx, double f)
     l->calls++;
 }
 
+/* The default (impacting) configuration on a 5 x 3 grid of omega and
+ * load: varied motions, cheap runs. */
+static sd_config *impacting_grid(sd_map_options *o)
+{
+    static const char *const sets[] = {"solver.transient=60", "solver.periods=30", NULL};
+    *o = sd_map_options_default();
+    o->x = (sd_map_axis){"model.omega", 0.6, 2.2, 5};
+    o->y = (sd_map_axis){"model.load", 0.05, 0.3, 3};
+    return config(sets);
+}
+
 static void test_threads_and_grid(void)
 {
-    /* Default (impacting) configuration: varied motions, cheap runs. */
-    static const char *const sets[] = {"solver.transient=60", "solver.periods=30", NULL};
-    sd_config *c = config(sets);
-    sd_map_options o = sd_map_options_default();
-    o.x = (sd_map_axis){"model.omega", 0.6, 2.2, 5};
-    o.y = (sd_map_axis){"model.load", 0.05, 0.3, 3};
+    sd_map_options o;
+    sd_config *c = impacting_grid(&o);
     sd_map_result *r[3] = {NULL, NULL, NULL};
     char err[512];
     progress_log log = {0, 0, 0, -1.0};
@@ -419,11 +426,8 @@ static void test_chaotic_point(void)
  * nothing back), with the TLE, on an impacting grid with varied motions. */
 static void test_points_only(void)
 {
-    static const char *const sets[] = {"solver.transient=60", "solver.periods=30", NULL};
-    sd_config *c = config(sets);
-    sd_map_options o = sd_map_options_default();
-    o.x = (sd_map_axis){"model.omega", 0.6, 2.2, 5};
-    o.y = (sd_map_axis){"model.load", 0.05, 0.3, 3};
+    sd_map_options o;
+    sd_config *c = impacting_grid(&o);
     o.tle = 1;
     sd_map_result *full = NULL, *pts = NULL;
     char err[512];

@@ -84,12 +84,7 @@ static size_t cycle_breaks(const sd_revolution_spec *sp, int kind, double *break
         if ((kind & KIND_NEW_FAULTY) && u > 0.0 && u < 1.0) cand[nc++] = u;
         if ((kind & KIND_OLD_FAULTY) && u - 1.0 > 0.0 && u - 1.0 < e1) cand[nc++] = u - 1.0;
     }
-    for (size_t i = 1; i < nc; ++i) /* insertion sort: at most 10 */
-        for (size_t j = i; j > 0 && cand[j] < cand[j - 1]; --j) {
-            double t = cand[j];
-            cand[j] = cand[j - 1];
-            cand[j - 1] = t;
-        }
+    qsort(cand, nc, sizeof *cand, sd_cmp_double);
     for (size_t i = 0; i < nc; ++i)
         if (n == 0 || cand[i] - breaks[n - 1] > 1e-12) breaks[n++] = cand[i];
     return n;
