@@ -315,6 +315,48 @@ static void test_iso(void)
     sd_stiffness_free(k);
 }
 
+/* The physical scale of the rectangular and Fourier models (the PE mean
+ * over the cycle) against the mesh stiffness integrated zone by zone, 64
+ * Gauss-Legendre nodes on each of its two smooth zones: another partition
+ * and rule than the library's one pair over its engagement (20 nodes).
+ * Observed <= 3e-16 relative; the tolerance 2e-15 is ten times the rounding
+ * of the sums. Table 1, the base-circle beam, profile shift 0.4, 40 / 90
+ * teeth. */
+static void test_pe_mean_rule(void)
+{
+    for (int v = 0; v < 4; ++v) {
+        sd_pair_design d = table1();
+        sd_stiffness_spec spec;
+        memset(&spec, 0, sizeof spec);
+        spec.model = SD_STIFFNESS_RECTANGULAR;
+        spec.ratio = 1.5;
+        if (v == 1) spec.pe.tooth = SD_TOOTH_BASE_CIRCLE;
+        if (v == 2) d.gear[0].profile_shift = 0.4;
+        if (v == 3) {
+            d.gear[0].teeth = 40;
+            d.gear[1].teeth = 90;
+        }
+        sd_geometry g = geom(d);
+        char err[256];
+        sd_stiffness *k = sd_stiffness_alloc(&spec, &g, err, sizeof err);
+        CHECK(k != NULL, err);
+        if (!k) continue;
+        gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(64);
+        double zones[3] = {0.0, g.contact_ratio - 1.0, 1.0}, ref = 0.0;
+        for (int z = 0; z < 2; ++z)
+            for (size_t i = 0; i < t->n; ++i) {
+                double s, w;
+                gsl_integration_glfixed_point(zones[z], zones[z + 1], i, &s, &w, t);
+                ref += w * sd_stiffness_mesh_direct(&g, &spec.pe, s);
+            }
+        gsl_integration_glfixed_table_free(t);
+        printf("PE mean, variant %d: %.17g N/m, zones x 64 nodes %.17g (rel %.2g)\n", v, sd_stiffness_mean(k), ref,
+               (sd_stiffness_mean(k) - ref) / ref);
+        CHECK_REL(sd_stiffness_mean(k), ref, 2e-15, "rectangular's PE mean = the mesh stiffness's mean over the cycle");
+        sd_stiffness_free(k);
+    }
+}
+
 static void test_rectangular_fourier(void)
 {
     sd_geometry g = geom(table1());
@@ -998,6 +1040,7 @@ int main(void)
     test_pe_table();
     test_iso();
     test_rectangular_fourier();
+    test_pe_mean_rule();
     test_table();
     test_root_segment();
     test_iso_pairs();

@@ -100,14 +100,19 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
 }
 
 /* The physical scale of the rectangular and Fourier models: the given
- * mean (spec->mean), else the PE mesh stiffness's mean over the cycle by
- * Gauss-Legendre on each contact zone (the function is smooth inside a
- * zone): the only thing those models take from it, without
- * tabulating the whole cycle (24 tooth-pair energies instead of ~1100).
- * Against the table's mean: <= 4e-16 relative on the Table 1 pair and three
- * variants (pressure angle 25, base-circle beam, profile shift 0.4); 8
- * nodes would give 2e-12. */
-#define PE_MEAN_NODES 12
+ * mean (spec->mean), else the PE mesh stiffness's mean over the cycle,
+ * without tabulating the whole cycle. The mesh stiffness is the sum of the
+ * pairs in contact, and a pair meshes for contact_ratio base pitches of
+ * which the cycle is one, so its mean is the integral of one pair's
+ * stiffness over its whole engagement, eta_A to eta_A + contact_ratio:
+ * Gauss-Legendre there, on a function smooth along the engagement (the
+ * mesh stiffness jumps; a pair's does not). 20 pair energies; the two
+ * zones of the mesh stiffness with 12 nodes each took 36. On the Table 1
+ * pair and three variants (base-circle beam, profile shift 0.4, 40 / 90
+ * teeth): within 1.6e-16 relative of 64 nodes on the engagement and 6e-16
+ * of 64 on each zone (tests/test_stiffness.c), where the zones with 12
+ * were within 7.3e-16 of the first; 16 nodes give 5e-16, 8 give 3e-9. */
+#define PE_MEAN_NODES 20
 static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
                         size_t errlen)
 {
@@ -119,17 +124,19 @@ static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd
         k->k_mean = spec->mean;
         return 0;
     }
-    if (pe_undefined(spec, g, err, errlen)) return 1;
     gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(PE_MEAN_NODES);
     if (!t) return sd_err(err, errlen, "out of memory");
-    double zones[3] = {0.0, g->contact_ratio - 1.0, 1.0}, mean = 0.0;
-    for (int z = 0; z < 2; ++z)
-        for (size_t i = 0; i < PE_MEAN_NODES; ++i) {
-            double s, w;
-            gsl_integration_glfixed_point(zones[z], zones[z + 1], i, &s, &w, t);
-            mean += w * sd_stiffness_mesh_direct(g, &spec->pe, s);
-        }
+    double from = g->eta_A[SD_FLANK_DRIVE], mean = 0.0;
+    for (size_t i = 0; i < PE_MEAN_NODES; ++i) {
+        double eta, w;
+        sd_pair_stiffness p;
+        gsl_integration_glfixed_point(from, from + g->contact_ratio, i, &eta, &w, t);
+        mean += sd_stiffness_pair(g, &spec->pe, eta, &p) ? NAN : w * p.k_total;
+    }
     gsl_integration_glfixed_table_free(t);
+    /* A pair without PE stiffness: pe_undefined's message says why (its
+     * check first would cost three pair energies every time). */
+    if (!isfinite(mean) && pe_undefined(spec, g, err, errlen)) return 1;
     if (!(isfinite(mean) && mean > 0.0))
         return sd_err(err, errlen, "potential-energy stiffness: mean %g is not positive", mean);
     k->inv_pe_mean = 1.0 / mean;
