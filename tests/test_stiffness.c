@@ -355,6 +355,18 @@ static void test_pe_mean_rule(void)
         CHECK_REL(sd_stiffness_mean(k), ref, 2e-15, "rectangular's PE mean = the mesh stiffness's mean over the cycle");
         sd_stiffness_free(k);
     }
+    /* A pair without PE stiffness (bore above the root circle): the mean's
+     * error names the cause. */
+    sd_geometry g = geom(table1());
+    sd_stiffness_spec spec;
+    memset(&spec, 0, sizeof spec);
+    spec.model = SD_STIFFNESS_RECTANGULAR;
+    spec.ratio = 1.5;
+    spec.pe.bore_radius[0] = g.r_root[0] * 1.1;
+    char err[256] = "";
+    sd_stiffness *k = sd_stiffness_alloc(&spec, &g, err, sizeof err);
+    CHECK(!k && strstr(err, "bore radius"), "rectangular with an undefined PE mean: the bore-radius error");
+    sd_stiffness_free(k);
 }
 
 static void test_rectangular_fourier(void)
