@@ -65,6 +65,10 @@ struct sd_config {
     const sd_config_key *schema;
     size_t n;
     slot *slots;
+    /* "section.key" -> schema index + 1 (0: empty), open addressing by
+     * name_hash: the getters' look-up without a scan of the schema. */
+    uint32_t *index;
+    size_t index_mask;
     char **files;      /* every file loaded, so origins can name them */
     size_t nfiles;
     locale_t c_locale;
@@ -700,6 +704,34 @@ static void slot_clear(slot *s)
     s->set_text = NULL;
 }
 
+/* FNV-1a over the bytes of s up to NUL, continuing from h. */
+static uint32_t hash_more(uint32_t h, const char *s)
+{
+    for (; *s; ++s) h = (h ^ (unsigned char)*s) * 16777619u;
+    return h;
+}
+
+static uint32_t name_hash(const char *section, const char *key)
+{
+    return hash_more(hash_more(hash_more(2166136261u, section), "."), key);
+}
+
+/* The index of c's schema (at least twice its size, so probes stay short). */
+static int build_index(sd_config *c)
+{
+    size_t cap = 16;
+    while (cap < 2 * c->n) cap *= 2;
+    c->index = calloc(cap, sizeof *c->index);
+    if (!c->index) return 1;
+    c->index_mask = cap - 1;
+    for (size_t i = 0; i < c->n; ++i) {
+        size_t j = name_hash(c->schema[i].section, c->schema[i].key) & c->index_mask;
+        while (c->index[j]) j = (j + 1) & c->index_mask;
+        c->index[j] = (uint32_t)i + 1;
+    }
+    return 0;
+}
+
 sd_config *sd_config_alloc(const sd_config_key *schema, size_t n)
 {
     sd_config *c = calloc(1, sizeof *c);
@@ -709,7 +741,7 @@ sd_config *sd_config_alloc(const sd_config_key *schema, size_t n)
     c->n = n;
     c->c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0);
     c->slots = calloc(n ? n : 1, sizeof *c->slots);
-    if (!c->c_locale || !c->slots) {
+    if (!c->c_locale || !c->slots || build_index(c)) {
         sd_config_free(c);
         return NULL;
     }
@@ -747,7 +779,7 @@ sd_config *sd_config_copy(const sd_config *c)
     d->c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0);
     d->slots = calloc(c->n ? c->n : 1, sizeof *d->slots);
     d->files = c->nfiles ? calloc(c->nfiles, sizeof *d->files) : NULL;
-    int nomem = !d->c_locale || !d->slots || (c->nfiles && !d->files);
+    int nomem = !d->c_locale || !d->slots || (c->nfiles && !d->files) || build_index(d);
     for (size_t i = 0; i < c->n && !nomem; ++i) {
         d->slots[i] = c->slots[i];
         d->slots[i].s = dup_or_null(c->slots[i].s, &nomem);
@@ -772,6 +804,7 @@ void sd_config_free(sd_config *c)
         for (size_t i = 0; i < c->n; ++i)
             slot_clear(&c->slots[i]);
     free(c->slots);
+    free(c->index);
     for (size_t i = 0; i < c->nfiles; ++i)
         free(c->files[i]);
     free(c->files);
@@ -1220,12 +1253,10 @@ static size_t lookup(const sd_config *c, const char *name, int type, const char 
     const char *dot = name ? strchr(name, '.') : NULL;
     if (dot) {
         size_t slen = (size_t)(dot - name);
-        for (size_t i = 0; i < c->n; ++i) {
+        for (size_t j = hash_more(2166136261u, name) & c->index_mask; c->index[j]; j = (j + 1) & c->index_mask) {
+            size_t i = c->index[j] - 1;
             const sd_config_key *k = &c->schema[i];
-            /* First characters first: most keys differ there (a lookup is
-             * a scan of the schema, ~150 keys). */
-            if (k->key[0] == dot[1] && k->section[0] == name[0] && strncmp(k->section, name, slen) == 0 &&
-                k->section[slen] == '\0' && strcmp(k->key, dot + 1) == 0) {
+            if (strncmp(k->section, name, slen) == 0 && k->section[slen] == '\0' && strcmp(k->key, dot + 1) == 0) {
                 if (type && (int)k->type != type) {
                     fprintf(stderr, "spurdyn: %s(\"%s\"): key has another type\n", who, name);
                     abort();
