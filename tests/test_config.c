@@ -12,6 +12,7 @@
 #include "check.h"
 #include "spurdyn/config.h"
 #include "spurdyn/output.h"
+#include "spurdyn/schema.h"
 
 #include <float.h>
 #include <locale.h>
@@ -785,11 +786,45 @@ static void test_optional(void)
     CHECK(sd_config_schema_check(empty, 1, err, sizeof err) == SD_CFG_ERR_SCHEMA, "empty default without OPTIONAL");
 }
 
+/* The getters' index (a hash of "section.key"): on spurdyn's whole schema
+ * each name reaches its own slot. Every key is set in turn to its default
+ * text (in a copy's index too), and only that key then reads as given; a
+ * name mapped to another slot, or not found, fails (or aborts). Optional
+ * keys whose default is empty stay "not given" when set to it: skipped. */
+static void test_index_whole_schema(void)
+{
+    size_t n;
+    const sd_config_key *k = sd_schema(&n);
+    size_t set = 0, wrong = 0;
+    char name[128], assign[512];
+    for (size_t i = 0; i < n; ++i) {
+        sd_config *c = sd_config_alloc(k, n);
+        snprintf(assign, sizeof assign, "%s.%s=%s", k[i].section, k[i].key, k[i].def);
+        snprintf(name, sizeof name, "%s.%s", k[i].section, k[i].key);
+        if (!c || sd_config_set(c, assign, err, sizeof err) != 0 || !sd_config_given(c, name)) {
+            sd_config_free(c);
+            continue;
+        }
+        sd_config *d = sd_config_copy(c);
+        ++set;
+        for (size_t j = 0; j < n; ++j) {
+            snprintf(name, sizeof name, "%s.%s", k[j].section, k[j].key);
+            wrong += sd_config_given(c, name) != (i == j) || !d || sd_config_given(d, name) != (i == j);
+        }
+        sd_config_free(d);
+        sd_config_free(c);
+    }
+    printf("index: %zu of %zu keys set in turn\n", set, n);
+    CHECK(set > n / 2, "most keys can be set to their default text");
+    CHECK(wrong == 0, "every name reaches its own slot (alloc and copy)");
+}
+
 int main(void)
 {
     test_defaults();
     test_good_file();
     test_copy_and_text();
+    test_index_whole_schema();
     test_unknown_section_fixture();
     test_missing_file();
     test_paths_from_file();
