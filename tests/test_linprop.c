@@ -11,6 +11,7 @@
 #include "spurdyn/schema.h"
 #include "spurdyn/solver.h"
 #include "../src/solver/stepper.h"
+#include "../src/util/sine.h"
 
 #include <complex.h>
 #include <math.h>
@@ -244,8 +245,46 @@ static void zones_run(int exact, double tol, double *y)
     sd_solver_free(s);
 }
 
+/* The forcing noted at a step's end (sd_linprop_cache_forcing) starts the
+ * next set-up at that time as sd_linprop_init would, bit for bit; a field
+ * with another omega or phase, or a start at another time, computes its
+ * own. A deliberately wrong note shows which starts read it. */
+static void test_cache_forcing(void)
+{
+    sd_linear_field F;
+    memset(&F, 0, sizeof F);
+    F.A[1] = 1.0, F.A[2] = -1.7, F.A[3] = -0.2, F.b[1] = 0.14, F.d[1] = 0.3, F.omega = 1.2, F.phase = 0.4;
+    sd_linear_field Fw = F, Fp = F;
+    Fw.omega = 1.3;
+    Fp.phase = 0.5;
+    double y0[2] = {0.3, -0.2}, t = 2.7, y[2], cs;
+    sd_linprop_cache *C = malloc(sizeof *C);
+    if (!C) return;
+    C->n = C->next = 0;
+    C->at[0] = NAN;
+    const sd_linprop *P = sd_linprop_init_cached(C, &F, 1.0, y0);
+    CHECK(P && sd_linprop_init_cached(C, &Fw, 1.0, y0) && sd_linprop_init_cached(C, &Fp, 1.0, y0), "three set-ups");
+    P = sd_linprop_init_cached(C, &F, 1.0, y0);
+    double sn = sd_linprop_eval(P, t, y, &cs);
+    sd_linprop_cache_forcing(C, P, t, sn, cs);
+    sd_linprop fresh;
+    CHECK(sd_linprop_init(&fresh, &F, t, y0), "fresh set-up");
+    P = sd_linprop_init_cached(C, &F, t, y0);
+    CHECK(P->sn0 == fresh.sn0 && P->cs0 == fresh.cs0 && P->z0[0] == fresh.z0[0] && P->z0[1] == fresh.z0[1],
+          "a start at the noted time: the fresh set-up's sine, cosine and z0, bit for bit");
+    sd_linprop_cache_forcing(C, P, t, 0.125, 0.5);
+    CHECK(sd_linprop_init_cached(C, &F, t, y0)->sn0 == 0.125, "the same field at the noted time reads the note");
+    CHECK(sd_linprop_init_cached(C, &F, nextafter(t, 3.0), y0)->sn0 == sd_sin(F.omega * nextafter(t, 3.0) + F.phase),
+          "a start an ulp later computes its own");
+    sd_linprop_cache_forcing(C, P, t, 0.125, 0.5);
+    CHECK(sd_linprop_init_cached(C, &Fw, t, y0)->sn0 == sd_sin(Fw.omega * t + Fw.phase), "another omega computes its own");
+    CHECK(sd_linprop_init_cached(C, &Fp, t, y0)->sn0 == sd_sin(Fp.omega * t + Fp.phase), "another phase computes its own");
+    free(C);
+}
+
 int main(void)
 {
+    test_cache_forcing();
     /* 0. A field cycling through more zones than the set-up cache holds,
      *    against the zones' closed forms composed here (complex roots). */
     {

@@ -56,15 +56,6 @@ static double forcing_phase(const sd_linprop *L, double t, double *cs)
     return sn;
 }
 
-/* The part of sd_linprop_init that depends on the start (t0, y0). */
-static void start_at(sd_linprop *P, double t0, const double *y0)
-{
-    P->t0 = t0;
-    P->sn0 = forcing_phase(P, t0, &P->cs0);
-    P->z0[0] = y0[0] - P->p0[0] - (P->ps[0] * P->sn0 + P->pc[0] * P->cs0);
-    P->z0[1] = y0[1] - P->p0[1] - (P->ps[1] * P->sn0 + P->pc[1] * P->cs0);
-}
-
 /* Entry i of a and b the same bits. */
 static inline int same_bits(const double *a, const double *b, int i)
 {
@@ -74,15 +65,43 @@ static inline int same_bits(const double *a, const double *b, int i)
     return u == v;
 }
 
-/* Bitwise equality of two keys (as memcmp, whose call made most of a
- * span's look-up), first the entries that tell a gear's fields apart:
- * A[2] (the stiffness, 0 in flight), b[1], A[3]. */
-static int same_key(const double *a, const double *b)
+/* The part of sd_linprop_init that depends on the start (t0, y0); the
+ * forcing's sine and cosine there from `known` when it holds them for the
+ * same t0, omega and phase (bit for bit what forcing_phase would give). */
+static void start_at(sd_linprop *P, double t0, const double *y0, const double *known)
 {
-    static const int order[10] = {2, 5, 3, 0, 1, 4, 6, 7, 8, 9};
-    for (int i = 0; i < 10; ++i)
-        if (!same_bits(a, b, order[i])) return 0;
-    return 1;
+    P->t0 = t0;
+    if (known && P->omega != 0.0 && same_bits(known, &t0, 0) && same_bits(known + 1, &P->omega, 0) &&
+        same_bits(known + 2, &P->phase, 0)) {
+        P->sn0 = known[3];
+        P->cs0 = known[4];
+    } else {
+        P->sn0 = forcing_phase(P, t0, &P->cs0);
+    }
+    P->z0[0] = y0[0] - P->p0[0] - (P->ps[0] * P->sn0 + P->pc[0] * P->cs0);
+    P->z0[1] = y0[1] - P->p0[1] - (P->ps[1] * P->sn0 + P->pc[1] * P->cs0);
+}
+
+/* The cache's key of F: A, b, d, omega, phase. */
+static void key_of(const sd_linear_field *F, double *key)
+{
+    memcpy(key, F->A, 4 * sizeof *key);
+    memcpy(key + 4, F->b, 2 * sizeof *key);
+    memcpy(key + 6, F->d, 2 * sizeof *key);
+    key[8] = F->omega;
+    key[9] = F->phase;
+}
+
+/* Bitwise equality of a key and F's (as memcmp, whose call made most of
+ * a span's look-up; read from F in place, not copied into a key first),
+ * first the entries that tell a gear's fields apart: A[2] (the stiffness,
+ * 0 in flight), b[1], A[3]. */
+static int same_key(const double *key, const sd_linear_field *F)
+{
+    return same_bits(key, F->A, 2) && same_bits(key + 4, F->b, 1) && same_bits(key, F->A, 3) &&
+           same_bits(key, F->A, 0) && same_bits(key, F->A, 1) && same_bits(key + 4, F->b, 0) &&
+           same_bits(key + 6, F->d, 0) && same_bits(key + 6, F->d, 1) && same_bits(key + 8, &F->omega, 0) &&
+           same_bits(key + 9, &F->phase, 0);
 }
 
 /* sd_linprop_deriv_bound's parts for the field's affine guards
@@ -121,11 +140,10 @@ static int same_guards(const sd_linprop *P, const sd_linear_field *F)
 
 sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F, double t0, const double *y0)
 {
-    double key[10] = {F->A[0], F->A[1], F->A[2], F->A[3], F->b[0], F->b[1], F->d[0], F->d[1], F->omega, F->phase};
     for (int i = 0; i < C->n; ++i)
-        if (same_key(C->key[i], key)) {
+        if (same_key(C->key[i], F)) {
             if (!same_guards(&C->p[i], F)) guard_table(&C->p[i], F);
-            start_at(&C->p[i], t0, y0);
+            start_at(&C->p[i], t0, y0, C->at);
             return &C->p[i];
         }
     sd_linprop P;
@@ -133,9 +151,18 @@ sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F
     int j = C->next;
     C->next = (j + 1) % 4;
     if (C->n < 4) ++C->n;
-    memcpy(C->key[j], key, sizeof key);
+    key_of(F, C->key[j]);
     C->p[j] = P;
     return &C->p[j];
+}
+
+void sd_linprop_cache_forcing(sd_linprop_cache *C, const sd_linprop *P, double t, double sn, double cs)
+{
+    C->at[0] = t;
+    C->at[1] = P->omega;
+    C->at[2] = P->phase;
+    C->at[3] = sn;
+    C->at[4] = cs;
 }
 
 int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const double *y0)
@@ -213,7 +240,7 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
     /* Rate scale: the fastest of the free motion and the forcing. */
     P->r = sqrt(fabs(P->q));
     P->rate = fmax(fmax(sqrt(fabs(det)), fabs(P->mu)), fmax(fabs(F->omega), P->r));
-    start_at(P, t0, y0);
+    start_at(P, t0, y0, NULL);
     return 1;
 }
 

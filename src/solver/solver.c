@@ -922,11 +922,14 @@ static int exact_step(sd_solver *s, const sd_linear_field *L, double target, dou
         if (bounded) {
             tc = cross.t;
             memcpy(s->ynew, cross.y, sizeof cross.y); /* the closed form at tc, as evaluated there */
+            sn1 = cross.sn;
+            cs1 = cross.cs;
         } else {
-            sd_linprop_eval(st->lin, tc, s->ynew, NULL);
+            sn1 = sd_linprop_eval(st->lin, tc, s->ynew, &cs1);
         }
         t1 = st->t1 = tc;
     }
+    sd_linprop_cache_forcing(st->lin_cache, st->lin, t1, sn1, cs1);
     int stop = t1 > s->t && obs && obs->on_step && obs->on_step(obs->ctx, s, s->t, t1);
     if (t1 > s->t) accept(s, t1);
     s->f0_valid = 0;

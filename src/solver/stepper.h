@@ -52,13 +52,22 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
  * system cycles through a few: the stiffness zones, free flight): all of
  * a set-up but its start depends on the field alone, so the cache's entry
  * for F is started at (t0, y0) in place and returned (valid until the next
- * call), or NULL as sd_linprop_init's 0. C->n = C->next = 0 before first use. */
+ * call), or NULL as sd_linprop_init's 0. Before first use C->n = C->next = 0
+ * and C->at[0] = NaN. */
 typedef struct {
     sd_linprop p[4];
     double key[4][10]; /* A, b, d, omega, phase (the guards' table is checked apart) */
     int n, next;
+    /* The forcing's sine and cosine at the end of the last closed-form
+     * step (sd_linprop_cache_forcing), for the next set-up's start there:
+     * a pure function of (t, omega, phase), reused only for the same bits. */
+    double at[5]; /* t, omega, phase, sin, cos; t NaN: none */
 } sd_linprop_cache;
 sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F, double t0, const double *y0);
+/* Note sin and cos of P's forcing phase at t (as sd_linprop_eval returned
+ * them), for a set-up started at t by sd_linprop_init_cached: the next
+ * field's start costs no sine. */
+void sd_linprop_cache_forcing(sd_linprop_cache *C, const sd_linprop *P, double t, double sn, double cs);
 /* y(t) into y; returns the forcing's sine at t (sd_linprop_forcing) and,
  * unless cs is NULL, its cosine in *cs. */
 double sd_linprop_eval(const sd_linprop *P, double t, double *y, double *cs);
