@@ -600,11 +600,13 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 /* The root in (0, 1) of the quintic Hermite interpolant of guard i on
  * [a, b] (the interpolant of hermite5_at, here in powers of theta), as a
  * time: Halley steps on the polynomial kept in its bracket by bisection,
- * to 1e-6 in theta (then within ~1e-18). The guard is on the side of sign
- * neg0 (1: negative) just after a, possibly on its surface at a (just
- * reset), and across it at b. The interpolant is within O(d^6) of the
- * guard, so the root it gives is close enough for one Halley step on the
- * closed form to finish. */
+ * until a step below 0.1 in theta (cubic convergence: then ~1e-3 of the
+ * root). The guard is on the side of sign neg0 (1: negative) just after
+ * a, possibly on its surface at a (just reset), and across it at b. Only
+ * the first probe: the interpolant is within O(d^6) of the guard (~1e-2
+ * of the root over a whole span), and the Taylor aim from the probe
+ * (taylor_root) finishes from there; more digits of the interpolant's
+ * root bought nothing but instructions (docs/MODEL.md §9.2c). */
 static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg0)
 {
     double d = b->t - a->t, g0 = a->g[i], g1 = a->dg[i] * d, g2 = 0.5 * a->ddg[i] * d * d;
@@ -625,7 +627,7 @@ static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg
         double next = th - step;
         int halley = next > lo && next < hi;
         th = halley ? next : 0.5 * (lo + hi);
-        if (halley && fabs(step) < 1e-6) break;
+        if (halley && fabs(step) < 1e-1) break;
     }
     return a->t + th * d;
 }
