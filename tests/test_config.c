@@ -694,6 +694,10 @@ static void test_schema_check(void)
     CHECK(sd_config_schema_check(badname, 1, err, sizeof err) == SD_CFG_ERR_SCHEMA, "name");
     CHECK_STR(err, "schema[0] bad name 'a b'.'m' (allowed: 1..48 of A-Z a-z 0-9 _ -)", "name message");
     CHECK(sd_config_schema_check(pathint, 1, err, sizeof err) == SD_CFG_ERR_SCHEMA, "path int");
+    /* A missing name is refused before the key index reads the names. */
+    static const sd_config_key nokey[] = { { "model", NULL, SD_CFG_DOUBLE, "1", .doc = "" } };
+    CHECK(sd_config_alloc(nokey, 1) == NULL, "alloc refuses a schema entry without a key name");
+    CHECK(sd_config_alloc(NULL, 1) == NULL, "alloc refuses a NULL schema of one entry");
     sd_config *c = sd_config_alloc(NULL, 0);
     CHECK(c != NULL, "empty schema");
     CHECK(load_text(c, "[x]\n") == SD_CFG_ERR_UNKNOWN_SECTION, "empty schema knows no section");

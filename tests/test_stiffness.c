@@ -319,8 +319,8 @@ static void test_iso(void)
  * over the cycle) against the mesh stiffness integrated zone by zone, 64
  * Gauss-Legendre nodes on each of its two smooth zones: another partition
  * and rule than the library's one pair over its engagement (20 nodes).
- * Observed <= 3e-16 relative; the tolerance 2e-15 is ten times the rounding
- * of the sums. Table 1, the base-circle beam, profile shift 0.4, 40 / 90
+ * Observed <= 6e-16 relative; the tolerance 2e-15 is a few times the
+ * rounding of the sums. Table 1, the base-circle beam, profile shift 0.4, 40 / 90
  * teeth. */
 static void test_pe_mean_rule(void)
 {

@@ -741,12 +741,13 @@ sd_config *sd_config_alloc(const sd_config_key *schema, size_t n)
     c->n = n;
     c->c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0);
     c->slots = calloc(n ? n : 1, sizeof *c->slots);
-    if (!c->c_locale || !c->slots || build_index(c)) {
+    if (!c->c_locale || !c->slots) {
         sd_config_free(c);
         return NULL;
     }
     sbuf none = sb_make(NULL, 0);
-    if (schema_check(schema, n, c->c_locale, &none)) {
+    /* The index reads the names: only of a schema that passed its check. */
+    if (schema_check(schema, n, c->c_locale, &none) || build_index(c)) {
         sd_config_free(c);
         return NULL;
     }
