@@ -111,7 +111,9 @@ static int build_pe(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geo
  * pair and three variants (base-circle beam, profile shift 0.4, 40 / 90
  * teeth): within 1.6e-16 relative of 64 nodes on the engagement and 6e-16
  * of 64 on each zone (tests/test_stiffness.c), where the zones with 12
- * were within 7.3e-16 of the first; 16 nodes give 5e-16, 8 give 3e-9. */
+ * were within 7.3e-16 of the first; 16 nodes give up to 5e-14, 8 give
+ * 3e-9. The worst case seen: a 12-tooth pinion with profile shift 0.5
+ * (nearly pointed tip), 4.2e-12 against 128 nodes (the zones: 2.1e-13). */
 #define PE_MEAN_NODES 20
 static int pe_mean_only(sd_stiffness *k, const sd_stiffness_spec *spec, const sd_geometry *g, char *err,
                         size_t errlen)
