@@ -600,16 +600,18 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 /* The root in (0, 1) of the quintic Hermite interpolant of guard i on
  * [a, b] (the interpolant of hermite5_at, here in powers of theta), as a
  * time: Halley steps on the polynomial kept in its bracket by bisection,
- * until a step below 0.1 in theta (cubic convergence: then ~1e-3 of the
- * root). The guard is on the side of sign neg0 (1: negative) just after
+ * until a step is below the interpolant's own accuracy in theta, its
+ * error M6 (d/2)^6 / 6! (M6 >= |g^(6)| on the span) over the rise
+ * |g(a)| + |g(b)|, within [1e-6, 0.1]: digits beyond that are not the
+ * guard's. The guard is on the side of sign neg0 (1: negative) just after
  * a, possibly on its surface at a (just reset), and across it at b. Only
- * the first probe: the interpolant is within O(d^6) of the guard (~1e-2
- * of the root over a whole span), and the Taylor aim from the probe
- * (taylor_root) finishes from there; more digits of the interpolant's
- * root bought nothing but instructions (docs/MODEL.md §9.2c). */
-static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg0)
+ * the first probe: the Taylor aim from it (taylor_root) finishes. */
+static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg0, double M6)
 {
-    double d = b->t - a->t, g0 = a->g[i], g1 = a->dg[i] * d, g2 = 0.5 * a->ddg[i] * d * d;
+    double d = b->t - a->t, g0 = a->g[i], g1 = a->dg[i] * d, g2 = 0.5 * a->ddg[i] * d * d, d2 = d * d;
+    double accuracy = M6 * d2 * d2 * d2 / (46080.0 * (fabs(g0) + fabs(b->g[i])));
+    if (!(accuracy > 1e-18)) accuracy = 1e-18; /* also NaN */
+    if (accuracy > 1e-3) accuracy = 1e-3;
     double r0 = b->g[i] - (g0 + g1 + g2), r1 = b->dg[i] * d - (g1 + 2.0 * g2), r2 = (b->ddg[i] - a->ddg[i]) * d * d;
     double c3 = 10.0 * r0 - 4.0 * r1 + 0.5 * r2, c4 = -15.0 * r0 + 7.0 * r1 - r2, c5 = 6.0 * r0 - 3.0 * r1 + 0.5 * r2;
     double lo = 0.0, hi = 1.0, th = g0 != 0.0 ? g0 / (g0 - b->g[i]) : 0.5;
@@ -627,7 +629,7 @@ static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg
         double next = th - step;
         int halley = next > lo && next < hi;
         th = halley ? next : 0.5 * (lo + hi);
-        if (halley && fabs(step) < 1e-1) break;
+        if (halley && step * step * fabs(step) < accuracy) break;
     }
     return a->t + th * d;
 }
@@ -666,7 +668,7 @@ static double taylor_root(const sd_linprop *P, size_t i, const guard_pt *p, doub
  * the estimate, to close the bracket. Ends like locate(): the crossed side
  * returned within 4 ulp of the root. */
 static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, const guard_pt *a,
-                          const guard_pt *b, guard_pt *out, guard_pt *before)
+                          const guard_pt *b, double M6, guard_pt *out, guard_pt *before)
 {
     /* The bracket's ends and the last probe point into a, b or buf (the
      * probes are written into a buffer neither end holds: no copies). */
@@ -682,7 +684,7 @@ static void locate_affine(sd_solver *s, const sd_linear_field *L, size_t i, cons
         if (hi->t - lo->t <= tol || fabs(hi->g[i]) <= 0.5 * tol * fabs(hi->dg[i])) break;
         double tm = NAN, ta = sd_min2(lo->t, hi->t), tb = sd_max2(lo->t, hi->t);
         if (it == 0) {
-            tm = hermite5_root(a, b, (int)i, side) + 0.25 * tol;
+            tm = hermite5_root(a, b, (int)i, side, M6) + 0.25 * tol;
         } else if (cur->dg[i] != 0.0) {
             /* A quarter of tol past the estimate, towards the crossed end
              * (later times): a converged estimate then lands on the crossed
@@ -769,7 +771,7 @@ static int locate_then_clear(sd_solver *s, const sd_linear_field *L, int k, cons
                              const double *M6, const double *yb, guard_pt *cross)
 {
     guard_pt before;
-    locate_affine(s, L, (size_t)k, a, b, cross, &before);
+    locate_affine(s, L, (size_t)k, a, b, M6[k], cross, &before);
     double tol = 4.0 * DBL_EPSILON * fabs(cross->t), err = 0.0, sg = s->dir[k] < 0 ? 1.0 : -1.0;
     /* From a guard just reset onto its surface the closed form's rounding
      * noise can make a "root" within a few ulps of the start: the surface
@@ -875,7 +877,7 @@ static int bounded_crossing(sd_solver *s, const sd_linear_field *L, double t1, c
             for (size_t i = 0; i < ng; ++i) {
                 if (!s->dir[i] || !crosses(s->dir[i], a.g[i], b->g[i])) continue;
                 guard_pt c;
-                locate_affine(s, L, i, &a, b, &c, NULL);
+                locate_affine(s, L, i, &a, b, M6[i], &c, NULL);
                 if (best < 0 || c.t < cross->t) {
                     best = (int)i;
                     *cross = c;
