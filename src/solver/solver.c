@@ -600,12 +600,14 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 /* The root in (0, 1) of the quintic Hermite interpolant of guard i on
  * [a, b] (the interpolant of hermite5_at, here in powers of theta), as a
  * time: Halley steps on the polynomial kept in its bracket by bisection,
- * until a step is below the interpolant's own accuracy in theta, its
- * error M6 (d/2)^6 / 6! (M6 >= |g^(6)| on the span) over the rise
- * |g(a)| + |g(b)|, within [1e-6, 0.1]: digits beyond that are not the
- * guard's. The guard is on the side of sign neg0 (1: negative) just after
- * a, possibly on its surface at a (just reset), and across it at b. Only
- * the first probe: the Taylor aim from it (taylor_root) finishes. */
+ * until the cube of a step (what Halley's cubic convergence leaves after
+ * it) is below the interpolant's own accuracy in theta, its error
+ * M6 (d/2)^6 / 6! (M6 >= |g^(6)| on the span) over the rise |g(a)| +
+ * |g(b)|, kept within [1e-18, 1e-3] (a step of 1e-6 to 0.1): digits
+ * beyond that are not the guard's. The guard is on the side of sign neg0
+ * (1: negative) just after a, possibly on its surface at a (just reset),
+ * and across it at b. Only the first probe: the Taylor aim from it
+ * (taylor_root) finishes. */
 static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg0, double M6)
 {
     double d = b->t - a->t, g0 = a->g[i], g1 = a->dg[i] * d, g2 = 0.5 * a->ddg[i] * d * d, d2 = d * d;
