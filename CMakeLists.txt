@@ -8,6 +8,12 @@ set(CMAKE_C_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
+# The optimised build with debug information at -O3, as Release is, not
+# CMake's -O2: the solver's hot path is 8 % fewer instructions there
+# (bench/RESULTS.md §2b, eleventh session), and `make`, `make test` and
+# `make bench` build this type. Results are the same bits (no -ffast-math:
+# no reassociation, no contraction in ISO C; tests/compare_outputs).
+string(REPLACE "-O2" "-O3" CMAKE_C_FLAGS_RELWITHDEBINFO "${CMAKE_C_FLAGS_RELWITHDEBINFO}")
 add_compile_definitions(_XOPEN_SOURCE=700)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes)
 option(SPURDYN_WERROR "Treat warnings as errors" OFF)
