@@ -18,7 +18,7 @@ extern "C" {
 double sd_sweep_value(double a, double b, long n, long i);
 
 /* v as the shortest of %.15g, %.16g, %.17g that reads back as v, in buf
- * (32 bytes suffice); returns buf. */
+ * (32 bytes suffice); returns buf ("" for a NULL or empty buf). */
 const char *sd_sweep_format(double v, char *buf, size_t n);
 
 /* Number of worker threads a request of `threads` gives (0: online cores,

@@ -28,6 +28,10 @@ int sd_sweep_threads(int threads)
 
 const char *sd_sweep_format(double v, char *buf, size_t n)
 {
+    /* Also tells gcc -O3 with the sanitizers that buf is not null in the
+     * loop (it saw a null destination on the path of UBSan's check of
+     * strtod's argument: -Wformat-truncation). */
+    if (!buf || !n) return "";
     for (int prec = 15; prec <= 17; ++prec) {
         snprintf(buf, n, "%.*g", prec, v);
         if (strtod(buf, NULL) == v) break;
