@@ -137,6 +137,8 @@ static void test_values(void)
     char buf[40];
     CHECK(!strcmp(sd_sweep_format(0.1, buf, sizeof buf), "0.1"), "shortest round-trip form");
     CHECK(!strcmp(sd_sweep_format(0.6000000000000001, buf, sizeof buf), "0.6000000000000001"), "17 digits kept");
+    CHECK(!strcmp(sd_sweep_format(0.1, NULL, 32), "") && !strcmp(sd_sweep_format(0.1, buf, 0), ""),
+          "no buffer: an empty string");
     CHECK(sd_sweep_threads(3) == 3 && sd_sweep_threads(0) >= 1, "thread count");
 }
 
