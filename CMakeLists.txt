@@ -12,8 +12,11 @@ endif()
 # CMake's -O2: the solver's hot path is 8 % fewer instructions there
 # (bench/RESULTS.md §2b, eleventh session), and `make`, `make test` and
 # `make bench` build this type. Results are the same bits (no -ffast-math:
-# no reassociation, no contraction in ISO C; tests/compare_outputs).
-string(REPLACE "-O2" "-O3" CMAKE_C_FLAGS_RELWITHDEBINFO "${CMAKE_C_FLAGS_RELWITHDEBINFO}")
+# no reassociation, no contraction in ISO C; tests/compare_outputs). Only
+# CMake's own default is raised; flags a user gave are kept.
+if(CMAKE_C_FLAGS_RELWITHDEBINFO STREQUAL "-O2 -g -DNDEBUG")
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
+endif()
 add_compile_definitions(_XOPEN_SOURCE=700)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes)
 option(SPURDYN_WERROR "Treat warnings as errors" OFF)

@@ -260,8 +260,7 @@ static void test_cache_forcing(void)
     double y0[2] = {0.3, -0.2}, t = 2.7, y[2], cs;
     sd_linprop_cache *C = malloc(sizeof *C);
     if (!C) return;
-    C->n = C->next = 0;
-    C->at[0] = NAN;
+    sd_linprop_cache_clear(C);
     const sd_linprop *P = sd_linprop_init_cached(C, &F, 1.0, y0);
     CHECK(P && sd_linprop_init_cached(C, &Fw, 1.0, y0) && sd_linprop_init_cached(C, &Fp, 1.0, y0), "three set-ups");
     P = sd_linprop_init_cached(C, &F, 1.0, y0);
@@ -612,7 +611,8 @@ int main(void)
             /* The tabulated bound of a field's guard is sd_linprop_deriv_bound
              * bit for bit, also from a cache entry whose guards changed
              * since it was made (the same coefficients, other guards). */
-            sd_linprop_cache *cache = calloc(1, sizeof *cache);
+            sd_linprop_cache *cache = malloc(sizeof *cache);
+            if (cache) sd_linprop_cache_clear(cache);
             sd_linear_field F2 = F;
             F2.naffine = 1;
             F2.gc[0][0] = 0.5, F2.gc[0][1] = -2.0;

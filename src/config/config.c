@@ -704,7 +704,9 @@ static void slot_clear(slot *s)
     s->set_text = NULL;
 }
 
-/* FNV-1a over the bytes of s up to NUL, continuing from h. */
+/* FNV-1a over the bytes of s up to NUL, continuing from h (FNV_BASIS to
+ * start). */
+static const uint32_t FNV_BASIS = 2166136261u;
 static uint32_t hash_more(uint32_t h, const char *s)
 {
     for (; *s; ++s) h = (h ^ (unsigned char)*s) * 16777619u;
@@ -713,7 +715,7 @@ static uint32_t hash_more(uint32_t h, const char *s)
 
 static uint32_t name_hash(const char *section, const char *key)
 {
-    return hash_more(hash_more(hash_more(2166136261u, section), "."), key);
+    return hash_more(hash_more(hash_more(FNV_BASIS, section), "."), key);
 }
 
 /* The index of c's schema (at least twice its size, so probes stay short). */
@@ -1254,7 +1256,7 @@ static size_t lookup(const sd_config *c, const char *name, int type, const char 
     const char *dot = name ? strchr(name, '.') : NULL;
     if (dot) {
         size_t slen = (size_t)(dot - name);
-        for (size_t j = hash_more(2166136261u, name) & c->index_mask; c->index[j]; j = (j + 1) & c->index_mask) {
+        for (size_t j = hash_more(FNV_BASIS, name) & c->index_mask; c->index[j]; j = (j + 1) & c->index_mask) {
             size_t i = c->index[j] - 1;
             const sd_config_key *k = &c->schema[i];
             if (strncmp(k->section, name, slen) == 0 && k->section[slen] == '\0' && strcmp(k->key, dot + 1) == 0) {

@@ -156,6 +156,12 @@ sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F
     return &C->p[j];
 }
 
+void sd_linprop_cache_clear(sd_linprop_cache *C)
+{
+    C->n = C->next = 0;
+    C->at[0] = NAN; /* no forcing noted */
+}
+
 void sd_linprop_cache_forcing(sd_linprop_cache *C, const sd_linprop *P, double t, double sn, double cs)
 {
     C->at[0] = t;

@@ -611,7 +611,7 @@ static int bounded_search_applies(const sd_solver *s, const sd_linear_field *L)
 static double hermite5_root(const guard_pt *a, const guard_pt *b, int i, int neg0, double M6)
 {
     double d = b->t - a->t, g0 = a->g[i], g1 = a->dg[i] * d, g2 = 0.5 * a->ddg[i] * d * d, d2 = d * d;
-    double accuracy = M6 * d2 * d2 * d2 / (46080.0 * (fabs(g0) + fabs(b->g[i])));
+    double accuracy = M6 * d2 * d2 * d2 / (64.0 * 720.0 * (fabs(g0) + fabs(b->g[i])));
     if (!(accuracy > 1e-18)) accuracy = 1e-18; /* also NaN */
     if (accuracy > 1e-3) accuracy = 1e-3;
     double r0 = b->g[i] - (g0 + g1 + g2), r1 = b->dg[i] * d - (g1 + 2.0 * g2), r2 = (b->ddg[i] - a->ddg[i]) * d * d;

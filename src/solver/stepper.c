@@ -21,8 +21,7 @@ int sd_stepper_init(sd_stepper *st, size_t n)
         st->lin_cache = NULL;
         return -1;
     }
-    st->lin_cache->n = st->lin_cache->next = 0;
-    st->lin_cache->at[0] = NAN;
+    sd_linprop_cache_clear(st->lin_cache);
     for (int i = 0; i < 16; ++i) st->k[i] = block + (size_t)i * n;
     for (int i = 0; i < 8; ++i) st->r[i] = block + (size_t)(16 + i) * n;
     st->ystage = block + 24 * n;

@@ -52,8 +52,8 @@ int sd_linprop_init(sd_linprop *P, const sd_linear_field *F, double t0, const do
  * system cycles through a few: the stiffness zones, free flight): all of
  * a set-up but its start depends on the field alone, so the cache's entry
  * for F is started at (t0, y0) in place and returned (valid until the next
- * call), or NULL as sd_linprop_init's 0. Before first use C->n = C->next = 0
- * and C->at[0] = NaN. */
+ * call), or NULL as sd_linprop_init's 0. A cache is made ready (or
+ * emptied) by sd_linprop_cache_clear. */
 typedef struct {
     sd_linprop p[4];
     double key[4][10]; /* A, b, d, omega, phase (the guards' table is checked apart) */
@@ -63,6 +63,7 @@ typedef struct {
      * a pure function of (t, omega, phase), reused only for the same bits. */
     double at[5]; /* t, omega, phase, sin, cos; t NaN: none */
 } sd_linprop_cache;
+void sd_linprop_cache_clear(sd_linprop_cache *C);
 sd_linprop *sd_linprop_init_cached(sd_linprop_cache *C, const sd_linear_field *F, double t0, const double *y0);
 /* Note sin and cos of P's forcing phase at t (as sd_linprop_eval returned
  * them), for a set-up started at t by sd_linprop_init_cached: the next
@@ -122,7 +123,7 @@ typedef struct {
     unsigned last_evals; /* rhs evaluations made by the last step */
     unsigned long dense_evals; /* dop853: evaluations for dense output, cumulative */
     const sd_linprop *lin; /* SD_DENSE_EXACT: the step is the closed-form solution (in lin_cache) */
-    /* Apart and not zeroed (only its counts): its set-ups are several kB,
+    /* Apart and not zeroed (sd_linprop_cache_clear): its set-ups are several kB,
      * which zeroing cost every run of a sweep. */
     sd_linprop_cache *lin_cache;
 } sd_stepper;
